@@ -1,0 +1,177 @@
+"""MorphConfig: the NEAT-M parameters of the report's tables 9-11, plus neatm's documented defaults.
+
+The NEAT parameters (table 6, the weight sub-operators of table 8) stay in ``NEATConfig``; this holds
+what NEAT-M adds: the operator mix of table 10 (which replaces table 7's), the sensor position
+sub-operators of table 11, the add-sensor settings and the equation-4 constants.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import StrEnum
+
+from neatm.neat.config import WeightMutationSpec, WeightMutator
+from neatm.sim.morphology import SensorType
+
+
+class MutationKind(StrEnum):
+    """Perturb a value by Gaussian noise, or reset it to a uniformly random one (tables 8 and 11)."""
+
+    PERTURB = "perturb"
+    RESET = "reset"
+
+
+@dataclass
+class PositionMutation:
+    """One row of table 11: how many sensors are chosen and what is done to their positions."""
+
+    probability: float
+    kind: MutationKind = MutationKind.PERTURB
+    n_sensors: int = 1
+    #: Gaussian standard deviations (radians) of a perturbation; unused by a reset.
+    sigma_bearing: float = 0.0
+    sigma_orientation: float = 0.0
+
+    def __post_init__(self) -> None:
+        self.kind = MutationKind(self.kind)
+        if not (self.probability >= 0 and math.isfinite(self.probability)):
+            raise ValueError(f"position_mutations.probability must be >= 0, got {self.probability}")
+        if self.n_sensors not in (1, 2):
+            raise ValueError(f"position_mutations.n_sensors must be 1 or 2 (table 11), got {self.n_sensors}")
+        for name in ("sigma_bearing", "sigma_orientation"):
+            value = getattr(self, name)
+            if not (value >= 0 and math.isfinite(value)):
+                raise ValueError(f"position_mutations.{name} must be >= 0, got {value}")
+        if self.kind == MutationKind.PERTURB and self.sigma_bearing == 0 and self.sigma_orientation == 0:
+            raise ValueError(
+                "position_mutations: a perturbation needs sigma_bearing or sigma_orientation > 0"
+            )
+
+
+@dataclass
+class OperatorProbabilities:
+    """Table 10: the probability of each NEAT-M operator producing an offspring (normalised on use)."""
+
+    crossover: float = 0.40
+    link_weight: float = 0.465
+    add_node: float = 0.01
+    add_link: float = 0.01
+    remove_link: float = 0.005
+    sensor_position: float = 0.10
+    add_sensor: float = 0.01
+
+    def __post_init__(self) -> None:
+        values = self.as_dict()
+        for name, p in values.items():
+            if not (p >= 0 and math.isfinite(p)):
+                raise ValueError(f"operators.{name} must be a finite probability >= 0, got {p}")
+        if sum(values.values()) <= 0:
+            raise ValueError("operators: at least one operator probability must be > 0")
+
+    def as_dict(self) -> dict[str, float]:
+        return {
+            "crossover": self.crossover,
+            "link_weight": self.link_weight,
+            "add_node": self.add_node,
+            "add_link": self.add_link,
+            "remove_link": self.remove_link,
+            "sensor_position": self.sensor_position,
+            "add_sensor": self.add_sensor,
+        }
+
+
+def _table_11() -> list[PositionMutation]:
+    perturb, reset = MutationKind.PERTURB, MutationKind.RESET
+    return [
+        PositionMutation(0.225, perturb, 1, sigma_bearing=0.005, sigma_orientation=0.01),
+        PositionMutation(0.225, perturb, 2, sigma_bearing=0.005, sigma_orientation=0.01),
+        PositionMutation(0.225, perturb, 1, sigma_bearing=0.1, sigma_orientation=0.05),
+        PositionMutation(0.225, perturb, 2, sigma_bearing=0.1, sigma_orientation=0.05),
+        PositionMutation(0.05, reset, 1),
+        PositionMutation(0.05, reset, 2),
+    ]
+
+
+def _new_sensor_weights() -> dict[str, list[WeightMutationSpec]]:
+    # The report gives no values, only the direction (s. 3.2.2): large weights for the short-range, narrow
+    # IR sensor (otherwise it would barely matter when it does fire), conservative ones for the wide,
+    # long-range ultrasonic. neatm's documented choice reuses table 8's mutators on every new link
+    # (proportion 1): IR links are reset (uniform in the weight range), ultrasonic links get table 8's
+    # larger perturbation (sigma 0.2) away from 0.
+    every_link = {"links": 0, "proportion": 1.0}
+    return {
+        SensorType.IR.value: [WeightMutationSpec(1.0, WeightMutator.RESET, **every_link)],
+        SensorType.ULTRASONIC.value: [WeightMutationSpec(1.0, WeightMutator.PERTURB, 0.2, **every_link)],
+    }
+
+
+@dataclass
+class MorphConfig:
+    #: The morphology every initial genome carries: a name (``minimal``, ``khepera``) or a JSON file. The
+    #: report says only "identical and minimal" (s. 3.1.1); ``minimal`` is the bottom sensor plus one IR and
+    #: one ultrasonic sensor facing forward (documented choice, see ``neatm.sim.morphology.MINIMAL``).
+    start_morphology: str = "minimal"
+    #: Table 10.
+    operators: OperatorProbabilities = field(default_factory=OperatorProbabilities)
+    #: Table 11: chosen with these probabilities when a sensor position mutation is performed.
+    position_mutations: list[PositionMutation] = field(default_factory=_table_11)
+    #: Type of a new sensor (s. 4.2.3: IR 60 %, ultrasonic 40 %), keyed by ``SensorType`` value.
+    new_sensor_types: dict[str, float] = field(
+        default_factory=lambda: {SensorType.IR.value: 0.6, SensorType.ULTRASONIC.value: 0.4}
+    )
+    #: Table 9: chance of a link from a new sensor to each output and hidden node.
+    new_sensor_connection_density: float = 0.1
+    #: Per sensor type, the weight mutation (table-8 sub-operators, one drawn by probability) applied to a
+    #: new sensor's links after they start at weight 0 (s. 3.2.2; documented default, see above).
+    new_sensor_weights: dict[str, list[WeightMutationSpec]] = field(default_factory=_new_sensor_weights)
+    #: s. 4.2.3: at most 10 sensors per robot. Counted as the report counts them (its Khepera morphology,
+    #: six positioned sensors plus the bottom one, is "a total of 7 sensors"): the bottom sensor included.
+    max_sensors: int = 10
+    #: Table 9: equation-4 weights of the mean bearing and orientation differences.
+    c4: float = 0.4
+    c5: float = 0.1
+
+    def __post_init__(self) -> None:
+        known = {t.value for t in SensorType}
+        # Plain dicts (a caller's, or a YAML file's) become the typed entries.
+        if isinstance(self.operators, dict):
+            self.operators = OperatorProbabilities(**self.operators)
+        self.position_mutations = [
+            m if isinstance(m, PositionMutation) else PositionMutation(**m) for m in self.position_mutations
+        ]
+        if not self.start_morphology:
+            raise ValueError("start_morphology must name a morphology or a JSON file")
+        if not self.position_mutations:
+            raise ValueError("position_mutations must list at least one table-11 sub-operator")
+        if sum(m.probability for m in self.position_mutations) <= 0:
+            raise ValueError("position_mutations: at least one probability must be > 0")
+        for name in ("new_sensor_types", "new_sensor_weights"):
+            unknown = set(getattr(self, name)) - known
+            if unknown:
+                raise ValueError(f"{name}: unknown sensor types {sorted(unknown)}; known: {sorted(known)}")
+        for t, p in self.new_sensor_types.items():
+            if not (p >= 0 and math.isfinite(p)):
+                raise ValueError(f"new_sensor_types[{t!r}] must be a probability >= 0, got {p}")
+        if sum(self.new_sensor_types.values()) <= 0:
+            raise ValueError("new_sensor_types: at least one sensor type needs a probability > 0")
+        self.new_sensor_weights = {
+            t: [s if isinstance(s, WeightMutationSpec) else WeightMutationSpec(**s) for s in specs]
+            for t, specs in self.new_sensor_weights.items()
+        }
+        for t, p in self.new_sensor_types.items():
+            specs = self.new_sensor_weights.get(t, [])
+            if p > 0 and sum(s.probability for s in specs) <= 0:
+                raise ValueError(
+                    f"new_sensor_weights[{t!r}]: a sensor type that can be added needs a weight mutation"
+                )
+        if not 0 < self.new_sensor_connection_density <= 1:
+            raise ValueError(
+                f"new_sensor_connection_density must be in (0, 1], got {self.new_sensor_connection_density}"
+            )
+        if self.max_sensors < 1:
+            raise ValueError(f"max_sensors must be >= 1 (the bottom sensor), got {self.max_sensors}")
+        for name in ("c4", "c5"):
+            value = getattr(self, name)
+            if not (value >= 0 and math.isfinite(value)):
+                raise ValueError(f"{name} must be >= 0, got {value}")
