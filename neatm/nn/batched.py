@@ -1,0 +1,254 @@
+"""A population of genomes compiled into one batched sparse network, activated with a few torch calls.
+
+Semantics are those of the reference ``neatm.neat.activation.activate`` (Encog: ``cycles`` synchronous
+updates of every output and hidden node, steepened sigmoid, state reset per call unless stateful).
+
+Layout: the output and hidden ("active") nodes of all genomes form one flat node axis (the outputs of
+all genomes first, so that the result is one slice), and the state is (active nodes, agents). Links
+become two sparse CSR matrices over that axis, so memory grows with the number of links:
+
+- ``input_weights`` (active nodes x genomes * max_inputs): links from input nodes, column
+  ``g * max_inputs + k`` being input column k of genome g. Inputs and the bias do not change during a
+  call, so their contribution ``c`` is computed once per call instead of once per cycle.
+- ``recurrent_weights`` (active nodes x active nodes): links between output and hidden nodes.
+
+A cycle is then ``post = sigmoid(c + recurrent_weights @ post)``, one ``addmm`` and one in-place sigmoid;
+the slope is folded into the weights. The first cycle of a stateless call starts from post = 0 and is
+just ``sigmoid(c)``.
+
+Feed-forward fast path: a node whose sources all stopped changing stops changing one cycle later, so a
+batch whose active-node links form no cycle reaches its final values after as many passes as its
+longest chain of active nodes. When that is fewer than ``cycles``, only that many passes are run; the
+skipped cycles would recompute the same numbers, so the result is identical to running them all.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Sequence
+
+import numpy as np
+import torch
+
+from neatm.neat.activation import STEEPENED_SLOPE
+from neatm.neat.genome import Genome, NodeType
+
+
+class BatchedNetwork:
+    """The compiled networks of a list of genomes; build it with :func:`compile_genomes`.
+
+    ``activate(inputs)`` takes (genomes, agents, >= max_inputs) and returns (genomes, agents,
+    n_outputs) in (0, 1). With ``stateful=True`` the output and hidden nodes keep their values from one
+    call to the next (recurrent memory across control steps) until :meth:`reset`.
+    """
+
+    def __init__(
+        self,
+        *,
+        n_genomes: int,
+        max_inputs: int,
+        n_outputs: int,
+        bias: torch.Tensor,
+        input_weights: torch.Tensor,
+        recurrent_weights: torch.Tensor,
+        n_links: int,
+        cycles: int,
+        passes: int,
+        stateful: bool,
+    ) -> None:
+        self.n_genomes = n_genomes
+        self.max_inputs = max_inputs
+        self.n_outputs = n_outputs
+        self.n_links = n_links
+        self.cycles = cycles
+        self.passes = passes
+        self.stateful = stateful
+        self._bias = bias  # (active nodes, 1): slope * sum of bias-link weights
+        self._input_weights = input_weights
+        self._recurrent_weights = recurrent_weights
+        self._state: torch.Tensor | None = None  # (active nodes, agents), stateful mode only
+
+    @property
+    def device(self) -> torch.device:
+        return self._bias.device
+
+    @property
+    def dtype(self) -> torch.dtype:
+        return self._bias.dtype
+
+    @property
+    def n_nodes(self) -> int:
+        """Output and hidden nodes over all genomes (the length of the state axis)."""
+        return self._bias.shape[0]
+
+    def reset(self) -> None:
+        """Forget the carried state: the next call starts from zero, as a stateless call does."""
+        self._state = None
+
+    def activate(self, inputs: np.ndarray | torch.Tensor) -> torch.Tensor:
+        """Outputs (genomes, agents, n_outputs) for inputs (genomes, agents, columns >= max_inputs).
+
+        Column k of genome g's inputs feeds its k-th input node; columns past a genome's input count
+        are never read (they may hold anything, NaN included).
+        """
+        x = torch.as_tensor(inputs, dtype=self.dtype, device=self.device)
+        if x.ndim != 3 or x.shape[0] != self.n_genomes or x.shape[2] < self.max_inputs:
+            raise ValueError(
+                f"inputs must be shaped (genomes={self.n_genomes}, agents, columns>={self.max_inputs}), "
+                f"got {tuple(x.shape)}"
+            )
+        agents = x.shape[1]
+        state = self._state if self.stateful else None
+        if state is not None and state.shape[1] != agents:
+            raise ValueError(
+                f"stateful network holds state for {state.shape[1]} agents, got {agents}; call reset() first"
+            )
+        # (G, A, M) -> (G * M, A): one row per (genome, input column), matching input_weights' columns.
+        columns = x[:, :, : self.max_inputs].transpose(1, 2).reshape(-1, agents)
+        c = torch.addmm(self._bias.expand(-1, agents), self._input_weights, columns)
+        passes = self.passes
+        if state is None:
+            post = torch.sigmoid(c)
+            passes -= 1
+        else:
+            post = state
+        for _ in range(passes):
+            post = torch.addmm(c, self._recurrent_weights, post).sigmoid_()
+        if self.stateful:
+            self._state = post
+        g, o = self.n_genomes, self.n_outputs
+        return post[: g * o].view(g, o, agents).transpose(1, 2).contiguous()
+
+
+def compile_genomes(
+    genomes: Sequence[Genome],
+    device: str | torch.device = "cpu",
+    dtype: torch.dtype = torch.float32,
+    cycles: int = 4,
+    slope: float = STEEPENED_SLOPE,
+    stateful: bool = False,
+) -> BatchedNetwork:
+    """Compile ``genomes`` (same output count; any inputs, hidden nodes, links) into one network.
+
+    Disabled links are left out, and so are links into bias or input nodes (Encog ignores their
+    effect). Row g of every input and output batch belongs to ``genomes[g]``.
+    """
+    if len(genomes) == 0:
+        raise ValueError("compile_genomes needs at least one genome")
+    if cycles < 1:
+        raise ValueError(f"cycles must be >= 1, got {cycles}")
+    if not dtype.is_floating_point:
+        raise ValueError(f"dtype must be a floating-point torch dtype, got {dtype}")
+    n_outputs = genomes[0].n_outputs
+    if n_outputs < 1:
+        raise ValueError(f"genome {genomes[0].id} has no output nodes")
+    max_inputs = max(g.n_inputs for g in genomes)
+
+    n_genomes = len(genomes)
+    next_hidden = n_genomes * n_outputs  # hidden nodes follow the outputs of all genomes
+    bias_target: list[int] = []
+    bias_weight: list[float] = []
+    input_source: list[int] = []
+    input_target: list[int] = []
+    input_weight: list[float] = []
+    active_source: list[int] = []
+    active_target: list[int] = []
+    active_weight: list[float] = []
+    for gi, genome in enumerate(genomes):
+        if genome.n_outputs != n_outputs:
+            raise ValueError(
+                f"all genomes must have the same number of outputs: genome {genome.id} has "
+                f"{genome.n_outputs}, genome {genomes[0].id} has {n_outputs}"
+            )
+        # Where each node id lives: ("bias"|"input"|"active", flat index).
+        place: dict[int, tuple[str, int]] = {}
+        n_bias = n_input = n_output = 0
+        for node in genome.nodes:
+            if node.id in place:
+                raise ValueError(f"genome {genome.id} has two nodes with id {node.id}")
+            if node.type == NodeType.BIAS:
+                place[node.id] = ("bias", 0)
+                n_bias += 1
+            elif node.type == NodeType.INPUT:
+                place[node.id] = ("input", gi * max_inputs + n_input)
+                n_input += 1
+            elif node.type == NodeType.OUTPUT:
+                place[node.id] = ("active", gi * n_outputs + n_output)
+                n_output += 1
+            else:
+                place[node.id] = ("active", next_hidden)
+                next_hidden += 1
+        if n_bias != 1:
+            raise ValueError(f"genome {genome.id} must have exactly one bias node, has {n_bias}")
+        for link in genome.links:
+            if link.source not in place or link.target not in place:
+                raise ValueError(
+                    f"genome {genome.id}: link {link.innovation} ({link.source} -> {link.target}) "
+                    "names a node the genome does not have"
+                )
+            if not link.enabled:
+                continue
+            target_kind, target = place[link.target]
+            if target_kind != "active":
+                continue
+            source_kind, source = place[link.source]
+            weight = slope * link.weight
+            if source_kind == "bias":
+                bias_target.append(target)
+                bias_weight.append(weight)
+            elif source_kind == "input":
+                input_source.append(source)
+                input_target.append(target)
+                input_weight.append(weight)
+            else:
+                active_source.append(source)
+                active_target.append(target)
+                active_weight.append(weight)
+
+    n_nodes = next_hidden
+    bias = np.zeros(n_nodes)
+    np.add.at(bias, np.asarray(bias_target, dtype=np.int64), bias_weight)
+    active_source_arr = np.asarray(active_source, dtype=np.int64)
+    active_target_arr = np.asarray(active_target, dtype=np.int64)
+
+    def csr(rows: list[int], cols: list[int], weights: list[float], n_cols: int) -> torch.Tensor:
+        # Sum in float64, round once: duplicate (source, target) links add up, as in the reference.
+        matrix = torch.sparse_coo_tensor(
+            torch.tensor(np.array([rows, cols], dtype=np.int64).reshape(2, -1)),
+            torch.tensor(weights, dtype=torch.float64),
+            (n_nodes, n_cols),
+            check_invariants=True,
+        ).coalesce()
+        with warnings.catch_warnings():
+            # torch labels all of sparse CSR "beta"; the one operation used here, addmm, is long established.
+            warnings.filterwarnings("ignore", "Sparse CSR tensor support is in beta state")
+            return matrix.to(dtype).to_sparse_csr().to(device)
+
+    return BatchedNetwork(
+        n_genomes=n_genomes,
+        max_inputs=max_inputs,
+        n_outputs=n_outputs,
+        bias=torch.tensor(bias, dtype=dtype, device=device).unsqueeze(1),
+        input_weights=csr(input_target, input_source, input_weight, n_genomes * max_inputs),
+        recurrent_weights=csr(active_target, active_source, active_weight, n_nodes),
+        n_links=len(bias_weight) + len(input_weight) + len(active_weight),
+        cycles=cycles,
+        passes=_passes_needed(active_source_arr, active_target_arr, n_nodes, cycles),
+        stateful=stateful,
+    )
+
+
+def _passes_needed(source: np.ndarray, target: np.ndarray, n_nodes: int, cycles: int) -> int:
+    """Cycles after which no active node can change any more, at most ``cycles``.
+
+    Every node may change in cycle 1; a node may change in cycle k + 1 only if one of its active
+    sources changed in cycle k. A batch with a recurrent loop keeps changing and gets all ``cycles``.
+    """
+    changing = np.ones(n_nodes, dtype=bool)
+    for passes in range(1, cycles):
+        following = np.zeros(n_nodes, dtype=bool)
+        following[target[changing[source]]] = True
+        if not following.any():
+            return passes
+        changing = following
+    return cycles
