@@ -1,1 +1,21 @@
-"""neatm.track."""
+"""MLflow tracking of training runs and the pictures it stores."""
+
+from .config import DEFAULT_EXPERIMENT, DEFAULT_TRACKING_URI, TrackingConfig, tracking_uri
+from .metrics import GENERATION_METRICS, generation_metrics
+from .mlflow_tracker import MlflowTracker, flatten
+from .plots import fitness_curve
+from .store import PrepareStore, prepare_store
+
+__all__ = [
+    "DEFAULT_EXPERIMENT",
+    "DEFAULT_TRACKING_URI",
+    "GENERATION_METRICS",
+    "MlflowTracker",
+    "PrepareStore",
+    "TrackingConfig",
+    "fitness_curve",
+    "flatten",
+    "generation_metrics",
+    "prepare_store",
+    "tracking_uri",
+]

@@ -1,0 +1,18 @@
+# neatm's root config: `python -m neatm.train +experiment=exp2 method=neatm` (see README "Training runs").
+# Every part's values come from its typed schema (neatm.train.config.TrainConfig): the defaults are the
+# report's values, so the group files below only say what differs. `--cfg job` prints the whole config.
+# The experiment has no default on purpose: a run must say which task it is (+experiment=exp1|exp2|exp3).
+defaults:
+  - train_schema
+  - morphology: khepera
+  - method: neat
+  - evaluator: processes
+  - tracking: mlflow
+  - scale: paper
+  - _self_
+
+hydra:
+  callbacks:
+    # Creates the MLflow store and experiment once, before a multirun's jobs race to do it.
+    prepare_store:
+      _target_: neatm.track.store.PrepareStore

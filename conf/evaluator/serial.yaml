@@ -1,0 +1,2 @@
+# Everything in the training process: debugging, tests.
+backend: serial

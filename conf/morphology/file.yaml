@@ -1,0 +1,3 @@
+# A morphology JSON file, e.g. one `python -m analysis.select_morphology` wrote:
+#   morphology=file morphology.name=morphologies/exp2-best.json
+name: ???

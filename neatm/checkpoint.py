@@ -1,0 +1,134 @@
+"""A training run's whole state after a generation, as one versioned JSON file written atomically.
+
+What it holds is enough to go on as if never stopped: the population (the NEAT core's own saved form,
+with its random generator), the number of generations done, every generation's metrics (the fitness curve
+and a resumed tracker's gaps come from them), the best genome so far, the MLflow run id and the config.
+The evaluator keeps no state between generations (scenario seeds come from the run seed and the generation
+number), so none is stored.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+FORMAT = "neatm.checkpoint"
+VERSION = 1
+FILENAME = "checkpoint.json"
+
+
+class CheckpointError(ValueError):
+    """A checkpoint file is missing, truncated, foreign or of another version."""
+
+
+def write_json_atomic(path: str | Path, data: Any) -> Path:
+    """Write JSON to a temp file beside ``path`` and rename it over ``path``: readers never see half."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as f:
+            json.dump(data, f, allow_nan=True)
+            f.write("\n")
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+    return path
+
+
+@dataclass
+class Checkpoint:
+    #: Generations completed: the next generation to evaluate.
+    generation: int
+    #: The run's TrainConfig as plain values.
+    config: dict[str, Any]
+    #: The population state, in the NEAT core's save format.
+    population: dict[str, Any]
+    #: One metrics dict per completed generation (index = generation).
+    history: list[dict[str, float]] = field(default_factory=list)
+    #: The best genome so far (the NEAT core's genome format), None before the first generation.
+    best: dict[str, Any] | None = None
+    best_fitness: float = -math.inf
+    best_generation: int = -1
+    #: The MLflow run this run logs to; None when tracking is off.
+    run_id: str | None = None
+    #: True once a genome reached the convergence fitness.
+    converged: bool = False
+
+    def __post_init__(self) -> None:
+        if self.generation < 0:
+            raise CheckpointError(f"checkpoint generation must be >= 0, got {self.generation}")
+        if len(self.history) != self.generation:
+            raise CheckpointError(
+                f"checkpoint has metrics for {len(self.history)} generations but {self.generation} are done"
+            )
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "format": FORMAT,
+            "version": VERSION,
+            "generation": self.generation,
+            "config": self.config,
+            "population": self.population,
+            "history": self.history,
+            "best": self.best,
+            "best_fitness": self.best_fitness,
+            "best_generation": self.best_generation,
+            "run_id": self.run_id,
+            "converged": self.converged,
+        }
+
+    @classmethod
+    def from_dict(cls, data: Any, source: str = "checkpoint") -> Checkpoint:
+        if not isinstance(data, dict):
+            raise CheckpointError(f"{source}: expected a JSON object, got {type(data).__name__}")
+        if data.get("format") != FORMAT:
+            raise CheckpointError(f"{source}: not a neatm checkpoint (format {data.get('format')!r})")
+        if data.get("version") != VERSION:
+            raise CheckpointError(f"{source}: unsupported checkpoint version {data.get('version')!r}")
+        expected = {
+            "generation": int,
+            "config": dict,
+            "population": dict,
+            "history": list,
+            "best": (dict, type(None)),
+            "best_fitness": (int, float),
+            "best_generation": int,
+            "run_id": (str, type(None)),
+            "converged": bool,
+        }
+        for key, types in expected.items():
+            if key not in data:
+                raise CheckpointError(f"{source}: missing {key!r}")
+            if not isinstance(data[key], types) or (types is int and isinstance(data[key], bool)):
+                raise CheckpointError(f"{source}: {key!r} has the wrong type ({type(data[key]).__name__})")
+        if not all(isinstance(h, dict) for h in data["history"]):
+            raise CheckpointError(f"{source}: 'history' must be a list of metric objects")
+        fields = {k: data[k] for k in expected}
+        fields["best_fitness"] = float(fields["best_fitness"])
+        return cls(**fields)
+
+    def save(self, path: str | Path) -> Path:
+        return write_json_atomic(path, self.to_dict())
+
+    @classmethod
+    def load(cls, path: str | Path) -> Checkpoint:
+        """Load ``path``, or ``path/checkpoint.json`` when ``path`` is a folder."""
+        path = Path(path)
+        if path.is_dir():
+            path = path / FILENAME
+        try:
+            data = json.loads(path.read_text())
+        except FileNotFoundError:
+            raise CheckpointError(f"checkpoint {path} does not exist") from None
+        except (json.JSONDecodeError, UnicodeDecodeError) as e:
+            raise CheckpointError(f"{path}: not valid JSON, the file may be truncated ({e})") from None
+        return cls.from_dict(data, source=str(path))

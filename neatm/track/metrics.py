@@ -1,0 +1,80 @@
+"""One generation's numbers under the metric names of docs/INTERFACES.md "Tracking (MLflow)".
+
+A pure function of what the loop already holds (the evaluation result and the genomes it scored), so the
+same figures go to MLflow, into the checkpoint's history and onto the progress line.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from neatm.evaluate.base import EpisodeResult, GenerationResult
+from neatm.neat.genome import Genome
+
+#: The per-generation metric names, in the order a progress line shows the first few.
+GENERATION_METRICS = (
+    "best_fitness",
+    "mean_fitness",
+    "median_fitness",
+    "best_so_far",
+    "best_value_collected",
+    "mean_value_collected",
+    "best_steps",
+    "mean_steps",
+    "coop_share",
+    "best_coop_share",
+    "species_count",
+    "compat_threshold",
+    "mean_sensors",
+    "mean_hidden_nodes",
+    "mean_links",
+    "eval_seconds",
+    "failed_episodes",
+)
+
+
+def _coop_share(episodes: Sequence[EpisodeResult]) -> float:
+    """Share of the collected value moved by 2+ robots; 0 when nothing was collected."""
+    collected = sum(e.value_collected for e in episodes)
+    return float(sum(e.value_cooperative for e in episodes) / collected) if collected > 0 else 0.0
+
+
+def generation_metrics(
+    result: GenerationResult,
+    genomes: Sequence[Genome],
+    *,
+    best_so_far: float,
+    species_count: int,
+    compat_threshold: float,
+) -> dict[str, float]:
+    """The contract's per-generation metrics. ``mean_sensors`` counts input nodes: the bottom sensor
+    included, as the report counts sensors (its Khepera morphology has "a total of 7")."""
+    fitness = np.asarray(result.fitness, dtype=float)
+    if len(fitness) != len(genomes) or len(result.episodes) != len(genomes):
+        raise ValueError(
+            f"evaluation result covers {len(fitness)} fitnesses / {len(result.episodes)} episode lists "
+            f"for {len(genomes)} genomes"
+        )
+    best = int(np.argmax(fitness))
+    every = [e for runs in result.episodes for e in runs]
+    return {
+        "best_fitness": float(fitness[best]),
+        "mean_fitness": float(fitness.mean()),
+        "median_fitness": float(np.median(fitness)),
+        "best_so_far": float(max(best_so_far, fitness[best])),
+        "best_value_collected": float(np.mean([e.value_collected for e in result.episodes[best]])),
+        "mean_value_collected": float(np.mean([e.value_collected for e in every])),
+        "best_steps": float(np.mean([e.steps for e in result.episodes[best]])),
+        "mean_steps": float(np.mean([e.steps for e in every])),
+        "coop_share": _coop_share(every),
+        "best_coop_share": _coop_share(result.episodes[best]),
+        "species_count": float(species_count),
+        "compat_threshold": float(compat_threshold),
+        "mean_sensors": float(np.mean([g.n_inputs for g in genomes])),
+        "mean_hidden_nodes": float(np.mean([len(g.hidden_nodes) for g in genomes])),
+        "mean_links": float(np.mean([len(g.enabled_links) for g in genomes])),
+        "eval_seconds": float(result.seconds),
+        "failed_episodes": float(sum(e.failure is not None for e in every)),
+    }

@@ -1,0 +1,39 @@
+"""The pictures a run stores: the fitness curve (best, mean and best so far against generation)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # runs write files, often with no display (cluster jobs, tests)
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def fitness_curve(
+    history: Sequence[Mapping[str, float]],
+    path: str | Path,
+    title: str = "",
+    stop_fitness: float | None = None,
+) -> Path:
+    """Plot ``history`` (one metrics dict per generation, 0-based) to a PNG at ``path``."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    gens = list(range(len(history)))
+    fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=100)
+    try:
+        for key, style in (("best_fitness", "-"), ("mean_fitness", "--"), ("best_so_far", ":")):
+            ax.plot(gens, [h[key] for h in history], style, label=key.replace("_", " "))
+        if stop_fitness is not None:
+            ax.axhline(stop_fitness, color="grey", linewidth=0.8, label=f"convergence ({stop_fitness:g})")
+        ax.set_xlabel("generation")
+        ax.set_ylabel("fitness")
+        ax.set_title(title)
+        ax.grid(alpha=0.3)
+        ax.legend(loc="lower right")
+        fig.tight_layout()
+        fig.savefig(path)
+    finally:
+        plt.close(fig)
+    return path

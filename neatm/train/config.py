@@ -1,0 +1,117 @@
+"""TrainConfig: the typed schema of conf/ (Hydra structured config) and its conversion to objects.
+
+Each part's config dataclass is a node of it, so a wrong key or type fails at composition with Hydra's
+message, and every part's ``__post_init__`` range checks run in ``to_train_config`` before any work.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Optional
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import DictConfig, OmegaConf
+from omegaconf.errors import OmegaConfBaseException
+
+from neatm.evaluate.config import EvaluatorConfig
+from neatm.morph.config import MorphConfig
+from neatm.neat.config import NEATConfig
+from neatm.sim.config import SimConfig, TaskConfig
+from neatm.track.config import TrackingConfig
+
+METHODS = ("neat", "neatm")
+SCHEMA_NAME = "train_schema"
+
+
+class ConfigError(ValueError):
+    """The composed configuration cannot run: a value out of range, a missing choice."""
+
+
+@dataclass
+class MorphologyChoice:
+    #: ``khepera``, ``minimal`` or the path of a morphology JSON file. The fixed morphology of ``neat``,
+    #: the starting one of ``neatm`` (conf/method/neatm.yaml passes it to ``morph.start_morphology``).
+    name: str = "khepera"
+
+    def __post_init__(self) -> None:
+        if not self.name.strip():
+            raise ValueError("morphology.name must be khepera, minimal or a morphology JSON file")
+
+
+@dataclass
+class ReplayConfig:
+    #: Render a GIF of the final best genome's first scenario at the end of a run.
+    enabled: bool = True
+    #: Control steps rendered; None means the whole episode (task.max_steps at most).
+    steps: Optional[int] = None
+    #: Frames per second of the GIF; one frame per control step (10 Hz control, section 4.1.6).
+    fps: int = 10
+
+    def __post_init__(self) -> None:
+        if self.steps is not None and self.steps < 1:
+            raise ValueError(f"replay.steps must be >= 1 or null, got {self.steps}")
+        if self.fps < 1:
+            raise ValueError(f"replay.fps must be >= 1, got {self.fps}")
+
+
+@dataclass
+class TrainConfig:
+    #: ``neat`` (controllers on a fixed morphology) or ``neatm`` (controllers and morphologies).
+    method: str = "neat"
+    #: Name of the scale preset (conf/scale), recorded as the run's ``scale`` tag.
+    scale: str = "paper"
+    #: The run seed: every random draw of the run descends from it (docs/INTERFACES.md, Randomness).
+    seed: int = 0
+    #: Table 12: at most 250 generations.
+    generations: int = 250
+    #: Table 12: stop once a genome scores 110 or more; null never stops early.
+    stop_fitness: Optional[float] = 110.0
+    #: Continue a run: a checkpoint file (or the folder holding checkpoint.json) or an MLflow run id.
+    resume: Optional[str] = None
+    morphology: MorphologyChoice = field(default_factory=MorphologyChoice)
+    neat: NEATConfig = field(default_factory=NEATConfig)
+    morph: MorphConfig = field(default_factory=MorphConfig)
+    sim: SimConfig = field(default_factory=SimConfig)
+    task: TaskConfig = field(default_factory=TaskConfig)
+    evaluator: EvaluatorConfig = field(default_factory=EvaluatorConfig)
+    tracking: TrackingConfig = field(default_factory=TrackingConfig)
+    replay: ReplayConfig = field(default_factory=ReplayConfig)
+
+    def __post_init__(self) -> None:
+        if self.method not in METHODS:
+            raise ValueError(f"method must be one of {METHODS}, got {self.method!r}")
+        if self.seed < 0:
+            raise ValueError(f"seed must be >= 0, got {self.seed}")
+        if self.generations < 1:
+            raise ValueError(f"generations must be >= 1, got {self.generations}")
+        if self.stop_fitness is not None and not math.isfinite(self.stop_fitness):
+            raise ValueError(f"stop_fitness must be a finite number or null, got {self.stop_fitness}")
+
+    @property
+    def experiment(self) -> str:
+        """The experiment (table 5) this run's task is: the ``experiment`` tag."""
+        return self.task.name
+
+
+def register() -> None:
+    """Put the schema in Hydra's ConfigStore (conf/config.yaml's first default)."""
+    ConfigStore.instance().store(name=SCHEMA_NAME, node=TrainConfig)
+
+
+def to_train_config(cfg: DictConfig | dict[str, Any]) -> TrainConfig:
+    """The composed config as a checked ``TrainConfig``; ``ConfigError`` naming the problem otherwise."""
+    try:
+        merged = OmegaConf.merge(OmegaConf.structured(TrainConfig), cfg)
+        merged.pop("hydra", None)
+        return OmegaConf.to_object(merged)
+    except (ValueError, TypeError, OmegaConfBaseException) as e:
+        raise ConfigError(f"invalid configuration: {e}") from None
+
+
+def to_container(config: TrainConfig) -> dict[str, Any]:
+    """Plain JSON/YAML values of a config (enums as their values): for params, checkpoints, config.yaml."""
+    return OmegaConf.to_container(OmegaConf.structured(config), enum_to_str=True)
+
+
+register()
