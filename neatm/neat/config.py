@@ -1,0 +1,220 @@
+"""NEATConfig: every probability and constant of the NEAT core, defaults from the report.
+
+Defaults are the report's (tables 6-8, section 4.2.2); where the report is silent they are Encog 3.4's
+(encog-neat-semantics.md, sections 5-7). Every Encog behaviour that differs from Stanley's NEAT is a named
+field, and ``NEATConfig.stanley()`` sets them Stanley's way (NEAT 1.2 defaults, as far as the one
+operator per offspring model expresses them).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from enum import Enum, StrEnum
+from typing import Any, Optional  # OmegaConf reads Optional[...], not X | None
+
+
+class WeightMutator(StrEnum):
+    # lower-case member names: OmegaConf reads enums by name, so YAML says `perturb`
+    perturb = "perturb"  # w += sigma * N(0, 1), clamped to the weight range
+    reset = "reset"  # w ~ Uniform[-range, range)
+
+
+class AddNodeWeights(StrEnum):
+    encog = "encog"  # in-link: the split link's weight; out-link: +weight_range
+    stanley = "stanley"  # in-link: 1.0; out-link: the split link's weight
+
+
+@dataclass
+class WeightMutationSpec:
+    """One of table 8's link-weight sub-operators: a mutator applied to a selection of links.
+
+    ``links`` > 0 selects that many distinct links; ``links`` == 0 selects each link with probability
+    ``proportion`` (at least one).
+    """
+
+    probability: float
+    mutator: WeightMutator = WeightMutator.perturb
+    sigma: float = 0.0
+    links: int = 1
+    proportion: float = 0.0
+
+    def __post_init__(self) -> None:
+        self.mutator = WeightMutator(self.mutator)
+        _check(self.probability >= 0, "weight_mutations.probability", self.probability, ">= 0")
+        _check(self.sigma >= 0, "weight_mutations.sigma", self.sigma, ">= 0")
+        _check(self.links >= 0, "weight_mutations.links", self.links, ">= 0")
+        _check(0 <= self.proportion <= 1, "weight_mutations.proportion", self.proportion, "in [0, 1]")
+        if self.links == 0 and self.proportion <= 0:
+            raise ValueError("weight_mutations: links == 0 needs a proportion in (0, 1]")
+        if self.mutator == WeightMutator.perturb and self.sigma <= 0:
+            raise ValueError("weight_mutations.sigma must be > 0 for a perturb mutator")
+
+
+def _table8() -> list[WeightMutationSpec]:
+    """Table 8: perturb (sigma 0.004, 0.2) 11.25 % each on 1, 2, 3 links and 2 %; reset 3, 3, 3, 1 %."""
+    specs = []
+    for sigma in (0.004, 0.2):
+        specs += [WeightMutationSpec(0.1125, WeightMutator.perturb, sigma, n) for n in (1, 2, 3)]
+        specs.append(WeightMutationSpec(0.1125, WeightMutator.perturb, sigma, 0, 0.02))
+    specs += [WeightMutationSpec(0.03, WeightMutator.reset, 0.0, n) for n in (1, 2, 3)]
+    specs.append(WeightMutationSpec(0.01, WeightMutator.reset, 0.0, 0, 0.02))
+    return specs
+
+
+@dataclass
+class NEATConfig:
+    # --- table 6 ---
+    population_size: int = 100
+    survival_rate: float = 0.3  # truncation selection: parents from the top 30 % of a species
+    elite_rate: float = 0.3  # elitism: top 30 % of a species copied unchanged
+    c1: float = 1.0  # excess coefficient, equation 3
+    c2: float = 1.0  # disjoint coefficient
+    c3: float = 0.4  # mean weight difference coefficient
+    compat_threshold: float = 3.0  # starting threshold (Encog's default 1.0 is overridden by table 6)
+    initial_density: float = 0.5  # probability of each bias/input -> output link in an initial genome
+    weight_range: float = 1.0  # weights live in [-weight_range, weight_range]
+    # --- table 7: one operator per offspring ---
+    p_crossover: float = 0.5
+    p_weights: float = 0.493
+    p_add_node: float = 0.001
+    p_add_link: float = 0.005
+    p_remove_link: float = 0.001
+    # --- table 8 ---
+    weight_mutations: list[WeightMutationSpec] = field(default_factory=_table8)
+    # --- Encog values the report does not give (encog-neat-semantics.md sections 3, 5, 6) ---
+    activation_cycles: int = 4  # synchronous cycles per activation (section 2.2)
+    sigmoid_slope: float = 4.924273  # report section 4.2.2 (Stanley's slope)
+    max_tries: int = 5  # attempts of add node / add link to find a suitable link or pair
+    min_links_remove: int = 5  # remove link leaves genomes with fewer links alone
+    elite_min_species_size: int = 6  # elitism only in species with at least this many members (> 5)
+    stagnation_generations: int = 15  # a species is dropped after more generations without improvement
+    adjust_threshold: bool = True  # move the threshold toward [min_species, max_species] species
+    min_species: int = 2
+    max_species: int = 40
+    threshold_step: float = 0.01
+    crossover_redraws: int = 5  # redraws of the second parent while it equals the first
+    # --- Encog / Stanley switches (Encog's way by default) ---
+    initial_weight_range: Optional[float] = None  # noqa: UP045  # initial weights; None means weight_range
+    add_node_weights: AddNodeWeights = AddNodeWeights.encog
+    allow_recurrent: bool = True  # Encog adds recurrent links and self-loops; Stanley's XOR does not
+    guarantee_input_link: bool = True  # Encog 3.4: an initial genome has at least one input -> output link
+    crossover_mutation_prob: float = 0.0  # Stanley: a crossover child is also mutated (1 - mate_only)
+    crossover_disable_prob: float = 0.0  # Stanley: 0.75, a gene disabled in either parent is disabled
+    crossover_tie_both: bool = False  # Stanley's paper: equal fitness takes unmatched genes from both
+    interspecies_mate_rate: float = 0.0  # Stanley: 0.001, the second parent from another species
+    normalize_distance: bool = False  # Stanley's paper: N = larger genome size (1 below 20 genes)
+    no_match_incompatible: bool = True  # Encog: no matching gene means incompatible; Stanley: W = 0
+    elite_max: int = 0  # cap on elites per species; 0 = no cap (Stanley: 1, the champion)
+    innovations_per_generation: bool = False  # Stanley: same-generation reuse only
+    reevaluate_elites: bool = False  # Encog keeps elites' scores; True re-asks them (noisy fitness)
+
+    def __post_init__(self) -> None:
+        self.add_node_weights = AddNodeWeights(self.add_node_weights)
+        self.weight_mutations = [
+            w if isinstance(w, WeightMutationSpec) else WeightMutationSpec(**w) for w in self.weight_mutations
+        ]
+        _check(self.population_size >= 2, "population_size", self.population_size, ">= 2")
+        for name in (
+            "survival_rate",
+            "elite_rate",
+            "initial_density",
+            "crossover_mutation_prob",
+            "crossover_disable_prob",
+            "interspecies_mate_rate",
+        ):
+            _check(0 <= getattr(self, name) <= 1, name, getattr(self, name), "in [0, 1]")
+        for name in ("c1", "c2", "c3", "threshold_step"):
+            _check(getattr(self, name) >= 0, name, getattr(self, name), ">= 0")
+        _check(self.compat_threshold > 0, "compat_threshold", self.compat_threshold, "> 0")
+        _check(self.weight_range > 0, "weight_range", self.weight_range, "> 0")
+        if self.initial_weight_range is not None:
+            _check(self.initial_weight_range > 0, "initial_weight_range", self.initial_weight_range, "> 0")
+        probs = ("p_crossover", "p_weights", "p_add_node", "p_add_link", "p_remove_link")
+        for name in probs:
+            _check(getattr(self, name) >= 0, name, getattr(self, name), ">= 0")
+        if sum(getattr(self, n) for n in probs) <= 0:
+            raise ValueError(f"the operator probabilities {probs} must not all be 0")
+        if self.p_weights > 0 and sum(w.probability for w in self.weight_mutations) <= 0:
+            raise ValueError("weight_mutations: p_weights > 0 needs a sub-operator with probability > 0")
+        for name in ("activation_cycles", "max_tries", "elite_min_species_size", "min_species"):
+            _check(getattr(self, name) >= 1, name, getattr(self, name), ">= 1")
+        for name in ("min_links_remove", "stagnation_generations", "crossover_redraws", "elite_max"):
+            _check(getattr(self, name) >= 0, name, getattr(self, name), ">= 0")
+        _check(self.max_species >= self.min_species, "max_species", self.max_species, ">= min_species")
+        _check(self.sigmoid_slope > 0, "sigmoid_slope", self.sigmoid_slope, "> 0")
+
+    @property
+    def init_weight_range(self) -> float:
+        return self.weight_range if self.initial_weight_range is None else self.initial_weight_range
+
+    @classmethod
+    def stanley(cls, **overrides: Any) -> NEATConfig:
+        """Stanley's NEAT 1.2 settings (test.ne, used for XOR) in this operator model.
+
+        Per offspring: 25 % mutation only, else crossover, whose child is also mutated unless a 20 %
+        mate-only draw; a mutation is add node (3 %), else add link (5 %), else weights on every link.
+        Threshold 3.0 fixed, fully connected start, champion-only elitism, survival threshold 20 %,
+        no recurrent links, innovations reused within a generation only, disabled-gene rule 75 %.
+        """
+        mutation = 0.25
+        values: dict[str, Any] = dict(
+            population_size=150,
+            survival_rate=0.2,
+            elite_rate=1.0,
+            elite_max=1,
+            compat_threshold=3.0,
+            adjust_threshold=False,
+            initial_density=1.0,
+            weight_range=8.0,
+            initial_weight_range=1.0,
+            p_crossover=1.0 - mutation,
+            p_add_node=mutation * 0.03,
+            p_add_link=mutation * 0.97 * 0.05,
+            p_weights=mutation * 0.97 * 0.95,
+            p_remove_link=0.0,
+            weight_mutations=[
+                WeightMutationSpec(0.9, WeightMutator.perturb, 1.0, 0, 1.0),
+                WeightMutationSpec(0.1, WeightMutator.reset, 0.0, 0, 0.1),
+            ],
+            crossover_mutation_prob=0.8,
+            crossover_disable_prob=0.75,
+            crossover_tie_both=True,
+            interspecies_mate_rate=0.001,
+            normalize_distance=False,  # NEAT 1.2's code divides by 1.0
+            no_match_incompatible=False,
+            add_node_weights=AddNodeWeights.stanley,
+            allow_recurrent=False,
+            guarantee_input_link=False,
+            innovations_per_generation=True,
+        )
+        values.update(overrides)
+        return cls(**values)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON-able values (enums as their strings)."""
+        return _plain(dataclasses.asdict(self))
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> NEATConfig:
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(data) - names)
+        if unknown:
+            raise ValueError(f"unknown NEATConfig fields: {unknown}")
+        return cls(**data)
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, Enum):
+        return value.value
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    return value
+
+
+def _check(ok: bool, name: str, value: Any, what: str) -> None:
+    if not ok or (isinstance(value, float) and math.isnan(value)):
+        raise ValueError(f"NEATConfig.{name} must be {what}, got {value!r}")
