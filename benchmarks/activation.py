@@ -1,0 +1,211 @@
+"""Activation throughput: the batched network against the reference and neat-python, on one CPU core.
+
+100 genomes of evolved size (8-12 inputs, 2 outputs, 5-10 hidden nodes, 30-60 links, recurrent links
+included) x 100 agents, the evaluator's shape at the report's scale (5 runs x 20 robots per genome).
+Activations per second for (a) the batched network, one call for all genomes and agents, (b) the
+reference activation looped over genomes and agents, (c) neat-python's RecurrentNetwork looped the
+same way (reset, then one activate per Encog cycle: its activate is one synchronous update). All three
+are checked to give the same outputs before they are timed.
+
+    python benchmarks/activation.py [--genomes 100] [--agents 100] [--seed 0]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import numpy as np
+import torch
+
+from neatm.neat.activation import STEEPENED_SLOPE, activate
+from neatm.neat.genome import Genome, LinkGene, NodeGene, NodeType
+from neatm.nn import compile_genomes
+
+CYCLES = 4
+STEPS_PER_EPISODE = 10_000  # report, table 12
+
+
+def evolved_genome(
+    rng: np.random.Generator, genome_id: int, n_inputs: int, n_outputs: int, n_hidden: int, n_links: int
+) -> Genome:
+    """A genome of the given size, shaped as NEAT grows one: splits add hidden nodes, add-link the rest.
+
+    Add-link draws any source and any output or hidden target, so recurrent links and self-loops come
+    in at their natural rate; ``n_links`` counts the disabled links the splits leave behind.
+    """
+    nodes = [NodeGene(n_inputs, NodeType.BIAS, 0)]
+    nodes += [NodeGene(k, NodeType.INPUT, k + 1) for k in range(n_inputs)]
+    nodes += [NodeGene(n_inputs + 1 + j, NodeType.OUTPUT, n_inputs + 1 + j) for j in range(n_outputs)]
+    links: list[LinkGene] = []
+    pairs: set[tuple[int, int]] = set()
+
+    def add_link(source: int, target: int, weight: float) -> None:
+        links.append(LinkGene(len(links), source, target, weight))
+        pairs.add((source, target))
+
+    for j in range(n_outputs):
+        add_link(int(rng.integers(n_inputs)), n_inputs + 1 + j, rng.uniform(-1, 1))
+    for _ in range(n_hidden):
+        enabled = [lk for lk in links if lk.enabled]
+        old = enabled[rng.integers(len(enabled))]
+        old.enabled = False
+        new_id = len(nodes) + 1000
+        nodes.append(NodeGene(new_id, NodeType.HIDDEN, new_id))
+        add_link(old.source, new_id, old.weight)
+        add_link(new_id, old.target, 1.0)  # Encog's add-node: the out-link gets the top of the range
+    sources = [n.id for n in nodes]
+    targets = [n.id for n in nodes if n.type in (NodeType.OUTPUT, NodeType.HIDDEN)]
+    while len(links) < n_links:
+        source, target = sources[rng.integers(len(sources))], targets[rng.integers(len(targets))]
+        if (source, target) not in pairs:
+            add_link(source, target, rng.uniform(-1, 1))
+    return Genome(genome_id, nodes, links)
+
+
+def neat_python_network(genome: Genome, slope: float):
+    """neat-python's RecurrentNetwork with the genome's links; the bias link becomes the node bias.
+
+    Every output and hidden node gets a node_eval, so a node without links outputs act(0) as Encog's do.
+    """
+    from neat.aggregations import sum_aggregation
+    from neat.nn import RecurrentNetwork
+
+    def steepened(z: float) -> float:
+        return 1.0 / (1.0 + math.exp(-slope * z))
+
+    bias_id = genome.bias_node.id
+    active = [n.id for n in genome.nodes if n.type in (NodeType.OUTPUT, NodeType.HIDDEN)]
+    bias = dict.fromkeys(active, 0.0)
+    incoming: dict[int, list[tuple[int, float]]] = {n: [] for n in active}
+    for lk in genome.enabled_links:
+        if lk.target in bias:
+            if lk.source == bias_id:
+                bias[lk.target] += lk.weight
+            else:
+                incoming[lk.target].append((lk.source, lk.weight))
+    node_evals = [(n, steepened, sum_aggregation, bias[n], 1.0, incoming[n]) for n in active]
+    return RecurrentNetwork(
+        [n.id for n in genome.input_nodes], [n.id for n in genome.output_nodes], node_evals
+    )
+
+
+def rate(n_activations: int, seconds: float) -> float:
+    return n_activations / seconds
+
+
+def time_batched(net, x: np.ndarray, min_seconds: float = 1.0) -> float:
+    """Seconds per call, the best of a few timed bursts (the machine is shared and noisy)."""
+    for _ in range(10):
+        net.activate(x)
+    best = math.inf
+    deadline = time.perf_counter() + min_seconds
+    while time.perf_counter() < deadline or best == math.inf:
+        calls = 50
+        start = time.perf_counter()
+        for _ in range(calls):
+            net.activate(x)
+        best = min(best, (time.perf_counter() - start) / calls)
+    return best
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--genomes", type=int, default=100)
+    parser.add_argument("--agents", type=int, default=100)
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+
+    rng = np.random.default_rng(args.seed)
+    genomes = [
+        evolved_genome(
+            rng, i, int(rng.integers(8, 13)), 2, int(rng.integers(5, 11)), int(rng.integers(30, 61))
+        )
+        for i in range(args.genomes)
+    ]
+    width = max(g.n_inputs for g in genomes)
+    x = rng.uniform(0, 1, (args.genomes, args.agents, width)).astype(np.float32)
+    n_act = args.genomes * args.agents
+    links = [len(g.links) for g in genomes]
+    hidden = [len(g.hidden_nodes) for g in genomes]
+    print(
+        f"{args.genomes} genomes x {args.agents} agents, {CYCLES} cycles, one thread; genomes: "
+        f"{min(g.n_inputs for g in genomes)}-{width} inputs, {min(hidden)}-{max(hidden)} hidden, "
+        f"{min(links)}-{max(links)} links ({sum(links)} in all)"
+    )
+
+    compile_s = []
+    for _ in range(5):
+        start = time.perf_counter()
+        net = compile_genomes(genomes, cycles=CYCLES)
+        compile_s.append(time.perf_counter() - start)
+    compile_ms = 1e3 * float(np.median(compile_s))
+    print(
+        f"compiled form: {net.n_nodes} output/hidden nodes, {net.n_links} links, {net.passes} passes per call"
+    )
+
+    # Same outputs from all three before any timing.
+    batched_out = net.activate(x).numpy()
+    reference_out = np.stack(
+        [activate(g, x[i, :, : g.n_inputs], cycles=CYCLES)[0] for i, g in enumerate(genomes)]
+    )
+    print(f"max |batched - reference| = {np.abs(batched_out - reference_out).max():.2e}")
+
+    per_call = time_batched(net, x)
+    batched_rate = rate(n_act, per_call)
+    print(f"(a) batched:     {batched_rate:12,.0f} activations/s  ({1e6 * per_call:.0f} us per call)")
+
+    start = time.perf_counter()
+    for i, g in enumerate(genomes):
+        columns = x[i, :, : g.n_inputs]
+        for a in range(args.agents):
+            activate(g, columns[a], cycles=CYCLES)
+    reference_rate = rate(n_act, time.perf_counter() - start)
+    print(f"(b) reference:   {reference_rate:12,.0f} activations/s  (looped over genomes and agents)")
+
+    try:
+        import neat  # noqa: F401
+    except ImportError:
+        neat_python_rate = None
+        print("(c) neat-python: not installed (pip install -e '.[bench]')")
+    else:
+        networks = [neat_python_network(g, STEEPENED_SLOPE) for g in genomes]
+        checked = 0.0
+        start = time.perf_counter()
+        for i, (g, network) in enumerate(zip(genomes, networks, strict=True)):
+            columns = x[i, :, : g.n_inputs].tolist()
+            for a in range(args.agents):
+                network.reset()
+                for _ in range(CYCLES):
+                    out = network.activate(columns[a])
+                checked = max(checked, float(np.abs(np.subtract(out, reference_out[i, a])).max()))
+        neat_python_rate = rate(n_act, time.perf_counter() - start)
+        print(
+            f"(c) neat-python: {neat_python_rate:12,.0f} activations/s  (RecurrentNetwork looped the same "
+            f"way; max |neat-python - reference| = {checked:.2e})"
+        )
+
+    # Once per generation: compare with the activation time alone of one generation of full episodes.
+    generation_s = STEPS_PER_EPISODE * per_call
+    print(
+        f"compile: {compile_ms:.1f} ms for {args.genomes} genomes "
+        f"({100 * compile_ms / 1e3 / generation_s:.2f} % of the {generation_s:.1f} s that one generation's "
+        f"{STEPS_PER_EPISODE} steps spend in activation alone)"
+    )
+    for genomes_in_call, agents in [(25, 100), (100, 20), (1, 100)]:
+        small = compile_genomes(genomes[:genomes_in_call], cycles=CYCLES)
+        t = time_batched(small, x[:genomes_in_call, :agents], min_seconds=0.3)
+        print(
+            f"    other call shapes: {genomes_in_call:3d} genomes x {agents:3d} agents: "
+            f"{1e6 * t:6.0f} us per call, {rate(genomes_in_call * agents, t):12,.0f} activations/s"
+        )
+    vs_reference = batched_rate / reference_rate
+    vs_neat_python = "na" if neat_python_rate is None else f"{batched_rate / neat_python_rate:.0f}"
+    summary = f"vs_reference={vs_reference:.0f} vs_neat_python={vs_neat_python} compile_ms={compile_ms:.1f}"
+    print(f"activation: {summary}")
+
+
+if __name__ == "__main__":
+    main()
