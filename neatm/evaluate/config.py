@@ -1,0 +1,52 @@
+"""The evaluator's configuration: how many runs per genome, where the episodes run, how work is split."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+#: serial: in this process (tests, debugging); processes: persistent local worker processes; ray: Ray
+#: actors, locally or on a cluster (the optional `ray` extra). Plain strings so Hydra overrides read well.
+BACKENDS = ("serial", "processes", "ray")
+START_METHODS = ("spawn", "forkserver")
+
+
+@dataclass
+class EvaluatorConfig:
+    #: Where the episodes run.
+    backend: str = "processes"
+    #: Worker processes (or Ray actors); 0 = one per usable core. Ignored by the serial backend.
+    workers: int = 0
+    #: Episodes per genome; fitness is their mean (report section 4.2.6, table 12: 5 runs).
+    runs: int = 5
+    #: Genomes per unit of work (each with all its runs). The split depends on this alone, never on the
+    #: worker count, so fitness is the same for any number of workers. Documented default: 2 genomes
+    #: (10 worlds, 200 robots) keeps the batched kernels efficient and 16 workers busy at population 100.
+    chunk_genomes: int = 2
+    #: Times a unit of work may kill its worker before the generation fails (documented default).
+    max_retries: int = 2
+    #: Network activation: Encog's fixed synchronous cycles per control step (encog-neat-semantics.md: 4).
+    activation_cycles: int = 4
+    #: Carry the network state between control steps (Encog resets it at every call: off).
+    stateful: bool = False
+    #: Show a progress bar with an ETA per generation (only when stderr is a terminal).
+    progress: bool = True
+    #: How local workers are started; fork is unsafe with torch's threads.
+    start_method: str = "forkserver"
+    #: Ray cluster to join (`ray.init(address=...)`, e.g. "auto"); None starts a local Ray.
+    ray_address: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.backend not in BACKENDS:
+            raise ValueError(f"backend must be one of {BACKENDS}, got {self.backend!r}")
+        for name, low in (
+            ("workers", 0),
+            ("runs", 1),
+            ("chunk_genomes", 1),
+            ("max_retries", 0),
+            ("activation_cycles", 1),
+        ):
+            value = getattr(self, name)
+            if not isinstance(value, int) or isinstance(value, bool) or value < low:
+                raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+        if self.start_method not in START_METHODS:
+            raise ValueError(f"start_method must be one of {START_METHODS}, got {self.start_method!r}")

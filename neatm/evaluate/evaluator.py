@@ -1,0 +1,150 @@
+"""The evaluator: a generation's genomes -> units of work -> a backend -> fitness per genome.
+
+Build one with :func:`make_evaluator`. The generation's scenario seeds come from the run seed and the
+generation number (``seeding.py``), the same for every genome. The genomes are cut into units of
+``chunk_genomes`` genomes (each with all its runs) in population order; the cut depends on the config
+alone, each unit runs whole on one single-threaded worker, so fitness is bit-for-bit the same with the
+serial backend, any number of worker processes, or Ray.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+import weakref
+from collections.abc import Iterator, Sequence
+
+import numpy as np
+from tqdm import tqdm
+
+from neatm.neat.genome import Genome
+from neatm.sim import SimConfig, TaskConfig
+
+from .base import EpisodeResult, GenerationResult
+from .config import EvaluatorConfig
+from .dispatch import Dispatcher
+from .processes import ProcessGroup
+from .rollout import TIMING_KEYS, Unit, UnitResult, run_unit
+from .seeding import scenario_seeds
+
+#: Wheel commands per robot: a network must have exactly this many outputs.
+N_OUTPUTS = 2
+
+
+def usable_cores() -> int:
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+class BatchedEvaluator:
+    """Scores genomes in batched worlds; ``dispatcher`` None runs every unit in this process."""
+
+    def __init__(
+        self,
+        config: EvaluatorConfig,
+        task: TaskConfig,
+        sim: SimConfig,
+        seed: int,
+        dispatcher: Dispatcher | None = None,
+    ) -> None:
+        scenario_seeds(seed, 0, config.runs)  # validates the seed before any worker starts
+        self.config, self.task, self.sim, self.seed = config, task, sim, seed
+        self._dispatcher = dispatcher
+        self._closed = False
+        if dispatcher is not None:
+            self._finalizer = weakref.finalize(self, dispatcher.close)
+
+    @property
+    def dispatcher(self) -> Dispatcher | None:
+        return self._dispatcher
+
+    def worker_pids(self) -> list[int]:
+        """Process ids of the live local workers (empty for serial and Ray)."""
+        if self._dispatcher is None or not isinstance(self._dispatcher.group, ProcessGroup):
+            return []
+        return [w.pid for w in self._dispatcher.workers]
+
+    def units(self, genomes: Sequence[Genome], generation: int) -> list[Unit]:
+        seeds = scenario_seeds(self.seed, generation, self.config.runs)
+        size = self.config.chunk_genomes
+        return [
+            Unit(
+                list(genomes[i : i + size]),
+                seeds,
+                self.task,
+                self.sim,
+                self.config.activation_cycles,
+                self.config.stateful,
+            )
+            for i in range(0, len(genomes), size)
+        ]
+
+    def evaluate(self, genomes: list[Genome], generation: int) -> GenerationResult:
+        if self._closed:
+            raise RuntimeError("this evaluator is closed")
+        self._check(genomes, generation)
+        start = time.perf_counter()
+        units = self.units(genomes, generation)
+        episodes: list[list[EpisodeResult] | None] = [None] * len(genomes)
+        timings = dict.fromkeys(TIMING_KEYS, 0.0)
+        bar = tqdm(
+            total=len(genomes) * self.config.runs,
+            desc=f"generation {generation}",
+            unit="episode",
+            leave=False,
+            disable=not (self.config.progress and sys.stderr.isatty()),
+        )
+        with bar:
+            for index, result in self._run(units):
+                offset = index * self.config.chunk_genomes
+                episodes[offset : offset + len(result.episodes)] = result.episodes
+                for key in TIMING_KEYS:
+                    timings[key] += result.timings[key]
+                bar.update(sum(len(runs) for runs in result.episodes))
+        fitness = np.array([np.mean([e.fitness for e in runs]) for runs in episodes], dtype=np.float64)
+        return GenerationResult(fitness, episodes, time.perf_counter() - start, timings)
+
+    def _run(self, units: list[Unit]) -> Iterator[tuple[int, UnitResult]]:
+        if self._dispatcher is None:
+            return ((index, run_unit(unit)) for index, unit in enumerate(units))
+        return self._dispatcher.map_unordered(units)
+
+    @staticmethod
+    def _check(genomes: list[Genome], generation: int) -> None:
+        if not isinstance(generation, (int, np.integer)) or isinstance(generation, bool) or generation < 0:
+            raise ValueError(f"generation must be an integer >= 0, got {generation!r}")
+        if not genomes:
+            raise ValueError("evaluate() needs at least one genome")
+        for genome in genomes:
+            if not isinstance(genome, Genome):
+                raise TypeError(f"evaluate() takes Genome objects, got {type(genome).__name__}")
+            if genome.n_outputs != N_OUTPUTS:
+                raise ValueError(
+                    f"genome {genome.id} has {genome.n_outputs} outputs; a robot needs {N_OUTPUTS} "
+                    "(left and right wheel)"
+                )
+
+    def close(self) -> None:
+        if not self._closed and self._dispatcher is not None:
+            self._finalizer()
+        self._closed = True
+
+    def __enter__(self) -> BatchedEvaluator:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def make_evaluator(config: EvaluatorConfig, task: TaskConfig, sim: SimConfig, seed: int) -> BatchedEvaluator:
+    """The evaluator ``config`` asks for; call ``close()`` (or use it as a context manager) when done."""
+    if config.backend == "serial":
+        return BatchedEvaluator(config, task, sim, seed)
+    workers = config.workers or usable_cores()
+    if config.backend == "processes":
+        group = ProcessGroup(run_unit, config.start_method, preload=["neatm.evaluate.rollout"])
+    else:
+        from .ray_backend import RayGroup  # optional extra: imported only when asked for
+
+        group = RayGroup(run_unit, config.ray_address)
+    return BatchedEvaluator(config, task, sim, seed, Dispatcher(group, workers, config.max_retries))

@@ -1,0 +1,90 @@
+"""One unit of evaluation work: a few genomes, each in all the generation's scenarios, in one WorldBatch.
+
+The genomes' networks are compiled once; world w = (genome w // runs, run w % runs) carries that
+genome's morphology and its 20 robots are driven by copies of its network, so the agents of genome g
+are its runs x robots. Each step: sense -> activate -> act (the pickup heuristic overrides attached
+robots) -> physics, until every world is done. A unit's result depends on its contents alone, never on
+where it runs: it always runs on one thread.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+
+import numba
+import torch
+
+from neatm.morph import morphology_of
+from neatm.neat.genome import Genome
+from neatm.nn import compile_genomes
+from neatm.sim import SimConfig, TaskConfig, WorldBatch
+
+from .base import EpisodeResult
+
+#: The parts of a unit's time; "other" is compiling networks, building worlds and the loop itself.
+TIMING_KEYS = ("physics", "sensing", "activation", "other")
+
+
+@dataclass(frozen=True)
+class Unit:
+    genomes: list[Genome]
+    seeds: list[int]  # one scenario per run, the same for every genome (common random numbers)
+    task: TaskConfig
+    sim: SimConfig
+    cycles: int = 4
+    stateful: bool = False
+
+
+@dataclass
+class UnitResult:
+    episodes: list[list[EpisodeResult]]  # [genome][run]
+    timings: dict[str, float]  # seconds, TIMING_KEYS
+
+
+@contextmanager
+def single_threaded() -> Iterator[None]:
+    """Torch and numba on one thread: one worker per core, and the same arithmetic in every process."""
+    torch_threads, numba_threads = torch.get_num_threads(), numba.get_num_threads()
+    torch.set_num_threads(1)
+    numba.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(torch_threads)
+        numba.set_num_threads(numba_threads)
+
+
+def run_unit(unit: Unit) -> UnitResult:
+    with single_threaded():
+        start = time.perf_counter()
+        runs, n_genomes = len(unit.seeds), len(unit.genomes)
+        morphologies = [morphology_of(genome) for genome in unit.genomes]
+        network = compile_genomes(unit.genomes, cycles=unit.cycles, stateful=unit.stateful)
+        worlds = WorldBatch(
+            [m for m in morphologies for _ in range(runs)], unit.seeds * n_genomes, unit.task, unit.sim
+        )
+        physics = sensing = activation = 0.0
+        while not worlds.done.all():
+            t0 = time.perf_counter()
+            observations = worlds.observe()  # (worlds, robots, inputs)
+            t1 = time.perf_counter()
+            inputs = torch.from_numpy(observations).reshape(n_genomes, -1, observations.shape[2])
+            outputs = network.activate(inputs)  # (genomes, runs * robots, 2) in (0, 1)
+            commands = (2.0 * outputs - 1.0).reshape(observations.shape[0], observations.shape[1], -1)
+            commands = commands.numpy()
+            t2 = time.perf_counter()
+            worlds.act(commands)
+            worlds.step()
+            t3 = time.perf_counter()
+            sensing += t1 - t0
+            activation += t2 - t1
+            physics += t3 - t2
+        results = worlds.results()
+        total = time.perf_counter() - start
+    episodes = [results[g * runs : (g + 1) * runs] for g in range(n_genomes)]
+    timings = {"physics": physics, "sensing": sensing, "activation": activation}
+    timings["other"] = max(0.0, total - physics - sensing - activation)
+    return UnitResult(episodes, timings)
