@@ -1,0 +1,217 @@
+"""Training runs read from the MLflow store, following the tracking contract in docs/INTERFACES.md.
+
+Every run the analysis cannot use (still running, failed, untagged, without metrics, a repeated seed) is
+left out with a note saying why, so a partly finished study is summarised rather than crashed on.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from mlflow.entities import Run, ViewType
+from mlflow.exceptions import MlflowException
+from mlflow.tracking import MlflowClient
+
+from neatm.sim.morphology import Morphology, MorphologyError
+
+DEFAULT_TRACKING_URI = "sqlite:///mlflow.db"
+DEFAULT_EXPERIMENT = "neatm"
+
+#: Per-generation metrics the analysis reads (contract: step = generation, 0-based).
+CURVE_METRICS = ("best_fitness", "coop_share", "best_coop_share")
+MORPHOLOGY_ARTIFACT = "best/morphology.json"
+REQUIRED_TAGS = ("experiment", "method")
+FINISHED, RUNNING_STATES, FAILED_STATES = "FINISHED", {"RUNNING", "SCHEDULED"}, {"FAILED", "KILLED"}
+
+
+class AnalysisError(ValueError):
+    """The store or the request cannot be analysed (missing experiment, bad filter, no usable runs)."""
+
+
+@dataclass
+class Notes:
+    """Everything the analysis left out or could not compute, in the order it was found."""
+
+    lines: list[str] = field(default_factory=list)
+
+    def add(self, line: str) -> None:
+        self.lines.append(line)
+
+    def markdown(self) -> str:
+        body = "\n".join(f"- {line}" for line in self.lines) if self.lines else "- none"
+        return f"# Notes\n\n{body}\n"
+
+
+@dataclass(frozen=True)
+class Group:
+    """Runs of one method on one morphology in one experiment (a column of table 13 or 15)."""
+
+    experiment: str
+    method: str
+    morphology: str
+
+    @property
+    def label(self) -> str:
+        # A fixed morphology given as a file shows as the file's stem ("exp2-best"), not its full path.
+        return f"{self.method} ({Path(self.morphology).stem or '?'})"
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    run_id: str
+    group: Group
+    seed: str
+    status: str
+    start_time: int
+    #: The run's best fitness over its generations (table 13's sample value).
+    final_best: float
+    #: metric name -> values indexed by generation, NaN where a generation was not logged.
+    curves: dict[str, np.ndarray]
+
+    def __str__(self) -> str:
+        g = self.group
+        return describe(self.run_id, g.experiment, g.method, g.morphology, self.seed)
+
+
+def tracking_uri(explicit: str | None) -> str:
+    """--tracking-uri, else MLFLOW_TRACKING_URI, else the project's default sqlite store."""
+    return explicit or os.environ.get("MLFLOW_TRACKING_URI") or DEFAULT_TRACKING_URI
+
+
+def sweep_filter(sweep: str | None) -> str:
+    if sweep is None:
+        return ""
+    if "'" in sweep or '"' in sweep:
+        raise AnalysisError(f"--sweep {sweep!r}: a sweep id cannot contain quotes")
+    return f"tags.sweep = '{sweep}'"
+
+
+def experiment_id(client: MlflowClient, name: str) -> str:
+    exp = client.get_experiment_by_name(name)
+    if exp is None:
+        known = sorted(e.name for e in client.search_experiments())
+        raise AnalysisError(f"MLflow experiment {name!r} does not exist in this store; it has {known}")
+    return exp.experiment_id
+
+
+def search_all(client: MlflowClient, exp_id: str, filter_string: str) -> list[Run]:
+    runs, token = [], None
+    while True:
+        page = client.search_runs(
+            [exp_id], filter_string, run_view_type=ViewType.ACTIVE_ONLY, max_results=1000, page_token=token
+        )
+        runs.extend(page)
+        token = page.token
+        if not token:
+            return runs
+
+
+def curve(client: MlflowClient, run_id: str, key: str) -> np.ndarray:
+    """One metric's history by generation; a generation logged twice (a resumed run) keeps its last value."""
+    history = sorted(client.get_metric_history(run_id, key), key=lambda m: (m.step, m.timestamp))
+    if not history:
+        return np.empty(0)
+    values = np.full(max(m.step for m in history) + 1, np.nan)
+    for m in history:
+        values[m.step] = m.value
+    return values
+
+
+def describe(run_id: str, experiment: str, method: str, morphology: str, seed: str) -> str:
+    return f"run {run_id[:8]} ({experiment or '?'}/{method or '?'}/{morphology or '?'}, seed {seed or '?'})"
+
+
+def _short(run: Run) -> str:
+    tags = run.data.tags
+    return describe(
+        run.info.run_id, *(tags.get(k, "") for k in ("experiment", "method", "morphology", "seed"))
+    )
+
+
+def load_runs(
+    client: MlflowClient,
+    experiment: str,
+    sweep: str | None = None,
+    include_running: bool = False,
+    notes: Notes | None = None,
+) -> list[RunRecord]:
+    """The usable training runs of an MLflow experiment (analysis runs of our own are skipped)."""
+    notes = notes if notes is not None else Notes()
+    exp_id = experiment_id(client, experiment)
+    records = []
+    for run in search_all(client, exp_id, sweep_filter(sweep)):
+        tags, status = run.data.tags, run.info.status
+        if tags.get("kind") == "analysis":
+            continue
+        missing = [k for k in REQUIRED_TAGS if not tags.get(k)]
+        if missing:
+            notes.add(f"{_short(run)}: left out, no {'/'.join(missing)} tag")
+            continue
+        if status in FAILED_STATES:
+            notes.add(f"{_short(run)}: left out, status {status}")
+            continue
+        if status in RUNNING_STATES and not include_running:
+            notes.add(f"{_short(run)}: left out, still {status} (use --include-running for its best so far)")
+            continue
+        curves = {key: curve(client, run.info.run_id, key) for key in CURVE_METRICS}
+        final = run.data.metrics.get("final_best_fitness")
+        best = curves["best_fitness"]
+        if final is None:
+            if not np.isfinite(best).any():
+                notes.add(f"{_short(run)}: left out, no final_best_fitness and no best_fitness history")
+                continue
+            final = float(np.nanmax(best))
+            notes.add(
+                f"{_short(run)}: status {status}, no final_best_fitness; using the best of its "
+                f"{best.size} logged generations ({final:.2f})"
+            )
+        records.append(
+            RunRecord(
+                run_id=run.info.run_id,
+                group=Group(tags["experiment"], tags["method"], tags.get("morphology", "")),
+                seed=tags.get("seed", ""),
+                status=status,
+                start_time=run.info.start_time or 0,
+                final_best=float(final),
+                curves=curves,
+            )
+        )
+    return _latest_per_seed(records, notes)
+
+
+def _latest_per_seed(records: list[RunRecord], notes: Notes) -> list[RunRecord]:
+    """A seed run twice (a restart) would count twice in the statistics: keep its latest run."""
+    latest: dict[tuple[Group, str], RunRecord] = {}
+    for r in sorted(records, key=lambda r: r.start_time):
+        key = (r.group, r.seed or r.run_id)  # an untagged seed cannot be a repeat
+        if key in latest:
+            notes.add(f"{latest[key]}: left out, superseded by the later run {r.run_id[:8]} of the same seed")
+        latest[key] = r
+    return sorted(latest.values(), key=lambda r: (r.group.experiment, r.group.label, r.seed, r.run_id))
+
+
+def by_group(records: Iterable[RunRecord]) -> dict[Group, list[RunRecord]]:
+    groups: dict[Group, list[RunRecord]] = {}
+    for r in sorted(records, key=lambda r: (r.group.experiment, r.group.label)):
+        groups.setdefault(r.group, []).append(r)
+    return groups
+
+
+def best_run(runs: Iterable[RunRecord]) -> RunRecord:
+    return max(runs, key=lambda r: r.final_best)
+
+
+def fetch_morphology(client: MlflowClient, run: RunRecord, notes: Notes) -> Morphology | None:
+    """The best morphology a training run logged, validated; None (with a note) when it has none."""
+    with tempfile.TemporaryDirectory() as tmp:
+        try:
+            local = client.download_artifacts(run.run_id, MORPHOLOGY_ARTIFACT, tmp)
+            return Morphology.load(local)
+        except (MlflowException, OSError, MorphologyError) as e:
+            notes.add(f"{run}: no usable {MORPHOLOGY_ARTIFACT} ({str(e).splitlines()[0]})")
+            return None

@@ -1,0 +1,77 @@
+"""The report's statistics (section 4.3.1): per-sample summary with a Shapiro-Wilk normality test, and
+two-sided t-tests between samples (Student's, equal variances, as the report; Welch's beside it).
+
+A statistic that is undefined for the sample (too few values, no spread) is NaN with the reason given,
+never a scipy warning or a misleading number.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import stats
+
+#: Shapiro-Wilk is defined from 3 values on (scipy's lower bound; the report has 10 per sample).
+MIN_SHAPIRO = 3
+#: A t-test needs a variance estimate from each sample.
+MIN_TTEST = 2
+
+
+@dataclass(frozen=True)
+class Summary:
+    n: int
+    maximum: float
+    minimum: float
+    mean: float
+    #: Sample standard deviation (ddof=1), the usual estimate for 10 runs.
+    std: float
+    shapiro_p: float
+    why_nan: str = ""
+
+
+@dataclass(frozen=True)
+class TTest:
+    student_p: float
+    welch_p: float
+    why_nan: str = ""
+
+
+def _sample(values) -> np.ndarray:
+    a = np.asarray(values, dtype=float)
+    if a.ndim != 1 or not np.isfinite(a).all():
+        raise ValueError(f"a sample must be a 1-d array of finite numbers, got {values!r}")
+    return a
+
+
+def _constant(a: np.ndarray) -> bool:
+    return bool(np.ptp(a) <= 1e-12 * max(1.0, float(np.max(np.abs(a)))))
+
+
+def summarise(values) -> Summary:
+    a = _sample(values)
+    if a.size == 0:
+        return Summary(0, *(math.nan,) * 5, why_nan="no runs")
+    std = float(np.std(a, ddof=1)) if a.size >= 2 else math.nan
+    why = ""
+    if a.size < MIN_SHAPIRO:
+        p, why = math.nan, f"Shapiro-Wilk needs >= {MIN_SHAPIRO} runs, have {a.size}"
+    elif _constant(a):
+        p, why = math.nan, "Shapiro-Wilk is undefined when every run has the same value"
+    else:
+        p = float(stats.shapiro(a).pvalue)
+    return Summary(a.size, float(a.max()), float(a.min()), float(a.mean()), std, p, why)
+
+
+def t_tests(a, b) -> TTest:
+    a, b = _sample(a), _sample(b)
+    if min(a.size, b.size) < MIN_TTEST:
+        return TTest(
+            math.nan, math.nan, f"t-tests need >= {MIN_TTEST} runs per sample, have {a.size}/{b.size}"
+        )
+    if _constant(a) and _constant(b):
+        return TTest(math.nan, math.nan, "t-tests are undefined when neither sample varies")
+    student = stats.ttest_ind(a, b, equal_var=True, alternative="two-sided").pvalue
+    welch = stats.ttest_ind(a, b, equal_var=False, alternative="two-sided").pvalue
+    return TTest(float(student), float(welch))
