@@ -18,8 +18,9 @@ from neatm.sim.morphology import SensorType
 class MutationKind(StrEnum):
     """Perturb a value by Gaussian noise, or reset it to a uniformly random one (tables 8 and 11)."""
 
-    PERTURB = "perturb"
-    RESET = "reset"
+    # lower-case member names: OmegaConf reads enums by name, so YAML says `perturb` (as NEATConfig's)
+    perturb = "perturb"
+    reset = "reset"
 
 
 @dataclass
@@ -27,7 +28,7 @@ class PositionMutation:
     """One row of table 11: how many sensors are chosen and what is done to their positions."""
 
     probability: float
-    kind: MutationKind = MutationKind.PERTURB
+    kind: MutationKind = MutationKind.perturb
     n_sensors: int = 1
     #: Gaussian standard deviations (radians) of a perturbation; unused by a reset.
     sigma_bearing: float = 0.0
@@ -43,7 +44,7 @@ class PositionMutation:
             value = getattr(self, name)
             if not (value >= 0 and math.isfinite(value)):
                 raise ValueError(f"position_mutations.{name} must be >= 0, got {value}")
-        if self.kind == MutationKind.PERTURB and self.sigma_bearing == 0 and self.sigma_orientation == 0:
+        if self.kind == MutationKind.perturb and self.sigma_bearing == 0 and self.sigma_orientation == 0:
             raise ValueError(
                 "position_mutations: a perturbation needs sigma_bearing or sigma_orientation > 0"
             )
@@ -82,7 +83,7 @@ class OperatorProbabilities:
 
 
 def _table_11() -> list[PositionMutation]:
-    perturb, reset = MutationKind.PERTURB, MutationKind.RESET
+    perturb, reset = MutationKind.perturb, MutationKind.reset
     return [
         PositionMutation(0.225, perturb, 1, sigma_bearing=0.005, sigma_orientation=0.01),
         PositionMutation(0.225, perturb, 2, sigma_bearing=0.005, sigma_orientation=0.01),
@@ -101,8 +102,8 @@ def _new_sensor_weights() -> dict[str, list[WeightMutationSpec]]:
     # larger perturbation (sigma 0.2) away from 0.
     every_link = {"links": 0, "proportion": 1.0}
     return {
-        SensorType.IR.value: [WeightMutationSpec(1.0, WeightMutator.RESET, **every_link)],
-        SensorType.ULTRASONIC.value: [WeightMutationSpec(1.0, WeightMutator.PERTURB, 0.2, **every_link)],
+        SensorType.IR.value: [WeightMutationSpec(1.0, WeightMutator.reset, **every_link)],
+        SensorType.ULTRASONIC.value: [WeightMutationSpec(1.0, WeightMutator.perturb, 0.2, **every_link)],
     }
 
 

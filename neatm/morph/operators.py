@@ -43,7 +43,7 @@ def random_sensor_position(rng: np.random.Generator) -> tuple[float, float]:
 
 def move_sensor(sensor: Sensor, mutation: PositionMutation, rng: np.random.Generator) -> Sensor:
     """One table-11 change of one sensor's position; its type never changes."""
-    if mutation.kind == MutationKind.RESET:
+    if mutation.kind == MutationKind.reset:
         bearing, orientation = random_sensor_position(rng)
     else:
         db, do = rng.standard_normal(2)
