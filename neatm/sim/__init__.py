@@ -1,5 +1,24 @@
 """The collective foraging world: physics, sensors, pickup heuristic, fitness, morphologies."""
 
+from .config import EXPERIMENTS, SimConfig, TaskConfig, task_for
 from .morphology import KHEPERA, MINIMAL, Morphology, MorphologyError, Sensor, SensorType, get_morphology
+from .world import COLLECTED, PUSHED_OUT, UNCOLLECTED, Snapshot, WorldBatch
 
-__all__ = ["KHEPERA", "MINIMAL", "Morphology", "MorphologyError", "Sensor", "SensorType", "get_morphology"]
+__all__ = [
+    "COLLECTED",
+    "EXPERIMENTS",
+    "KHEPERA",
+    "MINIMAL",
+    "PUSHED_OUT",
+    "UNCOLLECTED",
+    "Morphology",
+    "MorphologyError",
+    "Sensor",
+    "SensorType",
+    "SimConfig",
+    "Snapshot",
+    "TaskConfig",
+    "WorldBatch",
+    "get_morphology",
+    "task_for",
+]

@@ -1,0 +1,219 @@
+"""Configuration of the foraging world: the physics and robots (`SimConfig`) and the task (`TaskConfig`).
+
+Defaults are the report's values with the table cited; where the report is silent the default is
+documented here (see also ``shared/reference/simulation-notes.md`` for where those figures come from).
+Both are OmegaConf-compatible structured configs: plain scalar fields, range checks in ``__post_init__``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+def _check(name: str, value: float, low: float, high: float = math.inf, *, low_open: bool = True) -> None:
+    ok = (value > low if low_open else value >= low) and value <= high
+    if not (isinstance(value, (int, float)) and not isinstance(value, bool) and ok):
+        bracket = "(" if low_open else "["
+        raise ValueError(f"{name} must be in {bracket}{low}, {high}], got {value!r}")
+
+
+@dataclass
+class SimConfig:
+    """Physics, robots and sensors. SI units: metres, kilograms, seconds, radians."""
+
+    # Table 1: 20 x 20 m arena, 20 x 4 m target area along one wall (neatm puts it along y = 0).
+    arena_size: float = 20.0
+    target_depth: float = 4.0
+
+    # Table 3: Khepera-like robots.
+    robot_diameter: float = 0.30
+    robot_mass: float = 0.7
+    wheel_diameter: float = 0.06
+    motor_torque: float = 0.075  # N m per wheel
+    max_speed: float = 0.5  # m/s
+    #: Not in the report: Khepera III proportions scaled to a 30 cm body; gives a 5 rad/s top turn rate.
+    axle_length: float = 0.20
+
+    # Table 2: square resources, side (m) and mass (kg) per size; values are the task's (equation 5).
+    small_side: float = 0.40
+    small_mass: float = 1.0
+    medium_side: float = 0.60
+    medium_mass: float = 3.0
+    large_side: float = 0.80
+    large_mass: float = 6.0
+
+    #: Ground (Coulomb) friction force per kg of a resource. Not in the report ("simplified friction",
+    #: 4.1.6): 2.0 N/kg is the middle of the band (5 N drive / 3..2 N per kg) where one robot moves a small
+    #: resource, two a medium and three a large one (table 2).
+    ground_friction: float = 2.0
+    #: Contact friction coefficient between two touching shapes (robots, resources, walls). Not in the report.
+    contact_friction: float = 0.5
+
+    # Section 4.1.6: control (sensing and acting) at 10 Hz; physics faster. 60 Hz physics is the report's
+    # velocity rate; neatm integrates positions at the same rate.
+    control_hz: float = 10.0
+    physics_hz: float = 60.0
+    #: Chipmunk solver iterations (pymunk's default); the 1-2-3 rule holds at 5, 10 and 20.
+    solver_iterations: int = 10
+    #: Allowed contact overlap, metres (pymunk's default 0.1 is meant for pixels).
+    collision_slop: float = 0.005
+
+    # Section 4.1.4 / table 4 sensors. IR: the report quotes 30 cm as the upper bound of the TCRT5000's
+    # range; its field of view is not given (other simulators use 20-120 degrees): 60 degrees.
+    ir_range: float = 0.30
+    ir_fov: float = math.radians(60.0)
+    # Ultrasonic: 4 m range and blind to distance below 20 cm (Khepera III manual, quoted in 4.1.4); the
+    # beam angle is not given: 55 degrees (comparable 40 kHz parts quote about 85 degrees at -6 dB).
+    ultrasonic_range: float = 4.0
+    ultrasonic_fov: float = math.radians(55.0)
+    ultrasonic_blind: float = 0.20
+
+    #: Section 4.1.5's guidance heuristic on or off (off: robots only push, e.g. for calibration).
+    guidance: bool = True
+    # Section 4.1.5: the pickup field, 10 x 20 cm just in front of the robot (neatm reads it as 10 cm
+    # deep and 20 cm wide).
+    pickup_depth: float = 0.10
+    pickup_width: float = 0.20
+    #: "Properly aligned" (4.1.5) is not defined: the heading must be within this angle of a face normal.
+    pickup_alignment: float = math.radians(20.0)
+    #: Strength of the pickup joint, N. Not in the report; far above what 20 robots can pull apart.
+    pickup_max_force: float = 200.0
+    #: Heading-error gain of the guidance heuristic's steering (wheel command per radian). Not in the report.
+    guidance_gain: float = 2.0
+
+    def __post_init__(self) -> None:
+        for name in (
+            "arena_size",
+            "robot_diameter",
+            "robot_mass",
+            "wheel_diameter",
+            "motor_torque",
+            "max_speed",
+            "axle_length",
+            "small_side",
+            "small_mass",
+            "medium_side",
+            "medium_mass",
+            "large_side",
+            "large_mass",
+            "ground_friction",
+            "control_hz",
+            "ir_range",
+            "ultrasonic_range",
+            "pickup_depth",
+            "pickup_width",
+            "pickup_max_force",
+            "guidance_gain",
+            "collision_slop",
+        ):
+            _check(name, getattr(self, name), 0.0)
+        _check("target_depth", self.target_depth, 0.0, self.arena_size / 2)
+        _check("contact_friction", self.contact_friction, 0.0, low_open=False)
+        _check("physics_hz", self.physics_hz, 0.0)
+        ratio = self.physics_hz / self.control_hz
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ValueError(
+                f"physics_hz ({self.physics_hz}) must be a whole multiple of control_hz ({self.control_hz})"
+            )
+        if not isinstance(self.solver_iterations, int) or self.solver_iterations < 1:
+            raise ValueError(f"solver_iterations must be a positive int, got {self.solver_iterations!r}")
+        # Table 4: field of view in (0, pi].
+        _check("ir_fov", self.ir_fov, 0.0, math.pi)
+        _check("ultrasonic_fov", self.ultrasonic_fov, 0.0, math.pi)
+        _check("ultrasonic_blind", self.ultrasonic_blind, 0.0, self.ultrasonic_range, low_open=False)
+        _check("pickup_alignment", self.pickup_alignment, 0.0, math.pi / 4)
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control step."""
+        return round(self.physics_hz / self.control_hz)
+
+    @property
+    def robot_radius(self) -> float:
+        return self.robot_diameter / 2
+
+    @property
+    def drive_force(self) -> float:
+        """Both wheels' torque at the wheel rim, N (table 3: 2 x 0.075 N m / 0.03 m = 5 N)."""
+        return 2 * self.motor_torque / (self.wheel_diameter / 2)
+
+    @property
+    def drive_torque(self) -> float:
+        """The wheels' force couple about the robot's centre, N m."""
+        return self.drive_force * self.axle_length / 2
+
+    @property
+    def max_turn_rate(self) -> float:
+        """Spin rate with the wheels at -1 and +1, rad/s."""
+        return 2 * self.max_speed / self.axle_length
+
+    def resource_sides(self) -> tuple[float, float, float]:
+        return (self.small_side, self.medium_side, self.large_side)
+
+    def resource_masses(self) -> tuple[float, float, float]:
+        return (self.small_mass, self.medium_mass, self.large_mass)
+
+
+@dataclass
+class TaskConfig:
+    """What the robots must do: the resource mix (table 5), the episode length and the fitness."""
+
+    name: str = "exp2"
+    # Table 5 (experiment 2 by default): how many small, medium and large resources.
+    n_small: int = 5
+    n_medium: int = 5
+    n_large: int = 5
+    # Section 4.2.1: 20 robots in every experiment.
+    n_robots: int = 20
+    # Table 12: 10,000 control steps at most.
+    max_steps: int = 10_000
+    # Equation 5: values of the three sizes and the two weights of the fitness.
+    small_value: float = 1.0
+    medium_value: float = 2.0
+    large_value: float = 3.0
+    value_weight: float = 100.0
+    time_weight: float = 20.0
+
+    def __post_init__(self) -> None:
+        for name in ("n_small", "n_medium", "n_large", "n_robots", "max_steps"):
+            value = getattr(self, name)
+            if not isinstance(value, int) or isinstance(value, bool) or value < 0:
+                raise ValueError(f"{name} must be a non-negative int, got {value!r}")
+        if self.n_robots < 1 or self.max_steps < 1:
+            raise ValueError("n_robots and max_steps must be at least 1")
+        if self.n_resources < 1:
+            raise ValueError("a task needs at least one resource (n_small + n_medium + n_large >= 1)")
+        for name in ("small_value", "medium_value", "large_value"):
+            _check(name, getattr(self, name), 0.0)
+        for name in ("value_weight", "time_weight"):
+            _check(name, getattr(self, name), 0.0, low_open=False)
+
+    @property
+    def n_resources(self) -> int:
+        return self.n_small + self.n_medium + self.n_large
+
+    def resource_sizes(self) -> list[int]:
+        """Size index (0 small, 1 medium, 2 large) of each resource, in world order (large first)."""
+        return [2] * self.n_large + [1] * self.n_medium + [0] * self.n_small
+
+    def values(self) -> tuple[float, float, float]:
+        return (self.small_value, self.medium_value, self.large_value)
+
+    def fitness(self, value_collected: float, value_total: float, steps: int) -> float:
+        """Equation 5: f = 100 v_c / v_t + 20 (1 - s_e / s_t)."""
+        return self.value_weight * value_collected / value_total + self.time_weight * (
+            1.0 - steps / self.max_steps
+        )
+
+
+#: Table 5: (small, medium, large) resources of the report's three experiments.
+EXPERIMENTS = {"exp1": (15, 0, 0), "exp2": (5, 5, 5), "exp3": (0, 5, 10)}
+
+
+def task_for(name: str, **overrides) -> TaskConfig:
+    """The TaskConfig of one of the report's experiments (``exp1``, ``exp2``, ``exp3``; table 5)."""
+    if name not in EXPERIMENTS:
+        raise ValueError(f"unknown experiment {name!r}: use one of {sorted(EXPERIMENTS)}")
+    small, medium, large = EXPERIMENTS[name]
+    return TaskConfig(name=name, n_small=small, n_medium=medium, n_large=large, **overrides)

@@ -1,0 +1,311 @@
+"""A lock-step batch of foraging worlds: observe, act, step, results.
+
+Every world has its own morphology and seed; all share one task and one physics configuration. Geometry
+(sensors, pickup field) runs in compiled kernels over all worlds at once, the drive law and bookkeeping in
+numpy over all robots; Python loops only over worlds (one pymunk space each) and over rare events
+(a pickup, a collection). Finished worlds drop out of the work.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .config import SimConfig, TaskConfig
+from .morphology import Morphology, SensorType
+from .physics import World, place
+from .sensors import pickups, sense, square_vertices
+
+if TYPE_CHECKING:
+    from neatm.evaluate.base import EpisodeResult
+
+#: Resource status: never collected (yellow in figure 10), collected (cyan), collected then out (magenta).
+UNCOLLECTED, COLLECTED, PUSHED_OUT = 0, 1, 2
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """One world's state at one control step, for rendering."""
+
+    step: int
+    robots: np.ndarray  # (R, 3) x, y, heading
+    resources: np.ndarray  # (M, 3) x, y, angle
+    sides: np.ndarray  # (M,)
+    status: np.ndarray  # (M,) UNCOLLECTED / COLLECTED / PUSHED_OUT
+    attached: np.ndarray  # (R,) resource index or -1
+    morphology: Morphology
+
+
+def _seed_sequence(seed) -> np.random.SeedSequence:
+    if isinstance(seed, np.random.SeedSequence):
+        return seed
+    if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool) and seed >= 0:
+        return np.random.SeedSequence(int(seed))
+    raise ValueError(f"a world seed must be a non-negative int or a numpy SeedSequence, got {seed!r}")
+
+
+class WorldBatch:
+    """Many foraging worlds advanced together.
+
+    ``observe()`` -> float32 (W, R, max_inputs); ``act(commands)`` with (W, R, 2) wheel commands in
+    [-1, 1] (left, right); ``step()`` one control step (the pickup heuristic drives attached robots);
+    ``done`` (W,); ``results()`` one EpisodeResult per world. ``timings`` accumulates seconds per phase
+    (``physics``: pymunk stepping; ``sensing``: the sensor kernel; ``control``: drive law, state
+    transfer, heuristic and bookkeeping).
+    """
+
+    def __init__(
+        self,
+        morphologies: Sequence[Morphology],
+        seeds: Sequence,
+        task: TaskConfig,
+        sim: SimConfig | None = None,
+        starts: Sequence[tuple[np.ndarray, np.ndarray]] | None = None,
+    ):
+        """``starts``: optional start poses per world, (resources (M, 3), robots (R, 3)) rows of
+        (x, y, angle), instead of drawing them from the seed (scripted scenes, calibration tests)."""
+        sim = sim if sim is not None else SimConfig()
+        morphologies = list(morphologies)
+        seeds = list(seeds)
+        if not morphologies:
+            raise ValueError("WorldBatch needs at least one world")
+        if len(morphologies) != len(seeds):
+            raise ValueError(
+                f"{len(morphologies)} morphologies but {len(seeds)} seeds: give one of each per world"
+            )
+        for m in morphologies:
+            if not isinstance(m, Morphology):
+                raise ValueError(f"morphologies must be Morphology objects, got {type(m).__name__}")
+        if not isinstance(task, TaskConfig) or not isinstance(sim, SimConfig):
+            raise ValueError("task must be a TaskConfig and sim a SimConfig")
+        sequences = [_seed_sequence(s) for s in seeds]
+        if starts is not None:
+            starts = [(np.asarray(a, dtype=float), np.asarray(b, dtype=float)) for a, b in starts]
+            want = ((task.n_resources, 3), (task.n_robots, 3))
+            if len(starts) != len(seeds) or any((a.shape, b.shape) != want for a, b in starts):
+                raise ValueError(f"starts must give, per world, poses of shapes {want}")
+
+        self.sim, self.task, self.morphologies = sim, task, morphologies
+        n_worlds, n_robots, n_res = len(morphologies), task.n_robots, task.n_resources
+        self.n_worlds, self.n_robots, self.n_resources = n_worlds, n_robots, n_res
+        self.max_inputs = max(m.n_inputs for m in morphologies)
+
+        sizes = np.array(task.resource_sizes())
+        self.sides = np.array(sim.resource_sides())[sizes]
+        self.values = np.array(task.values())[sizes]
+        self.value_total = float(self.values.sum())
+        self._half_sides = self.sides / 2
+        self._bounds = self._half_sides * math.sqrt(2)
+
+        self.worlds = []
+        for w, ss in enumerate(sequences):
+            resources, robots = (
+                starts[w] if starts is not None else place(np.random.default_rng(ss), sim, task)
+            )
+            self.worlds.append(World(sim, task, resources, robots))
+
+        # Per-world sensor parameters, padded to the widest morphology.
+        n_sens = max(len(m.sensors) for m in morphologies)
+        shape = (n_worlds, max(n_sens, 1))
+        self._bearing, self._orientation = np.zeros(shape), np.zeros(shape)
+        self._range, self._half_fov, self._blind = np.ones(shape), np.full(shape, 0.5), np.zeros(shape)
+        self._n_sensors = np.array([len(m.sensors) for m in morphologies], dtype=np.int64)
+        for w, m in enumerate(morphologies):
+            for s, sensor in enumerate(m.sensors):
+                ir = sensor.type is SensorType.IR
+                self._bearing[w, s] = sensor.bearing
+                self._orientation[w, s] = sensor.orientation
+                self._range[w, s] = sim.ir_range if ir else sim.ultrasonic_range
+                self._half_fov[w, s] = (sim.ir_fov if ir else sim.ultrasonic_fov) / 2
+                self._blind[w, s] = 0.0 if ir else sim.ultrasonic_blind
+
+        self._state = np.zeros((n_worlds, n_robots + n_res, 6))  # x, y, angle, vx, vy, spin
+        for w, world in enumerate(self.worlds):
+            world.read(self._state[w])
+        self._verts = np.zeros((n_worlds, n_res, 4, 2))
+        self._obs = np.zeros((n_worlds, n_robots, self.max_inputs), dtype=np.float32)
+        self._commands = np.zeros((n_worlds, n_robots, 2))
+        self._pickup = np.full((n_worlds, n_robots), -1, dtype=np.int64)
+
+        self.attached = np.full((n_worlds, n_robots), -1, dtype=np.int64)
+        self.status = np.full((n_worlds, n_res), UNCOLLECTED, dtype=np.int8)
+        self.collected_by = np.zeros((n_worlds, n_res), dtype=np.int64)
+        self.steps = np.zeros(n_worlds, dtype=np.int64)
+        self._done = np.zeros(n_worlds, dtype=bool)
+        self.failures: list[str | None] = [None] * n_worlds
+        self.timings = {"physics": 0.0, "sensing": 0.0, "control": 0.0}
+        self._control_dt = 1.0 / sim.control_hz
+        self._physics_dt = 1.0 / sim.physics_hz
+
+    # ----------------------------------------------------------------- views of the state
+    @property
+    def robots(self) -> np.ndarray:
+        """(W, R, 6) x, y, heading, vx, vy, spin (a view: do not write)."""
+        return self._state[:, : self.n_robots]
+
+    @property
+    def resources(self) -> np.ndarray:
+        """(W, M, 6) x, y, angle, vx, vy, spin (a view: do not write)."""
+        return self._state[:, self.n_robots :]
+
+    @property
+    def done(self) -> np.ndarray:
+        return self._done.copy()
+
+    # ----------------------------------------------------------------- the control loop
+    def observe(self) -> np.ndarray:
+        """Sensor readings of every robot: float32 (W, R, max_inputs); a finished world's rows are stale."""
+        t = time.perf_counter()
+        resources = self.resources
+        square_vertices(resources, self._half_sides, self._verts)
+        sense(
+            self.robots, self._verts, resources, self._bounds,
+            self._bearing, self._orientation, self._range, self._half_fov, self._blind, self._n_sensors,
+            self.sim.robot_radius, self.sim.arena_size, self.sim.target_depth, ~self._done, self._obs,
+        )  # fmt: skip
+        self.timings["sensing"] += time.perf_counter() - t
+        return self._obs.copy()
+
+    def act(self, commands: np.ndarray) -> None:
+        """Wheel commands (W, R, 2), (left, right) in [-1, 1], for every robot the heuristic leaves free."""
+        commands = np.asarray(commands, dtype=np.float64)
+        if commands.shape != self._commands.shape:
+            raise ValueError(f"commands must have shape {self._commands.shape}, got {commands.shape}")
+        if not np.all(np.abs(commands) <= 1.0):  # also refuses NaN
+            raise ValueError("wheel commands must be finite and within [-1, 1]")
+        self._commands[:] = commands
+
+    def step(self) -> None:
+        """Advance every unfinished world by one control step."""
+        t0 = time.perf_counter()
+        live = np.flatnonzero(~self._done)
+        if len(live) == 0:
+            return
+        velocity, spin = self._drive(self._wheels())
+        t1 = time.perf_counter()
+        substeps, dt = self.sim.substeps, self._physics_dt
+        for w in live:
+            world = self.worlds[w]
+            world.drive(velocity[w], spin[w])
+            world.step(substeps, dt)
+            world.read(self._state[w])
+        t2 = time.perf_counter()
+        self.steps[live] += 1
+        self._check_finite(live)
+        self._bookkeep()
+        self._pick_up()
+        self._done |= (self.steps >= self.task.max_steps) | np.all(self.status == COLLECTED, axis=1)
+        self.timings["physics"] += t2 - t1
+        self.timings["control"] += (t1 - t0) + (time.perf_counter() - t2)
+
+    def results(self) -> list[EpisodeResult]:
+        """One EpisodeResult per world (when ``done`` is all true; earlier, the state so far)."""
+        # Imported here: neatm.evaluate's package imports neatm.sim; a module-level import is circular.
+        from neatm.evaluate.base import EpisodeResult
+
+        out = []
+        for w in range(self.n_worlds):
+            collected = self.status[w] == COLLECTED
+            value = float(self.values[collected].sum())
+            by = self.collected_by[w][collected]
+            failure = self.failures[w]
+            # A failed world earns no time bonus: it did not finish, it broke.
+            steps = self.task.max_steps if failure else int(self.steps[w])
+            out.append(
+                EpisodeResult(
+                    fitness=self.task.fitness(value, self.value_total, steps),
+                    value_collected=value,
+                    value_total=self.value_total,
+                    steps=int(self.steps[w]),
+                    collected_by=tuple(int(b) for b in by),
+                    value_cooperative=float(self.values[collected][by >= 2].sum()),
+                    failure=failure,
+                )
+            )
+        return out
+
+    def snapshot(self, w: int) -> Snapshot:
+        n = self.n_robots
+        return Snapshot(
+            step=int(self.steps[w]),
+            robots=self._state[w, :n, :3].copy(),
+            resources=self._state[w, n:, :3].copy(),
+            sides=self.sides.copy(),
+            status=self.status[w].copy(),
+            attached=self.attached[w].copy(),
+            morphology=self.morphologies[w],
+        )
+
+    # ----------------------------------------------------------------- pieces of a step
+    def _wheels(self) -> np.ndarray:
+        """The commands, with the guidance heuristic's for attached robots: steer toward the target area."""
+        wheels = self._commands
+        held = self.attached >= 0
+        if not held.any():
+            return wheels
+        heading = self.robots[..., 2]
+        error = np.angle(np.exp(1j * (-math.pi / 2 - heading)))  # the target area lies toward -y
+        turn = np.clip(self.sim.guidance_gain * error, -1.0, 1.0)
+        forward = np.clip(np.cos(error), 0.0, 1.0)
+        guided = np.stack([forward - turn, forward + turn], axis=-1)
+        guided /= np.maximum(1.0, np.abs(guided).max(axis=-1, keepdims=True))
+        return np.where(held[..., None], guided, wheels)
+
+    def _drive(self, wheels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Differential drive -> control-body velocity along the chord of the step's arc, and spin."""
+        sim = self.sim
+        left, right = wheels[..., 0] * sim.max_speed, wheels[..., 1] * sim.max_speed
+        speed = (left + right) / 2
+        spin = (right - left) / sim.axle_length
+        half_turn = spin * self._control_dt / 2
+        chord = self.robots[..., 2] + half_turn
+        speed = speed * np.sinc(half_turn / math.pi)
+        velocity = np.stack([speed * np.cos(chord), speed * np.sin(chord)], axis=-1)
+        return velocity, spin
+
+    def _check_finite(self, live: np.ndarray) -> None:
+        bad = live[~np.isfinite(self._state[live]).all(axis=(1, 2))]
+        for w in bad:
+            self.failures[w] = f"non-finite physics state at control step {int(self.steps[w])}"
+            self._done[w] = True
+            self._state[w] = np.nan_to_num(self._state[w], nan=0.0, posinf=0.0, neginf=0.0)
+
+    def _bookkeep(self) -> None:
+        """Collected when wholly inside the target area, uncollected once any part leaves (4.1.1)."""
+        res = self.resources
+        reach = self._half_sides * (np.abs(np.cos(res[..., 2])) + np.abs(np.sin(res[..., 2])))
+        # The wall bounds the target area's other sides; only its inner edge can be crossed.
+        inside = res[..., 1] + reach <= self.sim.target_depth
+        live = ~self._done[:, None]
+        left = live & (self.status == COLLECTED) & ~inside
+        self.status[left] = PUSHED_OUT
+        arrived = live & (self.status != COLLECTED) & inside
+        if not arrived.any():
+            return
+        for w, m in zip(*np.nonzero(arrived), strict=True):
+            holders = np.flatnonzero(self.attached[w] == m)
+            self.collected_by[w, m] = len(holders)
+            for r in holders:
+                self.worlds[w].release(int(r), int(m))
+            self.attached[w, holders] = -1
+        self.status[arrived] = COLLECTED
+
+    def _pick_up(self) -> None:
+        if not self.sim.guidance:
+            return
+        pickups(
+            self.robots, self.resources, self._half_sides, self.attached, self.status != COLLECTED,
+            ~self._done, self.sim.robot_radius, self.sim.pickup_depth, self.sim.pickup_width,
+            self.sim.pickup_alignment, self._pickup,
+        )  # fmt: skip
+        for w, r in zip(*np.nonzero(self._pickup >= 0), strict=True):
+            m = int(self._pickup[w, r])
+            x, y, h = self._state[w, r, :3]
+            rim = self.sim.robot_radius
+            self.worlds[w].attach(int(r), m, (x + rim * math.cos(h), y + rim * math.sin(h)))
+            self.attached[w, r] = m
