@@ -2,7 +2,8 @@
 
 What it holds is enough to go on as if never stopped: the population (the NEAT core's own saved form,
 with its random generator), the number of generations done, every generation's metrics (the fitness curve
-and a resumed tracker's gaps come from them), the best genome so far, the MLflow run id and the config.
+and a resumed tracker's gaps come from them), each scored genome's episode summary, the
+best fitness so far, the MLflow run id and the config.
 The evaluator keeps no state between generations (scenario seeds come from the run seed and the generation
 number), so none is stored.
 """
@@ -54,8 +55,10 @@ class Checkpoint:
     population: dict[str, Any]
     #: One metrics dict per completed generation (index = generation).
     history: list[dict[str, float]] = field(default_factory=list)
-    #: The best genome so far (the NEAT core's genome format), None before the first generation.
-    best: dict[str, Any] | None = None
+    #: ``episode_summary`` of each scored genome still in the population, by genome id (JSON keys are
+    #: strings): the figures of genomes whose score is carried unevaluated to later generations.
+    genome_stats: dict[str, dict[str, float]] = field(default_factory=dict)
+    #: The best fitness so far and the generation that found it (the genome is in ``population``).
     best_fitness: float = -math.inf
     best_generation: int = -1
     #: The MLflow run this run logs to; None when tracking is off.
@@ -79,7 +82,7 @@ class Checkpoint:
             "config": self.config,
             "population": self.population,
             "history": self.history,
-            "best": self.best,
+            "genome_stats": self.genome_stats,
             "best_fitness": self.best_fitness,
             "best_generation": self.best_generation,
             "run_id": self.run_id,
@@ -99,7 +102,7 @@ class Checkpoint:
             "config": dict,
             "population": dict,
             "history": list,
-            "best": (dict, type(None)),
+            "genome_stats": dict,
             "best_fitness": (int, float),
             "best_generation": int,
             "run_id": (str, type(None)),

@@ -1,7 +1,7 @@
 """MLflow tracking of training runs and the pictures it stores."""
 
 from .config import DEFAULT_EXPERIMENT, DEFAULT_TRACKING_URI, TrackingConfig, tracking_uri
-from .metrics import GENERATION_METRICS, generation_metrics
+from .metrics import GENERATION_METRICS, episode_summary, generation_metrics
 from .mlflow_tracker import MlflowTracker, flatten
 from .plots import fitness_curve
 from .store import PrepareStore, prepare_store
@@ -15,6 +15,7 @@ __all__ = [
     "TrackingConfig",
     "fitness_curve",
     "flatten",
+    "episode_summary",
     "generation_metrics",
     "prepare_store",
     "tracking_uri",

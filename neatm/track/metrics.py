@@ -41,35 +41,50 @@ def _coop_share(episodes: Sequence[EpisodeResult]) -> float:
     return float(sum(e.value_cooperative for e in episodes) / collected) if collected > 0 else 0.0
 
 
+def episode_summary(episodes: Sequence[EpisodeResult]) -> dict[str, float]:
+    """One genome's episodes in three numbers: kept for genomes whose score is carried to later
+    generations unevaluated (Encog's elites), so their ``best_*`` figures stay available."""
+    return {
+        "value_collected": float(np.mean([e.value_collected for e in episodes])),
+        "steps": float(np.mean([e.steps for e in episodes])),
+        "coop_share": _coop_share(episodes),
+    }
+
+
 def generation_metrics(
-    result: GenerationResult,
     genomes: Sequence[Genome],
+    result: GenerationResult,
+    best_summary: dict[str, float],
     *,
     best_so_far: float,
     species_count: int,
     compat_threshold: float,
 ) -> dict[str, float]:
-    """The contract's per-generation metrics. ``mean_sensors`` counts input nodes: the bottom sensor
-    included, as the report counts sensors (its Khepera morphology has "a total of 7")."""
-    fitness = np.asarray(result.fitness, dtype=float)
-    if len(fitness) != len(genomes) or len(result.episodes) != len(genomes):
-        raise ValueError(
-            f"evaluation result covers {len(fitness)} fitnesses / {len(result.episodes)} episode lists "
-            f"for {len(genomes)} genomes"
-        )
-    best = int(np.argmax(fitness))
+    """The contract's per-generation metrics.
+
+    ``genomes`` is the whole scored population (after ``tell``): fitness statistics and structure are
+    over it. ``result`` holds the episodes of the genomes evaluated this generation (elites keep their
+    scores unevaluated), so ``mean_value_collected``, ``mean_steps``, ``coop_share`` and
+    ``failed_episodes`` are over those episodes; ``best_summary`` is the population best's
+    ``episode_summary``. ``mean_sensors`` counts input nodes, the bottom sensor included, as the report
+    counts sensors (its Khepera morphology has "a total of 7").
+    """
+    fitness = np.array([g.fitness for g in genomes], dtype=float)
+    if not np.all(np.isfinite(fitness)):
+        raise ValueError("generation_metrics needs a scored population (call it after tell)")
     every = [e for runs in result.episodes for e in runs]
+    best = float(fitness.max())
     return {
-        "best_fitness": float(fitness[best]),
+        "best_fitness": best,
         "mean_fitness": float(fitness.mean()),
         "median_fitness": float(np.median(fitness)),
-        "best_so_far": float(max(best_so_far, fitness[best])),
-        "best_value_collected": float(np.mean([e.value_collected for e in result.episodes[best]])),
+        "best_so_far": float(max(best_so_far, best)),
+        "best_value_collected": best_summary["value_collected"],
         "mean_value_collected": float(np.mean([e.value_collected for e in every])),
-        "best_steps": float(np.mean([e.steps for e in result.episodes[best]])),
+        "best_steps": best_summary["steps"],
         "mean_steps": float(np.mean([e.steps for e in every])),
         "coop_share": _coop_share(every),
-        "best_coop_share": _coop_share(result.episodes[best]),
+        "best_coop_share": best_summary["coop_share"],
         "species_count": float(species_count),
         "compat_threshold": float(compat_threshold),
         "mean_sensors": float(np.mean([g.n_inputs for g in genomes])),

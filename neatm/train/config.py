@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Optional
+from typing import Any
 
 from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig, OmegaConf
@@ -44,7 +44,7 @@ class ReplayConfig:
     #: Render a GIF of the final best genome's first scenario at the end of a run.
     enabled: bool = True
     #: Control steps rendered; None means the whole episode (task.max_steps at most).
-    steps: Optional[int] = None
+    steps: int | None = None
     #: Frames per second of the GIF; one frame per control step (10 Hz control, section 4.1.6).
     fps: int = 10
 
@@ -66,9 +66,9 @@ class TrainConfig:
     #: Table 12: at most 250 generations.
     generations: int = 250
     #: Table 12: stop once a genome scores 110 or more; null never stops early.
-    stop_fitness: Optional[float] = 110.0
+    stop_fitness: float | None = 110.0
     #: Continue a run: a checkpoint file (or the folder holding checkpoint.json) or an MLflow run id.
-    resume: Optional[str] = None
+    resume: str | None = None
     morphology: MorphologyChoice = field(default_factory=MorphologyChoice)
     neat: NEATConfig = field(default_factory=NEATConfig)
     morph: MorphConfig = field(default_factory=MorphConfig)
@@ -103,7 +103,6 @@ def to_train_config(cfg: DictConfig | dict[str, Any]) -> TrainConfig:
     """The composed config as a checked ``TrainConfig``; ``ConfigError`` naming the problem otherwise."""
     try:
         merged = OmegaConf.merge(OmegaConf.structured(TrainConfig), cfg)
-        merged.pop("hydra", None)
         return OmegaConf.to_object(merged)
     except (ValueError, TypeError, OmegaConfBaseException) as e:
         raise ConfigError(f"invalid configuration: {e}") from None

@@ -1,0 +1,42 @@
+"""``python -m neatm.train +experiment=exp2 method=neatm [scale=quick] [seed=3] [resume=...]``.
+
+Hydra composes conf/ (typed by ``TrainConfig``); ``-m`` runs sweeps (see sweeps/ and the README).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
+from omegaconf import DictConfig
+
+from neatm.checkpoint import CheckpointError
+
+from .config import ConfigError, to_train_config
+from .loop import train
+
+EXPERIMENTS = ("exp1", "exp2", "exp3")
+
+
+@hydra.main(version_base="1.3", config_path="../../conf", config_name="config")
+def main(cfg: DictConfig) -> float:
+    hydra_cfg = HydraConfig.get()
+    try:
+        if cfg.get("resume") is None and hydra_cfg.runtime.choices.get("experiment") is None:
+            raise ConfigError(f"choose an experiment: +experiment=<one of {', '.join(EXPERIMENTS)}>")
+        config = to_train_config(cfg)
+        sweep = config.tracking.sweep
+        if sweep is None and hydra_cfg.mode == RunMode.MULTIRUN:
+            sweep = str(hydra_cfg.sweep.dir)
+        result = train(config, Path(hydra_cfg.runtime.output_dir), sweep=sweep)
+    except (ConfigError, CheckpointError) as e:
+        print(f"neatm.train: {e}", file=sys.stderr)
+        sys.exit(2)
+    return result.best_fitness
+
+
+if __name__ == "__main__":
+    main()

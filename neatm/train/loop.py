@@ -1,0 +1,246 @@
+"""One evolution run: config -> population + evaluator + tracker -> ask/evaluate/tell/log/checkpoint.
+
+The loop owns the order of side effects that makes a run resumable without losing or repeating a
+generation: after ``tell``, the checkpoint is written locally (atomically), then copied to MLflow, then
+the generation's metrics are logged. MLflow's metrics therefore never run ahead of its checkpoint, and a
+resume logs whatever generations its checkpoint holds that the store lacks.
+"""
+
+from __future__ import annotations
+
+import re
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from neatm.checkpoint import FILENAME, Checkpoint, CheckpointError
+from neatm.evaluate import make_evaluator
+from neatm.morph.draw import draw_individual
+from neatm.morph.genes import SENSOR_CODEC, morphology_of
+from neatm.morph.population import make_population, population_hooks
+from neatm.neat.population import Population
+from neatm.neat.serialization import save_genome
+from neatm.sim.morphology import get_morphology
+from neatm.track import MlflowTracker, episode_summary, fitness_curve, generation_metrics
+
+from .config import ConfigError, TrainConfig, to_container, to_train_config
+
+#: Child of the run seed's SeedSequence that seeds evolution (evaluation is child 1: evaluate/seeding.py).
+EVOLUTION_STREAM = 0
+_RUN_ID = re.compile(r"^[0-9a-f]{32}$")
+
+
+@dataclass
+class TrainResult:
+    run_id: str | None
+    generations: int
+    best_fitness: float
+    converged: bool
+    output_dir: Path
+    checkpoint: Path
+
+
+def run_tags(config: TrainConfig, sweep: str | None) -> dict[str, str]:
+    """The contract's tags (docs/INTERFACES.md): experiment, method, seed, morphology, scale, sweep."""
+    tags = {
+        "experiment": config.experiment,
+        "method": config.method,
+        "seed": str(config.seed),
+        "morphology": config.morphology.name,
+        "scale": config.scale,
+    }
+    if sweep:
+        tags["sweep"] = sweep
+    return tags
+
+
+def load_resume_checkpoint(resume: str, tracker: MlflowTracker | None) -> Checkpoint:
+    """``resume`` as a checkpoint file, a folder holding one, or an MLflow run id (its checkpoint)."""
+    path = Path(resume)
+    if path.exists():
+        return Checkpoint.load(path)
+    if _RUN_ID.match(resume):
+        if tracker is None:
+            raise ConfigError(f"resume={resume} looks like an MLflow run id, but tracking is off")
+        with tempfile.TemporaryDirectory() as tmp:
+            try:
+                local = tracker.download_artifact(resume, f"checkpoint/{FILENAME}", tmp)
+            except Exception as e:
+                raise CheckpointError(f"MLflow run {resume} has no checkpoint artifact: {e}") from None
+            return Checkpoint.load(local)
+    raise ConfigError(f"resume={resume!r} is neither an existing checkpoint path nor an MLflow run id")
+
+
+def _print(line: str) -> None:
+    print(line, flush=True)
+
+
+class Run:
+    """The state of one run between generations, and what it writes when the best improves."""
+
+    def __init__(self, config: TrainConfig, output_dir: Path, tracker: MlflowTracker | None):
+        self.config, self.output_dir, self.tracker = config, output_dir, tracker
+        self.checkpoint_path = output_dir / FILENAME
+
+    def write_best(self, population: Population, generation: int) -> None:
+        """best/genome.json, best/morphology.json and best/individual.png (figure 18), logged to MLflow."""
+        best = population.best
+        folder = self.output_dir / "best"
+        folder.mkdir(parents=True, exist_ok=True)
+        save_genome(best, folder / "genome.json", SENSOR_CODEC)
+        morphology = morphology_of(
+            best, name=f"{self.config.experiment}-{self.config.method}-s{self.config.seed}"
+        )
+        morphology.save(folder / "morphology.json")
+        title = f"generation {generation}, genome {best.id}, fitness {best.fitness:.2f}"
+        draw_individual(best, folder / "individual.png", title=title)
+        if self.tracker is not None:
+            for name in ("genome.json", "morphology.json", "individual.png"):
+                self.tracker.log_artifact(folder / name, "best")
+
+
+def train(
+    config: TrainConfig,
+    output_dir: str | Path,
+    *,
+    sweep: str | None = None,
+    on_generation: Callable[[int], None] | None = None,
+) -> TrainResult:
+    """Run (or, with ``config.resume``, continue) one evolution; returns its outcome.
+
+    ``on_generation(generation)`` is called after each generation is fully recorded (tests use it to
+    interrupt a run at a known point).
+    """
+    output_dir = Path(output_dir)
+    output_dir.mkdir(parents=True, exist_ok=True)
+    tracker = MlflowTracker(config.tracking) if config.tracking.enabled else None
+
+    resumed: Checkpoint | None = None
+    if config.resume is not None:
+        resumed = load_resume_checkpoint(config.resume, tracker)
+        # The run's own configuration comes from its checkpoint; where it runs and where it reports
+        # (evaluator backend and workers, tracking) from this invocation: neither changes the results.
+        stored = to_train_config(resumed.config)
+        stored.evaluator, stored.tracking, stored.resume = config.evaluator, config.tracking, config.resume
+        config = stored
+    get_morphology(config.morphology.name)  # a missing or malformed file fails before any work
+
+    run = Run(config, output_dir, tracker)
+    hooks = population_hooks(config.method, config.neat, config.morph)
+    if resumed is None:
+        seed = np.random.SeedSequence(config.seed, spawn_key=(EVOLUTION_STREAM,))
+        population = make_population(config.method, config.neat, config.morph, config.morphology.name, seed)
+        state = Checkpoint(0, to_container(config), population.state_dict())
+    else:
+        population = Population.from_state(resumed.population, **hooks)
+        state = resumed
+        state.config = to_container(config)
+
+    (output_dir / "config.yaml").write_text(yaml.safe_dump(state.config, sort_keys=False))
+    if tracker is not None:
+        if resumed is not None and resumed.run_id is not None:
+            tracker.reopen(resumed.run_id)
+            logged = tracker.logged_generations()
+            for g, metrics in enumerate(state.history):
+                if g not in logged:
+                    tracker.log_metrics(metrics, step=g)
+        else:
+            name = config.tracking.run_name or f"{config.experiment}-{config.method}-s{config.seed}"
+            state.run_id = tracker.start(run_tags(config, sweep), state.config, run_name=name)
+            tracker.log_artifact(output_dir / "config.yaml")
+    where = f" (MLflow run {state.run_id} at {tracker.uri})" if tracker is not None else ""
+    _print(
+        f"neatm.train: {config.experiment} x {config.method}, seed {config.seed}, scale {config.scale}, "
+        f"{'resuming at generation ' + str(state.generation) if resumed else 'starting'}{where}; "
+        f"output in {output_dir}"
+    )
+
+    evaluator = make_evaluator(config.evaluator, config.task, config.sim, config.seed)
+    status = "FAILED"
+    try:
+        while state.generation < config.generations and not state.converged:
+            generation = state.generation
+            started = time.perf_counter()
+            genomes = population.ask()
+            result = evaluator.evaluate(genomes, generation)
+            population.tell(result.fitness)
+
+            for genome, episodes in zip(genomes, result.episodes, strict=True):
+                state.genome_stats[str(genome.id)] = episode_summary(episodes)
+            keep = {str(g.id) for g in population.genomes} | {str(population.best.id)}
+            state.genome_stats = {k: v for k, v in state.genome_stats.items() if k in keep}
+            leader = max(population.genomes, key=lambda g: g.fitness)
+            metrics = generation_metrics(
+                population.genomes,
+                result,
+                state.genome_stats[str(leader.id)],
+                best_so_far=state.best_fitness,
+                species_count=len(population.species),
+                compat_threshold=population.threshold,
+            )
+            improved = population.best.fitness > state.best_fitness
+            if improved:
+                state.best_fitness, state.best_generation = float(population.best.fitness), generation
+            state.converged = (
+                config.stop_fitness is not None and metrics["best_fitness"] >= config.stop_fitness
+            )
+            state.history.append(metrics)
+            state.generation = generation + 1
+            state.population = population.state_dict()
+            state.save(run.checkpoint_path)
+            if tracker is not None:
+                tracker.log_artifact(run.checkpoint_path, "checkpoint")
+                tracker.log_metrics(metrics, step=generation)
+            if improved:
+                run.write_best(population, generation)
+            _print(
+                f"generation {generation + 1}/{config.generations}: best {metrics['best_fitness']:.2f} "
+                f"mean {metrics['mean_fitness']:.2f} best-so-far {metrics['best_so_far']:.2f} "
+                f"species {int(metrics['species_count'])} sensors {metrics['mean_sensors']:.1f} "
+                f"coop {metrics['coop_share']:.2f} eval {result.seconds:.1f}s "
+                f"total {time.perf_counter() - started:.1f}s"
+            )
+            if on_generation is not None:
+                on_generation(generation)
+        finish(run, population, state)
+        status = "FINISHED"
+    except KeyboardInterrupt:
+        status = "KILLED"
+        raise
+    finally:
+        evaluator.close()
+        if tracker is not None:
+            tracker.finish(status)
+    return TrainResult(
+        state.run_id, state.generation, state.best_fitness, state.converged, output_dir, run.checkpoint_path
+    )
+
+
+def finish(run: Run, population: Population, state: Checkpoint) -> None:
+    """The end of a run: fitness curve, replay of the final best, final metrics."""
+    config, tracker = run.config, run.tracker
+    if not (run.output_dir / "best" / "genome.json").exists():
+        run.write_best(population, state.best_generation)  # a resume of a run whose best was never written
+    curve = fitness_curve(
+        state.history,
+        run.output_dir / "fitness_curve.png",
+        title=f"{config.experiment} x {config.method}, seed {config.seed}",
+        stop_fitness=config.stop_fitness,
+    )
+    final = {
+        "final_best_fitness": state.best_fitness,
+        "generations": float(state.generation),
+        "converged": float(state.converged),
+    }
+    if tracker is not None:
+        tracker.log_artifact(curve)
+        tracker.log_metrics(final, step=state.generation)
+    _print(
+        f"neatm.train: done after {state.generation} generations; best fitness {state.best_fitness:.2f} "
+        f"(generation {state.best_generation}){', converged' if state.converged else ''}"
+    )
