@@ -9,6 +9,7 @@ import numpy as np
 
 # Figure objects without pyplot: no global backend state, PNGs rendered by Agg, nothing needs a display.
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from analysis.draw_morphology import draw_morphology
 from analysis.runs import FINISHED, Group, RunRecord
@@ -44,7 +45,7 @@ def mean_band(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def curve_figure(groups: dict[Group, list[RunRecord]], metrics: list[tuple[str, str]], path: Path) -> None:
     """One panel per (metric, experiment); one line per group: mean over seeds with a +-1 std band."""
     experiments = sorted({g.experiment for g in groups})
-    fig = Figure(figsize=(5 * len(experiments), 3.6 * len(metrics)))
+    fig = Figure(figsize=(5 * len(experiments), 3.6 * len(metrics)), layout="constrained")
     axes = fig.subplots(len(metrics), len(experiments), squeeze=False)
     for row, (metric, ylabel) in enumerate(metrics):
         for col, exp in enumerate(experiments):
@@ -59,12 +60,12 @@ def curve_figure(groups: dict[Group, list[RunRecord]], metrics: list[tuple[str, 
                 ax.fill_between(gens, low, high, color=line.get_color(), alpha=0.2, linewidth=0)
             ax.set_title(exp)
             ax.set_xlabel("generation")
+            ax.xaxis.set_major_locator(MaxNLocator(integer=True))
             ax.set_ylabel(ylabel)
             if ax.lines:
                 ax.legend(fontsize=8)
             else:
                 ax.text(0.5, 0.5, f"no {metric} logged", ha="center", va="center", transform=ax.transAxes)
-    fig.tight_layout()
     fig.savefig(path, dpi=120)
 
 
@@ -72,15 +73,14 @@ def gallery_figure(items: list[tuple[str, Morphology | None]], path: Path) -> No
     """Each group's best morphology; a group whose best run has no morphology artifact gets an empty panel."""
     cols = max(1, min(4, len(items)))
     rows = max(1, -(-len(items) // cols))
-    fig = Figure(figsize=(3.2 * cols, 3.6 * rows))
+    fig = Figure(figsize=(3.2 * cols, 3.8 * rows + 0.4), layout="constrained")
+    fig.suptitle("IR red, ultrasonic blue, bottom sensor grey (cone sizes schematic)", fontsize=9)
     axes = fig.subplots(rows, cols, squeeze=False)
     for ax in axes.flat:
         ax.set_axis_off()
     for ax, (title, morphology) in zip(axes.flat, items, strict=False):
         if morphology is None:
             ax.text(0.5, 0.5, f"{title}\n(no morphology artifact)", ha="center", va="center", fontsize=8)
-            continue
-        ax.set_axis_on()
-        draw_morphology(ax, morphology, title)
-    fig.tight_layout()
+        else:
+            draw_morphology(ax, morphology, title)
     fig.savefig(path, dpi=120)

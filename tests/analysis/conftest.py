@@ -55,6 +55,8 @@ class Store:
     client: MlflowClient
     experiment: str
     ids: dict[str, str]  # name of a special run -> run id
+    best_exp2: Morphology = BEST_EXP2
+    second_exp1: Morphology = SECOND_EXP1
 
 
 def log_run(
