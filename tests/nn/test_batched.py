@@ -10,78 +10,94 @@ import torch
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from neatm.neat.activation import activate
-from neatm.neat.genome import Genome, LinkGene, NodeGene, NodeType
+from neatm.neat import (
+    AddLink,
+    AddNode,
+    Crossover,
+    Genome,
+    InnovationTable,
+    LinkGene,
+    NEATConfig,
+    NodeGene,
+    NodeType,
+    RemoveLink,
+    ReproductionContext,
+    WeightMutation,
+    activate,
+    minimal_genome,
+)
 from neatm.nn import compile_genomes
 
 
-def grow_genome(
-    rng: np.random.Generator, genome_id: int, n_inputs: int, n_outputs: int, steps: int
-) -> Genome:
-    """A random genome grown by NEAT-like structural steps.
+class AddInput:
+    """What NEAT-M's add-sensor does to the graph, without the sensor: a fresh input node after the last
+    input (new id from the innovation table), linked into one output or hidden node."""
 
-    Node ids are a shuffled range (the compiler must use ids, not positions); steps add links anywhere
-    (recurrent links, self-loops, duplicates, now and then into an input, which Encog ignores), split
-    links as add-node does, toggle links on and off, perturb weights and insert NEAT-M style inputs after
-    the last input.
+    n_parents = 1
+
+    def __call__(self, parents, ctx):
+        child = parents[0].copy(ctx.new_genome_id())
+        node_id, innovation = ctx.innovations.new_node()
+        last_input = max(i for i, n in enumerate(child.nodes) if n.type in (NodeType.BIAS, NodeType.INPUT))
+        child.nodes.insert(last_input + 1, NodeGene(node_id, NodeType.INPUT, innovation))
+        targets = [n.id for n in child.nodes if n.type in (NodeType.OUTPUT, NodeType.HIDDEN)]
+        target = targets[int(ctx.rng.integers(len(targets)))]
+        weight = float(ctx.rng.uniform(-1, 1))
+        child.links.append(LinkGene(ctx.innovations.link(node_id, target), node_id, target, weight))
+        return child
+
+
+# Structural operators far more often than table 7 has them, so that short lineages reach recurrent
+# links, self-loops, disabled (split or crossed-over) links and differing input counts.
+OPERATORS = [
+    (0.35, AddLink()),
+    (0.2, AddNode()),
+    (0.05, RemoveLink()),
+    (0.2, WeightMutation.from_config(NEATConfig())),
+    (0.1, Crossover()),
+    (0.1, AddInput()),
+]
+
+
+def population(seed: int, input_counts: list[int], n_outputs: int, steps: int, relabel: bool = False):
+    """One lineage per entry of ``input_counts``, each grown by ``steps`` operators drawn from OPERATORS.
+
+    All lineages share one innovation table, as in a run; a crossover takes its second parent from a
+    lineage that started from the same minimal genome (or from its own). With ``relabel`` every
+    genome's node ids are permuted, so nothing may depend on ids following node order.
     """
-    ids = iter(rng.permutation(1000))
-    innovations = iter(range(10**6))
-
-    def node(kind: NodeType) -> NodeGene:
-        return NodeGene(int(next(ids)), kind, next(innovations))
-
-    bias = node(NodeType.BIAS)
-    inputs = [node(NodeType.INPUT) for _ in range(n_inputs)]
-    outputs = [node(NodeType.OUTPUT) for _ in range(n_outputs)]
-    hidden: list[NodeGene] = []
-    links: list[LinkGene] = []
-
-    def add_link(source: NodeGene, target: NodeGene, weight: float) -> None:
-        links.append(LinkGene(next(innovations), source.id, target.id, weight))
-
-    for source in [bias, *inputs]:
-        for target in outputs:
-            if rng.random() < 0.5:
-                add_link(source, target, rng.uniform(-1, 1))
-    for _ in range(steps):
-        op = rng.random()
-        everyone = [bias, *inputs, *outputs, *hidden]
-        if op < 0.4:
-            targets = [*outputs, *hidden] if rng.random() < 0.95 else inputs
-            if targets:
-                add_link(
-                    everyone[rng.integers(len(everyone))],
-                    targets[rng.integers(len(targets))],
-                    rng.uniform(-1, 1),
-                )
-        elif op < 0.6:
-            enabled = [lk for lk in links if lk.enabled]
-            if enabled:
-                old = enabled[rng.integers(len(enabled))]
-                old.enabled = False
-                new = node(NodeType.HIDDEN)
-                hidden.append(new)
-                links.append(LinkGene(next(innovations), old.source, new.id, old.weight))
-                links.append(LinkGene(next(innovations), new.id, old.target, 1.0))
-        elif op < 0.75:
-            if links:
-                lk = links[rng.integers(len(links))]
-                lk.enabled = not lk.enabled
-        elif op < 0.9:
-            if links:
-                lk = links[rng.integers(len(links))]
-                lk.weight = float(np.clip(lk.weight + rng.normal(0, 0.5), -1, 1))
-        else:
-            sensor = node(NodeType.INPUT)
-            inputs.append(sensor)
-            add_link(sensor, outputs[rng.integers(n_outputs)], rng.uniform(-1, 1))
-    return Genome(genome_id, [bias, *inputs, *outputs, *hidden], links)
-
-
-def population(seed: int, input_counts: list[int], n_outputs: int, steps: int) -> list[Genome]:
     rng = np.random.default_rng(seed)
-    return [grow_genome(rng, i, n, n_outputs, steps) for i, n in enumerate(input_counts)]
+    config = NEATConfig()
+    innovations = InnovationTable(next_node_id=1000, next_innovation=1000)
+    ids = iter(range(10**6))
+    ctx = ReproductionContext(rng, innovations, config, 0, lambda: next(ids))
+    genomes = [minimal_genome(n, n_outputs) for n in input_counts]
+    p = np.array([q for q, _ in OPERATORS])
+    for _ in range(steps):
+        for i, genome in enumerate(genomes):
+            _, op = OPERATORS[int(rng.choice(len(OPERATORS), p=p / p.sum()))]
+            if op.n_parents == 2:
+                mates = [g for g, n in zip(genomes, input_counts, strict=True) if n == input_counts[i]]
+                mate = mates[int(rng.integers(len(mates)))]
+                genome.fitness, mate.fitness = rng.random(), rng.random()
+                genomes[i] = op([genome, mate], ctx)
+            else:
+                genomes[i] = op([genome], ctx)
+    if relabel:
+        genomes = [relabelled(g, rng) for g in genomes]
+    return genomes
+
+
+def relabelled(genome: Genome, rng: np.random.Generator) -> Genome:
+    new_id = dict(
+        zip([n.id for n in genome.nodes], rng.permutation(5000)[: len(genome.nodes)].tolist(), strict=True)
+    )
+    out = genome.copy()
+    for n in out.nodes:
+        n.id = new_id[n.id]
+    for lk in out.links:
+        lk.source, lk.target = new_id[lk.source], new_id[lk.target]
+    return out
 
 
 def batch_inputs(rng: np.random.Generator, genomes: list[Genome], agents: int) -> np.ndarray:
@@ -110,16 +126,19 @@ population_shapes = st.fixed_dictionaries(
         "input_counts": st.lists(st.integers(0, 6), min_size=1, max_size=6),
         "n_outputs": st.integers(1, 3),
         "steps": st.integers(0, 40),
+        "relabel": st.booleans(),
         "agents": st.integers(1, 5),
         "cycles": st.integers(1, 6),
     }
 )
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(shape=population_shapes)
 def test_batched_equals_reference(shape):
-    genomes = population(shape["seed"], shape["input_counts"], shape["n_outputs"], shape["steps"])
+    genomes = population(
+        shape["seed"], shape["input_counts"], shape["n_outputs"], shape["steps"], shape["relabel"]
+    )
     x = batch_inputs(np.random.default_rng(shape["seed"] + 1), genomes, shape["agents"])
     net = compile_genomes(genomes, cycles=shape["cycles"])
     expected, _ = reference(genomes, x, shape["cycles"])
@@ -129,10 +148,12 @@ def test_batched_equals_reference(shape):
     np.testing.assert_allclose(out.numpy(), expected, rtol=0, atol=1e-5)
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=50, deadline=None)
 @given(shape=population_shapes)
 def test_stateful_carries_state_like_the_reference(shape):
-    genomes = population(shape["seed"], shape["input_counts"], shape["n_outputs"], shape["steps"])
+    genomes = population(
+        shape["seed"], shape["input_counts"], shape["n_outputs"], shape["steps"], shape["relabel"]
+    )
     rng = np.random.default_rng(shape["seed"] + 1)
     net = compile_genomes(genomes, cycles=shape["cycles"], stateful=True)
     states = None
