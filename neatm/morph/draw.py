@@ -10,14 +10,13 @@ fields blue. Fields longer than ``max_drawn_range`` are cut there so the body st
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
-from dataclasses import dataclass
 from pathlib import Path
 
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, FancyArrowPatch, Wedge
 
 from neatm.neat.genome import Genome, NodeType
+from neatm.sim.config import SimConfig
 from neatm.sim.morphology import Morphology, SensorType
 
 from .genes import morphology_of
@@ -25,20 +24,12 @@ from .genes import morphology_of
 FIELD_COLOURS = {SensorType.IR: "tab:red", SensorType.ULTRASONIC: "tab:blue"}
 
 
-@dataclass(frozen=True)
-class SensorField:
-    range: float  # metres
-    field_of_view: float  # radians, full cone angle
-
-
-#: Used when no simulator config is given: the IR range of 0.3 m the report quotes (s. 4.1.4) and the
-#: ultrasonic 4 m (Khepera manual); fields of view are the simulation notes' middle picks (60 and 55 deg).
-DEFAULT_FIELDS: dict[SensorType, SensorField] = {
-    SensorType.IR: SensorField(0.30, math.radians(60)),
-    SensorType.ULTRASONIC: SensorField(4.0, math.radians(55)),
-}
-#: Khepera III proportions scaled to a 30 cm robot (simulation notes).
-DEFAULT_ROBOT_RADIUS = 0.15
+def sensor_fields(sim: SimConfig) -> dict[SensorType, tuple[float, float]]:
+    """(range in metres, full field of view in radians) of each sensor type, as the simulator models it."""
+    return {
+        SensorType.IR: (sim.ir_range, sim.ir_fov),
+        SensorType.ULTRASONIC: (sim.ultrasonic_range, sim.ultrasonic_fov),
+    }
 
 
 def _layout(genome: Genome) -> dict[int, tuple[float, float]]:
@@ -143,24 +134,26 @@ def draw_network(ax, genome: Genome) -> None:
 
 
 def draw_morphology(
-    ax,
-    morphology: Morphology,
-    fields: Mapping[SensorType, SensorField] = DEFAULT_FIELDS,
-    robot_radius: float = DEFAULT_ROBOT_RADIUS,
-    max_drawn_range: float = 0.6,
+    ax, morphology: Morphology, sim: SimConfig | None = None, max_drawn_range: float = 0.6
 ) -> None:
-    """The robot from above, heading up: each sensor's field from its place on the rim."""
+    """The robot from above, heading up: each sensor's field from its place on the rim.
+
+    Ranges, fields of view and the body size are the simulator's (``sim``, default ``SimConfig()``).
+    """
+    sim = sim or SimConfig()
+    fields = sensor_fields(sim)
+    robot_radius = sim.robot_radius
     for s in morphology.sensors:
-        f = fields[s.type]
+        sensor_range, fov = fields[s.type]
         # Bearing 0 is straight ahead (drawn up), positive to the left: screen angle = bearing + 90 deg.
         rim = s.bearing + math.pi / 2
         centre = (robot_radius * math.cos(rim), robot_radius * math.sin(rim))
         heading = math.degrees(rim + s.orientation)
-        half = math.degrees(f.field_of_view) / 2
+        half = math.degrees(fov) / 2
         ax.add_patch(
             Wedge(
                 centre,
-                min(f.range, max_drawn_range),
+                min(sensor_range, max_drawn_range),
                 heading - half,
                 heading + half,
                 fc=FIELD_COLOURS[s.type],
@@ -188,15 +181,14 @@ def draw_morphology(
 def draw_individual(
     genome: Genome,
     path: str | Path | None = None,
-    fields: Mapping[SensorType, SensorField] = DEFAULT_FIELDS,
-    robot_radius: float = DEFAULT_ROBOT_RADIUS,
+    sim: SimConfig | None = None,
     title: str | None = None,
 ) -> Figure:
-    """Figure 18 for one genome; written as PNG when ``path`` is given."""
+    """Figure 18 for one genome; written as PNG when ``path`` is given. ``sim`` gives the sensor fields."""
     fig = Figure(figsize=(10, 4.5))
     net_ax, body_ax = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.4, 1]})
     draw_network(net_ax, genome)
-    draw_morphology(body_ax, morphology_of(genome), fields, robot_radius)
+    draw_morphology(body_ax, morphology_of(genome), sim)
     fig.suptitle(title or f"genome {genome.id}, fitness {genome.fitness:.3f}", fontsize=10)
     if path is not None:
         fig.savefig(path, dpi=120)

@@ -4,9 +4,10 @@ import pytest
 from morph_helpers import genome_with
 from PIL import Image
 
-from neatm.morph.draw import SensorField, draw_individual
+from neatm.morph.draw import draw_individual
 from neatm.neat.genome import LinkGene, NodeGene, NodeType
-from neatm.sim.morphology import KHEPERA, SensorType
+from neatm.sim.config import SimConfig
+from neatm.sim.morphology import KHEPERA
 
 
 def test_figure_18_is_written_as_png_with_both_panels(tmp_path):
@@ -32,11 +33,11 @@ def test_figure_18_is_written_as_png_with_both_panels(tmp_path):
     assert image.format == "PNG" and image.size[0] > image.size[1] > 300
 
 
-def test_fields_come_from_the_given_sensor_ranges():
+def test_fields_come_from_the_simulator_config():
     g = genome_with(KHEPERA)
-    fields = {SensorType.IR: SensorField(0.1, math.radians(20)), SensorType.ULTRASONIC: SensorField(0.2, 1.0)}
-    fig = draw_individual(g, fields=fields)
+    sim = SimConfig(ir_range=0.1, ir_fov=math.radians(20), ultrasonic_range=0.3, ultrasonic_fov=1.0)
+    fig = draw_individual(g, sim=sim)
     wedges = [p for p in fig.axes[1].patches if type(p).__name__ == "Wedge"]
-    assert sorted(round(w.r, 3) for w in wedges) == [0.1] * 3 + [0.2] * 3
+    assert sorted(round(w.r, 3) for w in wedges) == [0.1] * 3 + [0.3] * 3
     ir = next(w for w in wedges if w.r == 0.1)
     assert abs(ir.theta2 - ir.theta1) == pytest.approx(20)
