@@ -31,7 +31,8 @@ class GenerationResult:
     fitness: np.ndarray  # (n_genomes,), mean over runs
     episodes: list[list[EpisodeResult]]  # [genome][run]
     seconds: float = 0.0
-    #: Time split of the evaluation (physics, sensing, activation, other), seconds summed over workers.
+    #: Time split of the evaluation (physics, sensing, control, activation, other; see
+    #: ``neatm.evaluate.rollout.TIMING_KEYS``), seconds summed over workers.
     timings: dict[str, float] = field(default_factory=dict)
 
 

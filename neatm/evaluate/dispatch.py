@@ -56,6 +56,11 @@ class Dispatcher:
     def workers(self) -> list[Any]:
         return self._idle + list(self._busy)
 
+    @property
+    def busy(self) -> list[Any]:
+        """Workers holding a unit right now."""
+        return list(self._busy)
+
     def map_unordered(
         self, units: Sequence[Any], on_start: Callable[[], None] | None = None
     ) -> Iterator[tuple[int, Any]]:

@@ -22,6 +22,7 @@ JOIN_TIMEOUT = 5.0
 
 def _serve(conn: Connection, function: Callable[[Any], Any]) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    conn.send(("ready", None))
     while True:
         try:
             message = conn.recv()
@@ -44,6 +45,7 @@ class LocalWorker:
     process: Any  # multiprocessing Process (its class depends on the start method)
     conn: Connection
     dead: bool = False
+    ready: bool = False  # it got through start-up (importing the parent's main module, unpickling)
 
     @property
     def pid(self) -> int:
@@ -90,13 +92,22 @@ class ProcessGroup:
                 kind, payload = w.conn.recv() if w.conn.poll() else (None, None)
             except (EOFError, OSError):
                 kind = None
-            outcomes.append((w, kind, payload) if kind else (w, "died", self._death(w)))
-        return outcomes
+            if kind == "ready":
+                w.ready = True
+            else:
+                outcomes.append((w, kind, payload) if kind else (w, "died", self._death(w)))
+        return outcomes if outcomes else self.wait(busy)
 
     @staticmethod
     def _death(worker: LocalWorker) -> str:
         worker.process.join(JOIN_TIMEOUT)
-        return f"worker pid {worker.pid} exited with code {worker.process.exitcode}"
+        message = f"worker pid {worker.pid} exited with code {worker.process.exitcode}"
+        if not worker.ready:
+            message += (
+                " before it started: see its traceback above; a script that starts an evaluator must "
+                "guard its main code with `if __name__ == '__main__':`"
+            )
+        return message
 
     def stop(self, worker: LocalWorker, force: bool) -> None:
         if not force:

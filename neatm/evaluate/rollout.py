@@ -24,8 +24,10 @@ from neatm.sim import SimConfig, TaskConfig, WorldBatch
 
 from .base import EpisodeResult
 
-#: The parts of a unit's time; "other" is compiling networks, building worlds and the loop itself.
-TIMING_KEYS = ("physics", "sensing", "activation", "other")
+#: The parts of a unit's time: physics (pymunk stepping), sensing (the sensor kernel) and control (drive
+#: law, pickup heuristic, bookkeeping) as the WorldBatch measures them, activation (the networks), other
+#: (compiling the networks, building the worlds, the loop itself).
+TIMING_KEYS = ("physics", "sensing", "control", "activation", "other")
 
 
 @dataclass(frozen=True)
@@ -66,25 +68,21 @@ def run_unit(unit: Unit) -> UnitResult:
         worlds = WorldBatch(
             [m for m in morphologies for _ in range(runs)], unit.seeds * n_genomes, unit.task, unit.sim
         )
-        physics = sensing = activation = 0.0
+        activation = 0.0
         while not worlds.done.all():
-            t0 = time.perf_counter()
             observations = worlds.observe()  # (worlds, robots, inputs)
-            t1 = time.perf_counter()
+            t0 = time.perf_counter()
             inputs = torch.from_numpy(observations).reshape(n_genomes, -1, observations.shape[2])
             outputs = network.activate(inputs)  # (genomes, runs * robots, 2) in (0, 1)
             commands = (2.0 * outputs - 1.0).reshape(observations.shape[0], observations.shape[1], -1)
             commands = commands.numpy()
-            t2 = time.perf_counter()
+            activation += time.perf_counter() - t0
             worlds.act(commands)
             worlds.step()
-            t3 = time.perf_counter()
-            sensing += t1 - t0
-            activation += t2 - t1
-            physics += t3 - t2
         results = worlds.results()
         total = time.perf_counter() - start
     episodes = [results[g * runs : (g + 1) * runs] for g in range(n_genomes)]
-    timings = {"physics": physics, "sensing": sensing, "activation": activation}
-    timings["other"] = max(0.0, total - physics - sensing - activation)
+    timings = {key: worlds.timings[key] for key in ("physics", "sensing", "control")}
+    timings["activation"] = activation
+    timings["other"] = max(0.0, total - sum(timings.values()))
     return UnitResult(episodes, timings)

@@ -1,0 +1,169 @@
+"""The evaluator end to end: same fitness on every backend, CRN, faults, the scripted cooperation case."""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+from conftest import RUNS, SIM, TASK, forward_genome
+from omegaconf import OmegaConf
+
+from neatm.evaluate import EvaluatorConfig, make_evaluator, scenario_seeds
+from neatm.sim import KHEPERA, TaskConfig, WorldBatch
+from neatm.sim.physics import World
+
+
+def _evaluate(genomes, backend="serial", workers=0, generation=0, seed=7, **config):
+    config = EvaluatorConfig(backend=backend, workers=workers, runs=RUNS, progress=False, **config)
+    with make_evaluator(config, TASK, SIM, seed) as evaluator:
+        return evaluator.evaluate(genomes, generation)
+
+
+@pytest.fixture(scope="module")
+def serial(genomes):
+    return _evaluate(genomes)
+
+
+def test_config_is_a_structured_config_with_range_checks():
+    config = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(EvaluatorConfig), {"backend": "ray"}))
+    assert config.backend == "ray" and config.runs == 5  # table 12: 5 runs per genome
+    for field, value in (("backend", "gpu"), ("workers", -1), ("runs", 0), ("chunk_genomes", 0),
+                         ("start_method", "fork")):  # fmt: skip
+        with pytest.raises(ValueError, match=field):
+            EvaluatorConfig(**{field: value})
+
+
+def test_scenario_seeds_depend_on_run_seed_and_generation_only():
+    assert scenario_seeds(3, 5, 4) == scenario_seeds(3, 5, 4)
+    assert len(set(scenario_seeds(3, 5, 4))) == 4
+    assert scenario_seeds(3, 5, 2) == scenario_seeds(3, 5, 4)[:2]
+    assert not set(scenario_seeds(3, 5, 4)) & set(scenario_seeds(3, 6, 4))
+    assert not set(scenario_seeds(3, 5, 4)) & set(scenario_seeds(4, 5, 4))
+    with pytest.raises(ValueError, match="generation"):
+        scenario_seeds(3, -1, 4)
+
+
+def test_result_shape_and_fitness_is_the_mean_over_runs(genomes, serial):
+    assert serial.fitness.shape == (len(genomes),)
+    assert [len(runs) for runs in serial.episodes] == [RUNS] * len(genomes)
+    for fitness, runs in zip(serial.fitness, serial.episodes, strict=True):
+        assert fitness == pytest.approx(np.mean([e.fitness for e in runs]))
+    assert set(serial.timings) == {"physics", "sensing", "control", "activation", "other"}
+    assert serial.timings["physics"] > 0 and serial.seconds > 0
+    # The small world is meant to make things happen: otherwise the comparisons below prove little.
+    assert len(set(serial.fitness)) > 1
+
+
+def test_same_fitness_serial_one_and_two_workers(genomes, serial):
+    for workers in (1, 2):
+        result = _evaluate(genomes, "processes", workers)
+        assert np.array_equal(result.fitness, serial.fitness)
+        assert result.episodes == serial.episodes
+
+
+def test_work_split_is_independent_of_workers_but_results_also_of_chunk_size(genomes, serial):
+    # Units of one genome instead of two: each world and network is computed the same way.
+    assert _evaluate(genomes, chunk_genomes=1).episodes == serial.episodes
+
+
+def test_common_random_numbers_identical_networks_get_identical_fitness(genomes):
+    twin = genomes[4].copy(new_id=99)
+    # Positions 1 and 6 fall in different units; all genomes meet the same scenarios.
+    population = [genomes[3], genomes[4], genomes[0], genomes[1], genomes[2], genomes[5], twin]
+    result = _evaluate(population)
+    assert result.fitness[1] == result.fitness[6]
+    assert result.episodes[1] == result.episodes[6]
+    # A new generation draws new scenarios.
+    other = _evaluate(population, generation=1)
+    assert other.episodes[1] == other.episodes[6]
+    assert other.episodes[1] != result.episodes[1]
+
+
+def test_killed_worker_mid_generation_gives_the_same_fitness(genomes, serial):
+    config = EvaluatorConfig(backend="processes", workers=2, runs=RUNS, chunk_genomes=1, progress=False)
+    with make_evaluator(config, TASK, SIM, 7) as evaluator:
+        dispatcher = evaluator.dispatcher
+        killed = []
+
+        def kill_a_busy_worker():
+            deadline = time.monotonic() + 60
+            while time.monotonic() < deadline and not killed:
+                busy = dispatcher.busy
+                if busy:
+                    os.kill(busy[0].pid, signal.SIGKILL)
+                    killed.append(busy[0].pid)
+                time.sleep(0.002)
+
+        killer = threading.Thread(target=kill_a_busy_worker)
+        killer.start()
+        result = evaluator.evaluate(genomes, 0)
+        killer.join()
+        assert killed and killed[0] not in evaluator.worker_pids()
+        assert dispatcher.replaced == 1
+        assert result.episodes == serial.episodes
+        # The replacement keeps serving the next generation.
+        assert len(evaluator.worker_pids()) == 2
+
+
+def test_scripted_team_cooperation_figures():
+    # Only medium resources: one robot cannot move one (table 2), so every collection is cooperative.
+    task = TaskConfig(name="medium", n_small=0, n_medium=3, n_large=0, n_robots=12, max_steps=150)
+    config = EvaluatorConfig(backend="serial", runs=4, progress=False)
+    with make_evaluator(config, task, SIM, 1) as evaluator:
+        (episodes,) = evaluator.evaluate([forward_genome()], 0).episodes
+    # The same scenarios driven directly with the commands the network gives: full throttle.
+    command = 2 * np.float32(1 / (1 + math.exp(-4.924273))) - 1
+    worlds = WorldBatch([KHEPERA] * 4, scenario_seeds(1, 0, 4), task, SIM)
+    while not worlds.done.all():
+        worlds.observe()
+        worlds.act(np.full((4, task.n_robots, 2), command))
+        worlds.step()
+    assert episodes == worlds.results()
+    assert sum(e.value_collected for e in episodes) > 0
+    for e in episodes:
+        assert all(n >= 2 for n in e.collected_by)
+        assert e.value_cooperative == e.value_collected == 2.0 * len(e.collected_by)
+
+
+def test_non_finite_physics_ends_that_episode_with_a_recorded_failure(monkeypatch, genomes, serial):
+    original = World.step
+    calls = {"n": 0}
+
+    def step(self, substeps, dt):
+        original(self, substeps, dt)
+        calls["n"] += 1
+        if calls["n"] == 25:  # one world, a few control steps into the generation
+            self.robots[0].velocity = (math.nan, math.nan)
+
+    monkeypatch.setattr(World, "step", step)
+    result = _evaluate(genomes)
+    failed = [(g, r) for g, runs in enumerate(result.episodes) for r, e in enumerate(runs) if e.failure]
+    assert len(failed) == 1
+    g, r = failed[0]
+    assert "non-finite" in result.episodes[g][r].failure
+    assert np.isfinite(result.fitness).all()
+    others = [(i, j) for i in range(len(genomes)) for j in range(RUNS) if (i, j) != (g, r)]
+    assert all(result.episodes[i][j] == serial.episodes[i][j] for i, j in others)
+
+
+def test_bad_input_is_refused_before_any_work(genomes):
+    config = EvaluatorConfig(backend="serial", progress=False)
+    evaluator = make_evaluator(config, TASK, SIM, 0)
+    with pytest.raises(ValueError, match="at least one genome"):
+        evaluator.evaluate([], 0)
+    with pytest.raises(ValueError, match="generation"):
+        evaluator.evaluate(genomes, -1)
+    three_outputs = genomes[0].copy()
+    three_outputs.nodes.append(type(three_outputs.nodes[-1])(1000, three_outputs.output_nodes[0].type, 1000))
+    with pytest.raises(ValueError, match="outputs"):
+        evaluator.evaluate([three_outputs], 0)
+    evaluator.close()
+    with pytest.raises(RuntimeError, match="closed"):
+        evaluator.evaluate(genomes, 0)
+    with pytest.raises(ValueError, match="seed"):
+        make_evaluator(config, TASK, SIM, -3)
