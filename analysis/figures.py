@@ -1,5 +1,5 @@
 """Figures 15-17/19 (best fitness against generation), the cooperation curves, and the figure-18 style
-gallery of each group's best morphology, written as PNG files."""
+gallery of each group's best morphology (drawn by ``neatm.morph.draw``), written as PNG files."""
 
 from __future__ import annotations
 
@@ -11,8 +11,8 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-from analysis.draw_morphology import draw_morphology
 from analysis.runs import FINISHED, Group, RunRecord
+from neatm.morph.draw import draw_morphology
 from neatm.sim.morphology import Morphology
 
 
@@ -66,15 +66,14 @@ def curve_figure(groups: dict[Group, list[RunRecord]], metrics: list[tuple[str, 
                 ax.legend(fontsize=8)
             else:
                 ax.text(0.5, 0.5, f"no {metric} logged", ha="center", va="center", transform=ax.transAxes)
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
 
 
 def gallery_figure(items: list[tuple[str, Morphology | None]], path: Path) -> None:
     """Each group's best morphology; a group whose best run has no morphology artifact gets an empty panel."""
     cols = max(1, min(4, len(items)))
     rows = max(1, -(-len(items) // cols))
-    fig = Figure(figsize=(3.2 * cols, 3.8 * rows + 0.4), layout="constrained")
-    fig.suptitle("IR red, ultrasonic blue, bottom sensor grey (cone sizes schematic)", fontsize=9)
+    fig = Figure(figsize=(3.4 * cols, 3.8 * rows), layout="constrained")
     axes = fig.subplots(rows, cols, squeeze=False)
     for ax in axes.flat:
         ax.set_axis_off()
@@ -82,5 +81,6 @@ def gallery_figure(items: list[tuple[str, Morphology | None]], path: Path) -> No
         if morphology is None:
             ax.text(0.5, 0.5, f"{title}\n(no morphology artifact)", ha="center", va="center", fontsize=8)
         else:
-            draw_morphology(ax, morphology, title)
-    fig.savefig(path, dpi=120)
+            draw_morphology(ax, morphology)  # figure 18's drawing, from the NEAT-M package
+            ax.set_title(f"{title}\n{ax.get_title()}", fontsize=8)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
