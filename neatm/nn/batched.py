@@ -14,7 +14,8 @@ become two sparse CSR matrices over that axis, so memory grows with the number o
 
 A cycle is then ``post = sigmoid(c + recurrent_weights @ post)``, one ``addmm`` and one in-place sigmoid;
 the slope is folded into the weights. The first cycle of a stateless call starts from post = 0 and is
-just ``sigmoid(c)``.
+just ``sigmoid(c)``; its last cycle updates only the output rows, since nothing reads the hidden
+nodes afterwards (a stateful call keeps them all).
 
 Feed-forward fast path: a node whose sources all stopped changing stops changing one cycle later, so a
 batch whose active-node links form no cycle reaches its final values after as many passes as its
@@ -51,6 +52,7 @@ class BatchedNetwork:
         bias: torch.Tensor,
         input_weights: torch.Tensor,
         recurrent_weights: torch.Tensor,
+        output_weights: torch.Tensor,
         n_links: int,
         cycles: int,
         passes: int,
@@ -66,6 +68,7 @@ class BatchedNetwork:
         self._bias = bias  # (active nodes, 1): slope * sum of bias-link weights
         self._input_weights = input_weights
         self._recurrent_weights = recurrent_weights
+        self._output_weights = output_weights  # the output rows of recurrent_weights
         self._state: torch.Tensor | None = None  # (active nodes, agents), stateful mode only
 
     @property
@@ -98,7 +101,7 @@ class BatchedNetwork:
                 f"got {tuple(x.shape)}"
             )
         agents = x.shape[1]
-        state = self._state if self.stateful else None
+        state = self._state
         if state is not None and state.shape[1] != agents:
             raise ValueError(
                 f"stateful network holds state for {state.shape[1]} agents, got {agents}; call reset() first"
@@ -106,18 +109,27 @@ class BatchedNetwork:
         # (G, A, M) -> (G * M, A): one row per (genome, input column), matching input_weights' columns.
         columns = x[:, :, : self.max_inputs].transpose(1, 2).reshape(-1, agents)
         c = torch.addmm(self._bias.expand(-1, agents), self._input_weights, columns)
-        passes = self.passes
-        if state is None:
-            post = torch.sigmoid(c)
-            passes -= 1
-        else:
-            post = state
-        for _ in range(passes):
-            post = torch.addmm(c, self._recurrent_weights, post).sigmoid_()
+        n_out = self.n_genomes * self.n_outputs
         if self.stateful:
+            post = torch.sigmoid(c) if state is None else self._cycle(c, self._recurrent_weights, state)
+            for _ in range(self.passes - 1):
+                post = self._cycle(c, self._recurrent_weights, post)
             self._state = post
-        g, o = self.n_genomes, self.n_outputs
-        return post[: g * o].view(g, o, agents).transpose(1, 2).contiguous()
+            out = post[:n_out]
+        elif self.passes == 1:
+            out = torch.sigmoid(c[:n_out])
+        else:
+            post = torch.sigmoid(c)
+            for _ in range(self.passes - 2):
+                post = self._cycle(c, self._recurrent_weights, post)
+            # Nothing reads the hidden nodes after the last pass: compute the outputs only.
+            out = self._cycle(c[:n_out], self._output_weights, post)
+        return out.view(self.n_genomes, self.n_outputs, agents).transpose(1, 2).contiguous()
+
+    @staticmethod
+    def _cycle(c: torch.Tensor, weights: torch.Tensor, post: torch.Tensor) -> torch.Tensor:
+        """One synchronous update of the rows of ``weights``: sigmoid(c + weights @ post)."""
+        return torch.addmm(c, weights, post).sigmoid_()
 
 
 def compile_genomes(
@@ -206,17 +218,20 @@ def compile_genomes(
                 active_weight.append(weight)
 
     n_nodes = next_hidden
+    n_out = n_genomes * n_outputs
     bias = np.zeros(n_nodes)
     np.add.at(bias, np.asarray(bias_target, dtype=np.int64), bias_weight)
     active_source_arr = np.asarray(active_source, dtype=np.int64)
     active_target_arr = np.asarray(active_target, dtype=np.int64)
+    active_weight_arr = np.asarray(active_weight, dtype=np.float64)
+    into_output = active_target_arr < n_out
 
-    def csr(rows: list[int], cols: list[int], weights: list[float], n_cols: int) -> torch.Tensor:
+    def csr(rows, cols, weights, n_rows: int, n_cols: int) -> torch.Tensor:
         # Sum in float64, round once: duplicate (source, target) links add up, as in the reference.
         matrix = torch.sparse_coo_tensor(
             torch.tensor(np.array([rows, cols], dtype=np.int64).reshape(2, -1)),
-            torch.tensor(weights, dtype=torch.float64),
-            (n_nodes, n_cols),
+            torch.tensor(np.asarray(weights, dtype=np.float64)),
+            (n_rows, n_cols),
             check_invariants=True,
         ).coalesce()
         with warnings.catch_warnings():
@@ -229,8 +244,15 @@ def compile_genomes(
         max_inputs=max_inputs,
         n_outputs=n_outputs,
         bias=torch.tensor(bias, dtype=dtype, device=device).unsqueeze(1),
-        input_weights=csr(input_target, input_source, input_weight, n_genomes * max_inputs),
-        recurrent_weights=csr(active_target, active_source, active_weight, n_nodes),
+        input_weights=csr(input_target, input_source, input_weight, n_nodes, n_genomes * max_inputs),
+        recurrent_weights=csr(active_target_arr, active_source_arr, active_weight_arr, n_nodes, n_nodes),
+        output_weights=csr(
+            active_target_arr[into_output],
+            active_source_arr[into_output],
+            active_weight_arr[into_output],
+            n_out,
+            n_nodes,
+        ),
         n_links=len(bias_weight) + len(input_weight) + len(active_weight),
         cycles=cycles,
         passes=_passes_needed(active_source_arr, active_target_arr, n_nodes, cycles),
