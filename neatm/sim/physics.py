@@ -187,11 +187,17 @@ class World:
         for _ in range(substeps):
             step(dt)
 
-    def attach(self, robot: int, resource: int, point: tuple[float, float]) -> None:
-        """Join a robot to a resource at a world point (the pickup heuristic's joint)."""
-        joint = pymunk.PivotJoint(self.robots[robot], self.resources[resource], point)
+    def attach(self, robot: int, resource: int) -> None:
+        """Join a robot to a resource (the pickup heuristic's joint).
+
+        The report does not say which joint; neatm uses a tow bar between the two centres (a PinJoint at
+        the current distance): it transmits pulls and pushes but no torque, so the robot can turn on the
+        spot and several robots' pulls add up without twisting the resource. The joined pair does not
+        collide: the bar keeps them apart, and contact friction would stop the robot turning.
+        """
+        joint = pymunk.PinJoint(self.robots[robot], self.resources[resource])
         joint.max_force = self.sim.pickup_max_force
-        joint.collide_bodies = True
+        joint.collide_bodies = False
         self.space.add(joint)
         self.joints[(robot, resource)] = joint
 

@@ -305,7 +305,5 @@ class WorldBatch:
         )  # fmt: skip
         for w, r in zip(*np.nonzero(self._pickup >= 0), strict=True):
             m = int(self._pickup[w, r])
-            x, y, h = self._state[w, r, :3]
-            rim = self.sim.robot_radius
-            self.worlds[w].attach(int(r), m, (x + rim * math.cos(h), y + rim * math.sin(h)))
+            self.worlds[w].attach(int(r), m)
             self.attached[w, r] = m
