@@ -163,3 +163,25 @@ def test_saved_population_loads_with_its_sensors(tmp_path):
     assert [g.links for g in loaded.ask()] == [g.links for g in pop.ask()]
     with pytest.raises(ValueError, match="different NEATConfig"):
         load_population(path, "neatm", NEATConfig(population_size=20, c3=0.5), morph)
+
+
+def test_grown_genomes_feed_each_sensor_column_to_its_node_in_the_batched_network():
+    torch = pytest.importorskip("torch")
+    from neatm.neat.activation import activate
+    from neatm.nn import compile_genomes
+
+    morph = MorphConfig()
+    morph.operators.add_sensor, morph.operators.add_node = 0.3, 0.2  # inputs added after hidden nodes
+    pop = make_population("neatm", NEATConfig(population_size=30), morph, seed=4)
+    rng = np.random.default_rng(0)
+    for _ in range(8):
+        genomes = pop.ask()
+        pop.tell(rng.random(len(genomes)))
+    genomes = pop.genomes
+    assert len({g.n_inputs for g in genomes}) > 1 and any(g.hidden_nodes for g in genomes)
+    net = compile_genomes(genomes)
+    x = rng.random((len(genomes), 3, net.max_inputs)).astype(np.float32)
+    out = net.activate(torch.from_numpy(x)).numpy()
+    for i, g in enumerate(genomes):
+        assert morphology_of(g).n_inputs == g.n_inputs  # the simulator's columns are the genome's inputs
+        np.testing.assert_allclose(out[i], activate(g, x[i, :, : g.n_inputs])[0], atol=1e-5)
