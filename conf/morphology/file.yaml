@@ -1,3 +1,2 @@
-# A morphology JSON file, e.g. one `python -m analysis.select_morphology` wrote:
+# A morphology JSON file, e.g. one `python -m analysis.select_morphology` wrote; the path is mandatory:
 #   morphology=file morphology.name=morphologies/exp2-best.json
-name: ???

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import MISSING, DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from neatm.evaluate.config import EvaluatorConfig
@@ -32,9 +32,12 @@ class ConfigError(ValueError):
 class MorphologyChoice:
     #: ``khepera``, ``minimal`` or the path of a morphology JSON file. The fixed morphology of ``neat``,
     #: the starting one of ``neatm`` (conf/method/neatm.yaml passes it to ``morph.start_morphology``).
-    name: str = "khepera"
+    #: Mandatory (conf/morphology/*.yaml set it), so ``morphology=file`` without a path is refused.
+    name: str = MISSING
 
     def __post_init__(self) -> None:
+        # MISSING passes here: OmegaConf builds the schema from a default instance, and refuses a
+        # still-missing name itself when the config becomes an object.
         if not self.name.strip():
             raise ValueError("morphology.name must be khepera, minimal or a morphology JSON file")
 

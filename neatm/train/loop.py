@@ -1,8 +1,8 @@
 """One evolution run: config -> population + evaluator + tracker -> ask/evaluate/tell/log/checkpoint.
 
 The loop owns the order of side effects that makes a run resumable without losing or repeating a
-generation: after ``tell``, the checkpoint is written locally (atomically), then copied to MLflow, then
-the generation's metrics are logged. MLflow's metrics therefore never run ahead of its checkpoint, and a
+generation: after ``tell``, a new best is written, then the checkpoint locally (atomically), then it is
+copied to MLflow, then the generation's metrics are logged. MLflow's metrics therefore never run ahead of its checkpoint, and a
 resume logs whatever generations its checkpoint holds that the store lacks.
 """
 
@@ -118,10 +118,13 @@ def train(
     """
     output_dir = Path(output_dir)
     output_dir.mkdir(parents=True, exist_ok=True)
-    tracker = MlflowTracker(config.tracking) if config.tracking.enabled else None
-
+    # The tracker (which creates the store) comes after every check that can refuse the run, unless
+    # the run to resume must be looked up in the store.
+    tracker = None
     resumed: Checkpoint | None = None
     if config.resume is not None:
+        if config.tracking.enabled and not Path(config.resume).exists():
+            tracker = MlflowTracker(config.tracking)
         resumed = load_resume_checkpoint(config.resume, tracker)
         # The run's own configuration comes from its checkpoint; where it runs and where it reports
         # (evaluator backend and workers, tracking) from this invocation: neither changes the results.
@@ -130,7 +133,6 @@ def train(
         config = stored
     get_morphology(config.morphology.name)  # a missing or malformed file fails before any work
 
-    run = Run(config, output_dir, tracker)
     hooks = population_hooks(config.method, config.neat, config.morph)
     if resumed is None:
         seed = np.random.SeedSequence(config.seed, spawn_key=(EVOLUTION_STREAM,))
@@ -140,29 +142,14 @@ def train(
         population = Population.from_state(resumed.population, **hooks)
         state = resumed
         state.config = to_container(config)
-
-    (output_dir / "config.yaml").write_text(yaml.safe_dump(state.config, sort_keys=False))
-    if tracker is not None:
-        if resumed is not None and resumed.run_id is not None:
-            tracker.reopen(resumed.run_id)
-            logged = tracker.logged_generations()
-            for g, metrics in enumerate(state.history):
-                if g not in logged:
-                    tracker.log_metrics(metrics, step=g)
-        else:
-            name = config.tracking.run_name or f"{config.experiment}-{config.method}-s{config.seed}"
-            state.run_id = tracker.start(run_tags(config, sweep), state.config, run_name=name)
-            tracker.log_artifact(output_dir / "config.yaml")
-    where = f" (MLflow run {state.run_id} at {tracker.uri})" if tracker is not None else ""
-    _print(
-        f"neatm.train: {config.experiment} x {config.method}, seed {config.seed}, scale {config.scale}, "
-        f"{'resuming at generation ' + str(state.generation) if resumed else 'starting'}{where}; "
-        f"output in {output_dir}"
-    )
+    if tracker is None and config.tracking.enabled:
+        tracker = MlflowTracker(config.tracking)
+    run = Run(config, output_dir, tracker)
 
     evaluator = make_evaluator(config.evaluator, config.task, config.sim, config.seed)
     status = "FAILED"
     try:
+        start_tracking(run, state, resumed is not None, sweep)
         while state.generation < config.generations and not state.converged:
             generation = state.generation
             started = time.perf_counter()
@@ -192,12 +179,12 @@ def train(
             state.history.append(metrics)
             state.generation = generation + 1
             state.population = population.state_dict()
+            if improved:  # before the checkpoint: a resume redoes (and rewrites) a half-recorded one
+                run.write_best(population, generation)
             state.save(run.checkpoint_path)
             if tracker is not None:
                 tracker.log_artifact(run.checkpoint_path, "checkpoint")
                 tracker.log_metrics(metrics, step=generation)
-            if improved:
-                run.write_best(population, generation)
             _print(
                 f"generation {generation + 1}/{config.generations}: best {metrics['best_fitness']:.2f} "
                 f"mean {metrics['mean_fitness']:.2f} best-so-far {metrics['best_so_far']:.2f} "
@@ -218,6 +205,29 @@ def train(
             tracker.finish(status)
     return TrainResult(
         state.run_id, state.generation, state.best_fitness, state.converged, output_dir, run.checkpoint_path
+    )
+
+
+def start_tracking(run: Run, state: Checkpoint, resuming: bool, sweep: str | None) -> None:
+    """Write config.yaml; open the MLflow run (a new one, or the resumed one with its gaps filled)."""
+    config, tracker = run.config, run.tracker
+    (run.output_dir / "config.yaml").write_text(yaml.safe_dump(state.config, sort_keys=False))
+    if tracker is not None:
+        if resuming and state.run_id is not None:
+            tracker.reopen(state.run_id)
+            logged = tracker.logged_generations()
+            for g, metrics in enumerate(state.history):
+                if g not in logged:
+                    tracker.log_metrics(metrics, step=g)
+        else:
+            name = config.tracking.run_name or f"{config.experiment}-{config.method}-s{config.seed}"
+            state.run_id = tracker.start(run_tags(config, sweep), state.config, run_name=name)
+            tracker.log_artifact(run.output_dir / "config.yaml")
+    where = f" (MLflow run {state.run_id} at {tracker.uri})" if tracker is not None else ""
+    _print(
+        f"neatm.train: {config.experiment} x {config.method}, seed {config.seed}, scale {config.scale}, "
+        f"{'resuming at generation ' + str(state.generation) if resuming else 'starting'}{where}; "
+        f"output in {run.output_dir}"
     )
 
 
