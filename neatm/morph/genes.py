@@ -8,13 +8,11 @@ translation step. Input 0 is the bottom (target-area) sensor: it has no position
 
 from __future__ import annotations
 
-import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from neatm.neat.genome import Genome, NodeGene, NodeType
+from neatm.neat.serialization import write_json
 from neatm.sim.morphology import Morphology, MorphologyError, Sensor
 
 _SENSOR_KEYS = {"type", "bearing", "orientation"}
@@ -85,14 +83,5 @@ def with_morphology(genome: Genome, morphology: Morphology) -> Genome:
 def save_morphology(genome: Genome, path: str | Path, name: str = "") -> Morphology:
     """Write a genome's morphology as the simulator's JSON (atomically), for replay or the fixed method."""
     morphology = morphology_of(genome, name=name or f"genome-{genome.id}")
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            json.dump(morphology.to_dict(), f, indent=2)
-            f.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    write_json(path, morphology.to_dict())
     return morphology
