@@ -7,6 +7,9 @@ reference activation looped over genomes and agents, (c) neat-python's Recurrent
 same way (reset, then one activate per Encog cycle: its activate is one synchronous update). All three
 are checked to give the same outputs before they are timed.
 
+Times are CPU seconds of this process (``time.process_time``) with torch on one thread: the machine is
+shared, and CPU time is what one core spends, whatever else runs beside it.
+
     python benchmarks/activation.py [--genomes 100] [--agents 100] [--seed 0]
 """
 
@@ -19,49 +22,40 @@ import time
 import numpy as np
 import torch
 
+from neatm.neat import (
+    AddLink,
+    AddNode,
+    Genome,
+    InnovationTable,
+    NEATConfig,
+    NodeType,
+    ReproductionContext,
+    minimal_genome,
+)
 from neatm.neat.activation import STEEPENED_SLOPE, activate
-from neatm.neat.genome import Genome, LinkGene, NodeGene, NodeType
 from neatm.nn import compile_genomes
 
 CYCLES = 4
+N_OUTPUTS = 2  # the two wheels
 STEPS_PER_EPISODE = 10_000  # report, table 12
 
 
-def evolved_genome(
-    rng: np.random.Generator, genome_id: int, n_inputs: int, n_outputs: int, n_hidden: int, n_links: int
-) -> Genome:
-    """A genome of the given size, shaped as NEAT grows one: splits add hidden nodes, add-link the rest.
+def evolved_genome(ctx: ReproductionContext, n_inputs: int, n_hidden: int, n_links: int) -> Genome:
+    """A genome of the given size grown with the NEAT core's operators from a minimal genome.
 
-    Add-link draws any source and any output or hidden target, so recurrent links and self-loops come
-    in at their natural rate; ``n_links`` counts the disabled links the splits leave behind.
+    Add-link first wires the inputs, add-node then splits links until ``n_hidden`` hidden nodes exist,
+    add-link fills up to ``n_links`` links (disabled split links included). Add-link draws any source
+    and any output or hidden target, so recurrent links and self-loops come in at their natural rate.
     """
-    nodes = [NodeGene(n_inputs, NodeType.BIAS, 0)]
-    nodes += [NodeGene(k, NodeType.INPUT, k + 1) for k in range(n_inputs)]
-    nodes += [NodeGene(n_inputs + 1 + j, NodeType.OUTPUT, n_inputs + 1 + j) for j in range(n_outputs)]
-    links: list[LinkGene] = []
-    pairs: set[tuple[int, int]] = set()
-
-    def add_link(source: int, target: int, weight: float) -> None:
-        links.append(LinkGene(len(links), source, target, weight))
-        pairs.add((source, target))
-
-    for j in range(n_outputs):
-        add_link(int(rng.integers(n_inputs)), n_inputs + 1 + j, rng.uniform(-1, 1))
-    for _ in range(n_hidden):
-        enabled = [lk for lk in links if lk.enabled]
-        old = enabled[rng.integers(len(enabled))]
-        old.enabled = False
-        new_id = len(nodes) + 1000
-        nodes.append(NodeGene(new_id, NodeType.HIDDEN, new_id))
-        add_link(old.source, new_id, old.weight)
-        add_link(new_id, old.target, 1.0)  # Encog's add-node: the out-link gets the top of the range
-    sources = [n.id for n in nodes]
-    targets = [n.id for n in nodes if n.type in (NodeType.OUTPUT, NodeType.HIDDEN)]
-    while len(links) < n_links:
-        source, target = sources[rng.integers(len(sources))], targets[rng.integers(len(targets))]
-        if (source, target) not in pairs:
-            add_link(source, target, rng.uniform(-1, 1))
-    return Genome(genome_id, nodes, links)
+    add_link, add_node = AddLink(), AddNode()
+    genome = minimal_genome(n_inputs, N_OUTPUTS)
+    while len(genome.links) < n_inputs:
+        genome = add_link([genome], ctx)
+    while len(genome.hidden_nodes) < n_hidden:
+        genome = add_node([genome], ctx)
+    while len(genome.links) < n_links:
+        genome = add_link([genome], ctx)
+    return genome
 
 
 def neat_python_network(genome: Genome, slope: float):
@@ -91,23 +85,16 @@ def neat_python_network(genome: Genome, slope: float):
     )
 
 
-def rate(n_activations: int, seconds: float) -> float:
-    return n_activations / seconds
-
-
-def time_batched(net, x: np.ndarray, min_seconds: float = 1.0) -> float:
-    """Seconds per call, the best of a few timed bursts (the machine is shared and noisy)."""
+def cpu_seconds_per_call(net, x: np.ndarray, min_seconds: float = 1.0) -> float:
+    """Mean CPU seconds per ``net.activate(x)`` over at least ``min_seconds`` of calls, after a warm-up."""
     for _ in range(10):
         net.activate(x)
-    best = math.inf
-    deadline = time.perf_counter() + min_seconds
-    while time.perf_counter() < deadline or best == math.inf:
-        calls = 50
-        start = time.perf_counter()
-        for _ in range(calls):
-            net.activate(x)
-        best = min(best, (time.perf_counter() - start) / calls)
-    return best
+    calls = 0
+    start = time.process_time()
+    while (elapsed := time.process_time() - start) < min_seconds or calls < 20:
+        net.activate(x)
+        calls += 1
+    return elapsed / calls
 
 
 def main() -> None:
@@ -119,11 +106,11 @@ def main() -> None:
     torch.set_num_threads(1)
 
     rng = np.random.default_rng(args.seed)
+    ids = iter(range(args.genomes * 1000))
+    ctx = ReproductionContext(rng, InnovationTable(1000, 1000), NEATConfig(), 0, lambda: next(ids))
     genomes = [
-        evolved_genome(
-            rng, i, int(rng.integers(8, 13)), 2, int(rng.integers(5, 11)), int(rng.integers(30, 61))
-        )
-        for i in range(args.genomes)
+        evolved_genome(ctx, int(rng.integers(8, 13)), int(rng.integers(5, 11)), int(rng.integers(30, 61)))
+        for _ in range(args.genomes)
     ]
     width = max(g.n_inputs for g in genomes)
     x = rng.uniform(0, 1, (args.genomes, args.agents, width)).astype(np.float32)
@@ -138,9 +125,9 @@ def main() -> None:
 
     compile_s = []
     for _ in range(5):
-        start = time.perf_counter()
+        start = time.process_time()
         net = compile_genomes(genomes, cycles=CYCLES)
-        compile_s.append(time.perf_counter() - start)
+        compile_s.append(time.process_time() - start)
     compile_ms = 1e3 * float(np.median(compile_s))
     print(
         f"compiled form: {net.n_nodes} output/hidden nodes, {net.n_links} links, {net.passes} passes per call"
@@ -153,16 +140,16 @@ def main() -> None:
     )
     print(f"max |batched - reference| = {np.abs(batched_out - reference_out).max():.2e}")
 
-    per_call = time_batched(net, x)
-    batched_rate = rate(n_act, per_call)
+    per_call = cpu_seconds_per_call(net, x)
+    batched_rate = n_act / per_call
     print(f"(a) batched:     {batched_rate:12,.0f} activations/s  ({1e6 * per_call:.0f} us per call)")
 
-    start = time.perf_counter()
+    start = time.process_time()
     for i, g in enumerate(genomes):
         columns = x[i, :, : g.n_inputs]
         for a in range(args.agents):
             activate(g, columns[a], cycles=CYCLES)
-    reference_rate = rate(n_act, time.perf_counter() - start)
+    reference_rate = n_act / (time.process_time() - start)
     print(f"(b) reference:   {reference_rate:12,.0f} activations/s  (looped over genomes and agents)")
 
     try:
@@ -173,7 +160,7 @@ def main() -> None:
     else:
         networks = [neat_python_network(g, STEEPENED_SLOPE) for g in genomes]
         checked = 0.0
-        start = time.perf_counter()
+        start = time.process_time()
         for i, (g, network) in enumerate(zip(genomes, networks, strict=True)):
             columns = x[i, :, : g.n_inputs].tolist()
             for a in range(args.agents):
@@ -181,7 +168,7 @@ def main() -> None:
                 for _ in range(CYCLES):
                     out = network.activate(columns[a])
                 checked = max(checked, float(np.abs(np.subtract(out, reference_out[i, a])).max()))
-        neat_python_rate = rate(n_act, time.perf_counter() - start)
+        neat_python_rate = n_act / (time.process_time() - start)
         print(
             f"(c) neat-python: {neat_python_rate:12,.0f} activations/s  (RecurrentNetwork looped the same "
             f"way; max |neat-python - reference| = {checked:.2e})"
@@ -196,10 +183,10 @@ def main() -> None:
     )
     for genomes_in_call, agents in [(25, 100), (100, 20), (1, 100)]:
         small = compile_genomes(genomes[:genomes_in_call], cycles=CYCLES)
-        t = time_batched(small, x[:genomes_in_call, :agents], min_seconds=0.3)
+        t = cpu_seconds_per_call(small, x[:genomes_in_call, :agents], min_seconds=0.3)
         print(
             f"    other call shapes: {genomes_in_call:3d} genomes x {agents:3d} agents: "
-            f"{1e6 * t:6.0f} us per call, {rate(genomes_in_call * agents, t):12,.0f} activations/s"
+            f"{1e6 * t:6.0f} us per call, {genomes_in_call * agents / t:12,.0f} activations/s"
         )
     vs_reference = batched_rate / reference_rate
     vs_neat_python = "na" if neat_python_rate is None else f"{batched_rate / neat_python_rate:.0f}"
