@@ -1,11 +1,15 @@
 """``python -m analysis.compare``: the report's tables 13-16 and figures 15-19 from the MLflow store.
 
-Reads the training runs of one MLflow experiment (optionally one sweep), groups them by (experiment,
-method, morphology) and writes to --out: ``summary.csv`` (table 13/15), ``pvalues.csv`` (table 14/16),
-``tables.md`` (both, Markdown), ``fitness.png`` (figures 15-17/19), ``cooperation.png``, ``gallery.png``
-(figure 18 style) and ``notes.md`` (every run left out and every statistic that could not be computed).
-The same files are logged as an MLflow run of their own (tag ``kind=analysis``) with the p-values as
-metrics, so the analysis shows in the UI beside the runs it summarises.
+Reads the training runs of one MLflow experiment (optionally some sweeps or methods), groups them by
+(experiment, method, morphology) and writes to --out: ``summary.csv`` (table 13/15), ``pvalues.csv``
+(table 14/16: every pair of groups within an experiment), ``tables.md`` (both, Markdown, with the notes),
+``fitness.png`` (figures 15-17/19), ``cooperation.png``, ``gallery.png`` (figure 18 style) and
+``notes.md`` (every run left out and every statistic that could not be computed). The same files are
+logged as an MLflow run of their own (tag ``kind=analysis``) with the p-values as metrics, so the
+analysis shows in the UI beside the runs it summarises.
+
+Tables 13/14: ``--sweep report-grid``. Tables 15/16 (Khepera against the evolved morphologies):
+``--sweep report-grid --sweep fixed-morphology --method neat``.
 """
 
 from __future__ import annotations
@@ -18,16 +22,17 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from mlflow.entities import Metric, Param, RunTag
+from mlflow.entities import Metric, Param
 from mlflow.tracking import MlflowClient
 
 from analysis.figures import curve_figure, gallery_figure
 from analysis.runs import (
-    DEFAULT_EXPERIMENT,
     AnalysisError,
     Group,
     Notes,
+    Query,
     RunRecord,
+    add_query_arguments,
     best_run,
     by_group,
     experiment_id,
@@ -83,21 +88,13 @@ def gallery_items(
     return items
 
 
-def analyse(
-    client: MlflowClient,
-    experiment: str,
-    out: Path,
-    sweep: str | None = None,
-    include_running: bool = False,
-    log: bool = True,
-) -> Analysis:
+def analyse(client: MlflowClient, query: Query, out: Path, log: bool = True) -> Analysis:
     notes = Notes()
-    records = load_runs(client, experiment, sweep, include_running, notes)
+    records = load_runs(client, query, notes)
     out.mkdir(parents=True, exist_ok=True)
     if not records:
         (out / "notes.md").write_text(notes.markdown())
-        scope = f"experiment {experiment!r}" + (f", sweep {sweep!r}" if sweep else "")
-        raise AnalysisError(f"no usable training runs in {scope}; see {out / 'notes.md'}")
+        raise AnalysisError(f"no usable training runs in {query}; see {out / 'notes.md'}")
     groups = by_group(records)
     summary, pvalues = summary_rows(groups, notes), pvalue_rows(groups, notes)
 
@@ -112,7 +109,8 @@ def analyse(
     files.append(out / "gallery.png")
     # Written last so that they carry every note, the gallery's included.
     (out / "tables.md").write_text(
-        markdown(summary, SUMMARY_COLUMNS, "Best fitness per run (tables 13/15)")
+        f"# Analysis of {query}\n\n"
+        + markdown(summary, SUMMARY_COLUMNS, "Best fitness per run (tables 13/15)")
         + "\n"
         + markdown(pvalues, PVALUE_COLUMNS, "Two-sided t-test p-values (tables 14/16)")
         + "\n"
@@ -123,18 +121,17 @@ def analyse(
 
     result = Analysis(summary, pvalues, notes, files)
     if log:
-        result.run_id = log_analysis(client, experiment, sweep, include_running, result, len(records))
+        result.run_id = log_analysis(client, query, result, len(records))
     return result
 
 
-def log_analysis(
-    client: MlflowClient, experiment: str, sweep: str | None, include_running: bool, result: Analysis, n: int
-) -> str:
-    tags = {"kind": "analysis", "mlflow.runName": "analysis" + (f"-{sweep}" if sweep else "")}
-    if sweep:
-        tags["sweep"] = sweep
-    run = client.create_run(experiment_id(client, experiment), tags=tags)
-    run_id = run.info.run_id
+def log_analysis(client: MlflowClient, query: Query, result: Analysis, n_runs: int) -> str:
+    """The analysis as an MLflow run beside the training runs: files as artifacts, p-values as metrics."""
+    name = "analysis" + "".join(f"-{s}" for s in query.sweeps)
+    tags = {"kind": "analysis", "mlflow.runName": name}
+    if len(query.sweeps) == 1:
+        tags["sweep"] = query.sweeps[0]
+    run_id = client.create_run(experiment_id(client, query.experiment), tags=tags).info.run_id
     metrics = [
         Metric(metric_key(kind, r["experiment"], r["a"], r["b"]), r[f"{kind}_p"], 0, 0)
         for r in result.pvalues
@@ -142,26 +139,23 @@ def log_analysis(
         if not math.isnan(r[f"{kind}_p"])
     ]
     params = [
-        Param("sweep", sweep or ""),
-        Param("include_running", str(include_running)),
-        Param("runs", str(n)),
+        Param("sweeps", ",".join(query.sweeps)),
+        Param("methods", ",".join(query.methods)),
+        Param("include_running", str(query.include_running)),
+        Param("runs", str(n_runs)),
+        Param("notes", str(len(result.notes.lines))),
     ]
-    client.log_batch(
-        run_id, metrics=metrics, params=params, tags=[RunTag("notes", str(len(result.notes.lines)))]
-    )
+    client.log_batch(run_id, metrics=metrics, params=params)
     for path in result.files:
         client.log_artifact(run_id, str(path))
     client.set_terminated(run_id)
     return run_id
 
 
-def parse_args(argv: list[str] | None) -> argparse.Namespace:
+def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, Query]:
     p = argparse.ArgumentParser(prog="python -m analysis.compare", description=__doc__.split("\n\n")[0])
-    p.add_argument(
-        "--tracking-uri", help="MLflow store (default: $MLFLOW_TRACKING_URI or sqlite:///mlflow.db)"
-    )
-    p.add_argument("--experiment", default=DEFAULT_EXPERIMENT, help="MLflow experiment name (default: neatm)")
-    p.add_argument("--sweep", help="only runs tagged with this sweep id")
+    add_query_arguments(p)
+    p.add_argument("--method", action="append", default=[], help="only this method (repeatable)")
     p.add_argument(
         "--out", type=Path, default=Path("analysis-out"), help="output folder (default: analysis-out)"
     )
@@ -172,15 +166,19 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     args = p.parse_args(argv)
     if args.out.exists() and not args.out.is_dir():
         p.error(f"--out {args.out} exists and is not a folder")
-    return args
+    try:
+        query = Query(args.experiment, tuple(args.sweep), tuple(args.method), args.include_running)
+    except AnalysisError as e:
+        p.error(str(e))
+    return args, query
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = parse_args(argv)
+    args, query = parse_args(argv)
     os.environ.setdefault("MLFLOW_ENABLE_ARTIFACTS_PROGRESS_BAR", "false")  # keep the report readable
     client = MlflowClient(tracking_uri=tracking_uri(args.tracking_uri))
     try:
-        result = analyse(client, args.experiment, args.out, args.sweep, args.include_running, not args.no_log)
+        result = analyse(client, query, args.out, log=not args.no_log)
     except AnalysisError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1

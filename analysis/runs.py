@@ -6,6 +6,7 @@ left out with a note saying why, so a partly finished study is summarised rather
 
 from __future__ import annotations
 
+import argparse
 import os
 import tempfile
 from collections.abc import Iterable
@@ -83,12 +84,47 @@ def tracking_uri(explicit: str | None) -> str:
     return explicit or os.environ.get("MLFLOW_TRACKING_URI") or DEFAULT_TRACKING_URI
 
 
-def sweep_filter(sweep: str | None) -> str:
-    if sweep is None:
-        return ""
-    if "'" in sweep or '"' in sweep:
-        raise AnalysisError(f"--sweep {sweep!r}: a sweep id cannot contain quotes")
-    return f"tags.sweep = '{sweep}'"
+@dataclass(frozen=True)
+class Query:
+    """Which training runs to read: one MLflow experiment, optionally some sweeps and methods."""
+
+    experiment: str = DEFAULT_EXPERIMENT
+    #: Runs tagged with any of these sweep ids (the report's table 15 sets the grid's Khepera runs beside
+    #: the fixed-morphology sweep's); empty: every run.
+    sweeps: tuple[str, ...] = ()
+    #: Only these methods; empty: every method.
+    methods: tuple[str, ...] = ()
+    #: Count runs still going, with their best so far.
+    include_running: bool = False
+
+    def __post_init__(self) -> None:
+        for sweep in self.sweeps:
+            if not sweep or "'" in sweep or '"' in sweep:
+                raise AnalysisError(f"sweep id {sweep!r}: must be non-empty and without quotes")
+
+    def filters(self) -> list[str]:
+        return [f"tags.sweep = '{s}'" for s in self.sweeps] or [""]
+
+    def __str__(self) -> str:
+        parts = [f"MLflow experiment {self.experiment!r}"]
+        if self.sweeps:
+            parts.append("sweep " + " or ".join(map(repr, self.sweeps)))
+        if self.methods:
+            parts.append("method " + " or ".join(self.methods))
+        return ", ".join(parts)
+
+
+def add_query_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options every analysis command shares: which store, which MLflow experiment, which sweeps."""
+    parser.add_argument(
+        "--tracking-uri", help="MLflow store (default: $MLFLOW_TRACKING_URI, else sqlite:///mlflow.db)"
+    )
+    parser.add_argument(
+        "--experiment", default=DEFAULT_EXPERIMENT, help="MLflow experiment name (default: neatm)"
+    )
+    parser.add_argument(
+        "--sweep", action="append", default=[], help="only runs with this sweep tag (repeatable: any of them)"
+    )
 
 
 def experiment_id(client: MlflowClient, name: str) -> str:
@@ -133,18 +169,13 @@ def _short(run: Run) -> str:
     )
 
 
-def load_runs(
-    client: MlflowClient,
-    experiment: str,
-    sweep: str | None = None,
-    include_running: bool = False,
-    notes: Notes | None = None,
-) -> list[RunRecord]:
-    """The usable training runs of an MLflow experiment (analysis runs of our own are skipped)."""
+def load_runs(client: MlflowClient, query: Query, notes: Notes | None = None) -> list[RunRecord]:
+    """The usable training runs a query selects (analysis runs of our own are skipped)."""
     notes = notes if notes is not None else Notes()
-    exp_id = experiment_id(client, experiment)
+    exp_id = experiment_id(client, query.experiment)
     records = []
-    for run in search_all(client, exp_id, sweep_filter(sweep)):
+    # One search per sweep: each run carries one sweep tag, so the searches do not overlap.
+    for run in (r for f in query.filters() for r in search_all(client, exp_id, f)):
         tags, status = run.data.tags, run.info.status
         if tags.get("kind") == "analysis":
             continue
@@ -155,7 +186,9 @@ def load_runs(
         if status in FAILED_STATES:
             notes.add(f"{_short(run)}: left out, status {status}")
             continue
-        if status in RUNNING_STATES and not include_running:
+        if query.methods and tags["method"] not in query.methods:
+            continue
+        if status in RUNNING_STATES and not query.include_running:
             notes.add(f"{_short(run)}: left out, still {status} (use --include-running for its best so far)")
             continue
         curves = {key: curve(client, run.info.run_id, key) for key in CURVE_METRICS}

@@ -17,10 +17,11 @@ from pathlib import Path
 from mlflow.tracking import MlflowClient
 
 from analysis.runs import (
-    DEFAULT_EXPERIMENT,
     AnalysisError,
     Notes,
+    Query,
     RunRecord,
+    add_query_arguments,
     fetch_morphology,
     load_runs,
     tracking_uri,
@@ -37,24 +38,14 @@ class Selection:
     notes: Notes
 
 
-def select(
-    client: MlflowClient,
-    case: str,
-    experiment: str = DEFAULT_EXPERIMENT,
-    sweep: str | None = None,
-    name: str | None = None,
-) -> Selection:
+def select(client: MlflowClient, case: str, query: Query, name: str | None = None) -> Selection:
+    """The best NEAT-M morphology among the runs of ``case`` (an experiment tag) that ``query`` selects."""
     notes = Notes()
-    runs = [
-        r
-        for r in load_runs(client, experiment, sweep, notes=notes)
-        if r.group.experiment == case and r.group.method == NEATM
-    ]
+    query = replace(query, methods=(NEATM,))
+    runs = [r for r in load_runs(client, query, notes) if r.group.experiment == case]
     if not runs:
         raise AnalysisError(
-            f"no usable {NEATM} runs of {case!r} in MLflow experiment {experiment!r}"
-            + (f", sweep {sweep!r}" if sweep else "")
-            + "".join(f"\n  {line}" for line in notes.lines)
+            f"no usable {NEATM} runs of {case!r} in {query}" + "".join(f"\n  {line}" for line in notes.lines)
         )
     for run in sorted(runs, key=lambda r: r.final_best, reverse=True):
         morphology = fetch_morphology(client, run, notes)
@@ -66,7 +57,7 @@ def select(
     )
 
 
-def parse_args(argv: list[str] | None) -> argparse.Namespace:
+def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, Query]:
     p = argparse.ArgumentParser(
         prog="python -m analysis.select_morphology", description=__doc__.split("\n\n")[0]
     )
@@ -74,26 +65,26 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         "--case", required=True, help="the report's experiment, the runs' experiment tag (e.g. exp2)"
     )
     p.add_argument("--out", type=Path, required=True, help="morphology JSON file to write")
-    p.add_argument(
-        "--tracking-uri", help="MLflow store (default: $MLFLOW_TRACKING_URI or sqlite:///mlflow.db)"
-    )
-    p.add_argument("--experiment", default=DEFAULT_EXPERIMENT, help="MLflow experiment name (default: neatm)")
-    p.add_argument("--sweep", help="only runs tagged with this sweep id")
+    add_query_arguments(p)
     p.add_argument("--name", help="the morphology's name in the file (default: <case>-best)")
     args = p.parse_args(argv)
     if args.out.is_dir():
         p.error(f"--out {args.out} is a folder; give the path of the JSON file to write")
     if not args.out.parent.is_dir():
         p.error(f"--out {args.out}: folder {args.out.parent} does not exist")
-    return args
+    try:
+        query = Query(args.experiment, tuple(args.sweep))
+    except AnalysisError as e:
+        p.error(str(e))
+    return args, query
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = parse_args(argv)
+    args, query = parse_args(argv)
     os.environ.setdefault("MLFLOW_ENABLE_ARTIFACTS_PROGRESS_BAR", "false")  # keep the report readable
     client = MlflowClient(tracking_uri=tracking_uri(args.tracking_uri))
     try:
-        sel = select(client, args.case, args.experiment, args.sweep, args.name)
+        sel = select(client, args.case, query, args.name)
     except AnalysisError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1

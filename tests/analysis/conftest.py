@@ -71,10 +71,11 @@ def log_run(
     status: str = "FINISHED",
     sweep: str = "grid",
     morphology: Morphology | None = None,
+    morphology_tag: str | None = None,
     start_time: int | None = None,
 ) -> str:
     tags = {"method": method, "seed": seed, "sweep": sweep, "scale": "test"}
-    tags["morphology"] = "minimal" if method == "neatm" else "khepera"
+    tags["morphology"] = morphology_tag or ("minimal" if method == "neatm" else "khepera")
     if experiment is not None:
         tags["experiment"] = experiment
     run_id = client.create_run(exp_id, start_time=start_time, tags=tags).info.run_id
@@ -128,5 +129,18 @@ def store(tmp_path_factory) -> Store:
     # Another sweep: one run per method, so its t-test is undefined.
     log_run(client, exp_id, "exp3", "neatm", "0", [40, 50], sweep="followup", morphology=MINIMAL)
     log_run(client, exp_id, "exp3", "neat", "0", [45, 60], sweep="followup", morphology=KHEPERA)
+    # The fixed-morphology follow-up: NEAT on a morphology file, its own sweep.
+    for seed, curve in enumerate([[70, 90.6], [80, 85], [60, 96.2]]):
+        log_run(
+            client,
+            exp_id,
+            "exp2",
+            "neat",
+            str(seed),
+            curve,
+            sweep="fixed",
+            morphology=BEST_EXP2,
+            morphology_tag="morphologies/exp2-best.json",
+        )
     client.create_experiment("empty", artifact_location=(root / "empty").as_uri())
     return Store(uri, client, "neatm", ids)

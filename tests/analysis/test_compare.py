@@ -9,7 +9,7 @@ from PIL import Image
 from scipy import stats
 
 from analysis.compare import analyse, main
-from analysis.runs import AnalysisError, Group, Notes, RunRecord, load_runs
+from analysis.runs import AnalysisError, Group, Notes, Query, RunRecord, load_runs
 from analysis.tables import pvalue_rows
 
 OUTPUTS = (
@@ -26,7 +26,7 @@ OUTPUTS = (
 @pytest.fixture(scope="module")
 def grid(store, tmp_path_factory):
     out = tmp_path_factory.mktemp("grid")
-    return analyse(store.client, store.experiment, out, sweep="grid"), out
+    return analyse(store.client, Query(sweeps=("grid",)), out), out
 
 
 def read_csv(path):
@@ -115,12 +115,12 @@ def test_analysis_is_logged_as_its_own_run(grid, store):
     logged = {a.path for a in store.client.list_artifacts(result.run_id)}
     assert set(OUTPUTS) <= logged
     # Later analyses read the same experiment and must not take this run for a training run.
-    again = load_runs(store.client, store.experiment, sweep="grid")
+    again = load_runs(store.client, Query(sweeps=("grid",)))
     assert result.run_id not in {r.run_id for r in again}
 
 
 def test_all_sweeps_and_running_runs(store, tmp_path):
-    result = analyse(store.client, store.experiment, tmp_path, include_running=True, log=False)
+    result = analyse(store.client, Query(include_running=True), tmp_path, log=False)
     groups = {(r["experiment"], r["method"]): r["runs"] for r in result.summary}
     assert groups[("exp3", "neatm")] == 1 and groups[("exp1", "neat")] == 3  # the running run counts
     assert any(
@@ -142,8 +142,9 @@ def test_bad_requests_fail_before_any_work(store, tmp_path, capsys):
     out = tmp_path / "never"
     assert main(["--tracking-uri", store.uri, "--experiment", "nope", "--out", str(out)]) == 1
     assert "MLflow experiment 'nope' does not exist" in capsys.readouterr().err and not out.exists()
-    assert main(["--tracking-uri", store.uri, "--sweep", "x' OR '1", "--out", str(out)]) == 1
-    assert "cannot contain quotes" in capsys.readouterr().err and not out.exists()
+    with pytest.raises(SystemExit):
+        main(["--tracking-uri", store.uri, "--sweep", "x' OR '1", "--out", str(out)])
+    assert "without quotes" in capsys.readouterr().err and not out.exists()
     (tmp_path / "file").write_text("")
     with pytest.raises(SystemExit):
         main(["--tracking-uri", store.uri, "--out", str(tmp_path / "file")])
@@ -151,7 +152,7 @@ def test_bad_requests_fail_before_any_work(store, tmp_path, capsys):
 
 def test_no_usable_runs_is_an_error_with_notes(store, tmp_path):
     with pytest.raises(AnalysisError, match="no usable training runs"):
-        analyse(store.client, "empty", tmp_path)
+        analyse(store.client, Query("empty"), tmp_path)
     assert "none" in (tmp_path / "notes.md").read_text()
     n = len(
         store.client.search_runs(
@@ -175,3 +176,17 @@ def test_pairs_cover_three_way_comparisons(store, tmp_path):
     assert len(rows) == 3
     assert {(r["a"], r["b"]) for r in rows} == set(itertools.combinations([g.label for g in groups], 2))
     assert "neat (exp2-best)" in {r["a"] for r in rows} | {r["b"] for r in rows}
+
+
+def test_table_15_khepera_beside_the_fixed_morphology_sweep(store, tmp_path):
+    out = tmp_path / "t15"
+    argv = ["--tracking-uri", store.uri, "--out", str(out), "--no-log"]
+    assert main([*argv, "--sweep", "grid", "--sweep", "fixed", "--method", "neat"]) == 0
+    rows = {(r["experiment"], r["morphology"]): int(r["runs"]) for r in read_csv(out / "summary.csv")}
+    assert rows == {
+        ("exp1", "khepera"): 2,
+        ("exp2", "khepera"): 5,
+        ("exp2", "morphologies/exp2-best.json"): 3,
+    }
+    (pair,) = read_csv(out / "pvalues.csv")
+    assert {pair["a"], pair["b"]} == {"neat (khepera)", "neat (exp2-best)"}

@@ -1,6 +1,6 @@
 import pytest
 
-from analysis.runs import AnalysisError
+from analysis.runs import AnalysisError, Query
 from analysis.select_morphology import main, select
 from neatm.sim.morphology import Morphology, get_morphology
 
@@ -18,7 +18,7 @@ def test_round_trip_to_the_file_a_fixed_morphology_sweep_loads(store, tmp_path, 
 
 
 def test_falls_back_to_the_next_best_run_with_a_morphology(store):
-    sel = select(store.client, "exp1", sweep="grid", name="m1")
+    sel = select(store.client, "exp1", Query(sweeps=("grid",)), name="m1")
     assert sel.run.final_best == pytest.approx(111.2)  # the best run (112.6) has no artifact
     assert sel.morphology == Morphology(store.second_exp1.sensors, "m1")
     assert any("no usable best/morphology.json" in line for line in sel.notes.lines)
@@ -26,7 +26,7 @@ def test_falls_back_to_the_next_best_run_with_a_morphology(store):
 
 def test_no_neatm_runs_is_a_clear_error(store, tmp_path, capsys):
     with pytest.raises(AnalysisError, match="no usable neatm runs of 'exp9'"):
-        select(store.client, "exp9")
+        select(store.client, "exp9", Query())
     out = tmp_path / "x.json"
     assert main(["--case", "exp9", "--out", str(out), "--tracking-uri", store.uri]) == 1
     assert "no usable neatm runs" in capsys.readouterr().err and not out.exists()
