@@ -149,8 +149,8 @@ def compile_genomes(
         raise ValueError("compile_genomes needs at least one genome")
     if cycles < 1:
         raise ValueError(f"cycles must be >= 1, got {cycles}")
-    if not dtype.is_floating_point:
-        raise ValueError(f"dtype must be a floating-point torch dtype, got {dtype}")
+    if dtype not in (torch.float32, torch.float64):
+        raise ValueError(f"dtype must be torch.float32 or torch.float64 (sparse addmm's types), got {dtype}")
     n_outputs = genomes[0].n_outputs
     if n_outputs < 1:
         raise ValueError(f"genome {genomes[0].id} has no output nodes")

@@ -268,3 +268,15 @@ def test_bad_genomes_are_refused():
         compile_genomes([no_bias])
     with pytest.raises(ValueError, match="cycles"):
         compile_genomes([chain(1)], cycles=0)
+    with pytest.raises(ValueError, match="dtype"):
+        compile_genomes([chain(1)], dtype=torch.int32)
+
+
+@pytest.mark.skipif(not torch.cuda.is_available(), reason="needs CUDA")
+def test_cuda_matches_cpu():
+    genomes = population(13, [3, 5, 2], 2, 30)
+    x = batch_inputs(np.random.default_rng(4), genomes, 6)
+    cpu = compile_genomes(genomes).activate(x)
+    gpu = compile_genomes(genomes, device="cuda").activate(x)
+    assert gpu.device.type == "cuda"
+    np.testing.assert_allclose(gpu.cpu().numpy(), cpu.numpy(), rtol=0, atol=1e-5)
