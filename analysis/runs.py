@@ -7,7 +7,6 @@ left out with a note saying why, so a partly finished study is summarised rather
 from __future__ import annotations
 
 import argparse
-import os
 import tempfile
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -19,9 +18,8 @@ from mlflow.exceptions import MlflowException
 from mlflow.tracking import MlflowClient
 
 from neatm.sim.morphology import Morphology, MorphologyError
-
-DEFAULT_TRACKING_URI = "sqlite:///mlflow.db"
-DEFAULT_EXPERIMENT = "neatm"
+from neatm.track.config import DEFAULT_EXPERIMENT, TrackingConfig
+from neatm.track.config import tracking_uri as configured_uri
 
 #: Per-generation metrics the analysis reads (contract: step = generation, 0-based).
 CURVE_METRICS = ("best_fitness", "coop_share", "best_coop_share")
@@ -80,8 +78,8 @@ class RunRecord:
 
 
 def tracking_uri(explicit: str | None) -> str:
-    """--tracking-uri, else MLFLOW_TRACKING_URI, else the project's default sqlite store."""
-    return explicit or os.environ.get("MLFLOW_TRACKING_URI") or DEFAULT_TRACKING_URI
+    """--tracking-uri, else MLFLOW_TRACKING_URI, else the default sqlite store: the trainer's rule."""
+    return configured_uri(TrackingConfig(uri=explicit))
 
 
 @dataclass(frozen=True)
