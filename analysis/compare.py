@@ -132,12 +132,14 @@ def log_analysis(client: MlflowClient, query: Query, result: Analysis, n_runs: i
     if len(query.sweeps) == 1:
         tags["sweep"] = query.sweeps[0]
     run_id = client.create_run(experiment_id(client, query.experiment), tags=tags).info.run_id
-    metrics = [
-        Metric(metric_key(kind, r["experiment"], r["a"], r["b"]), r[f"{kind}_p"], 0, 0)
+    # A dict: two morphology files with the same stem give the same key, and MLflow refuses repeats.
+    pvalues = {
+        metric_key(kind, r["experiment"], r["a"], r["b"]): r[f"{kind}_p"]
         for r in result.pvalues
         for kind in ("student", "welch")
         if not math.isnan(r[f"{kind}_p"])
-    ]
+    }
+    metrics = [Metric(key, value, 0, 0) for key, value in pvalues.items()]
     params = [
         Param("sweeps", ",".join(query.sweeps)),
         Param("methods", ",".join(query.methods)),
