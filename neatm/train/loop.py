@@ -1,13 +1,15 @@
 """One evolution run: config -> population + evaluator + tracker -> ask/evaluate/tell/log/checkpoint.
 
 The loop owns the order of side effects that makes a run resumable without losing or repeating a
-generation: after ``tell``, a new best is written, then the checkpoint locally (atomically), then it is
-copied to MLflow, then the generation's metrics are logged. MLflow's metrics therefore never run ahead of its checkpoint, and a
-resume logs whatever generations its checkpoint holds that the store lacks.
+generation: after ``tell``, a new best is written, then the checkpoint locally (atomically), then it
+is copied to MLflow, then the generation's metrics are logged. MLflow's metrics therefore never run
+ahead of its checkpoint, and a resume logs whatever generations its checkpoint holds that the store
+lacks.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import re
 import tempfile
 import time
@@ -76,6 +78,29 @@ def load_resume_checkpoint(resume: str, tracker: MlflowTracker | None) -> Checkp
     raise ConfigError(f"resume={resume!r} is neither an existing checkpoint path nor an MLflow run id")
 
 
+#: Evaluator settings that say where episodes run, not what they compute (fitness is the same for any
+#: backend, worker count or chunking): a resume takes them from its own command line.
+PLACEMENT_FIELDS = (
+    "backend",
+    "workers",
+    "chunk_genomes",
+    "max_retries",
+    "progress",
+    "start_method",
+    "ray_address",
+)
+
+
+def resumed_config(checkpoint: Checkpoint, invocation: TrainConfig) -> TrainConfig:
+    """The checkpoint's run configuration, with where it runs and reports (evaluator placement,
+    tracking) from this invocation; everything that shapes the results stays the checkpoint's."""
+    stored = to_train_config(checkpoint.config)
+    placement = {name: getattr(invocation.evaluator, name) for name in PLACEMENT_FIELDS}
+    stored.evaluator = dataclasses.replace(stored.evaluator, **placement)
+    stored.tracking, stored.resume = invocation.tracking, invocation.resume
+    return stored
+
+
 def _print(line: str) -> None:
     print(line, flush=True)
 
@@ -126,11 +151,7 @@ def train(
         if config.tracking.enabled and not Path(config.resume).exists():
             tracker = MlflowTracker(config.tracking)
         resumed = load_resume_checkpoint(config.resume, tracker)
-        # The run's own configuration comes from its checkpoint; where it runs and where it reports
-        # (evaluator backend and workers, tracking) from this invocation: neither changes the results.
-        stored = to_train_config(resumed.config)
-        stored.evaluator, stored.tracking, stored.resume = config.evaluator, config.tracking, config.resume
-        config = stored
+        config = resumed_config(resumed, config)
     get_morphology(config.morphology.name)  # a missing or malformed file fails before any work
 
     hooks = population_hooks(config.method, config.neat, config.morph)

@@ -1,29 +1,8 @@
-"""Shared helpers: compose conf/ with Hydra's compose API, and a tiny run in a temporary folder."""
-
 from __future__ import annotations
 
 from pathlib import Path
 
 import pytest
-from hydra import compose, initialize_config_dir
-
-from neatm.train import TrainConfig, to_train_config
-
-ROOT = Path(__file__).resolve().parents[2]
-CONF = ROOT / "conf"
-SWEEPS = ROOT / "sweeps"
-
-#: A run of a few seconds whose fitness is not all zero: 300 steps let robots bring in a resource.
-TINY = ["scale=tiny", "evaluator=serial", "task.max_steps=300", "replay.steps=30"]
-
-
-def compose_cfg(*overrides: str, config_dir: Path = CONF, config_name: str = "config", **kwargs):
-    with initialize_config_dir(version_base="1.3", config_dir=str(config_dir)):
-        return compose(config_name, overrides=list(overrides), **kwargs)
-
-
-def train_config(*overrides: str) -> TrainConfig:
-    return to_train_config(compose_cfg(*overrides))
 
 
 @pytest.fixture

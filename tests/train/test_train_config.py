@@ -10,7 +10,7 @@ from hydra.errors import ConfigCompositionException, MissingConfigException
 from neatm.sim.config import EXPERIMENTS
 from neatm.train import ConfigError, TrainConfig, to_container, to_train_config
 
-from .conftest import CONF, SWEEPS, compose_cfg, train_config
+from .helpers import CONF, SWEEPS, compose_cfg, train_config
 
 SCALES = sorted(p.stem for p in (CONF / "scale").glob("*.yaml"))
 
@@ -54,7 +54,10 @@ def test_quick_is_smaller_than_paper():
 
 
 def test_morphology_choice():
-    assert train_config("+experiment=exp3", "method=neatm", "morphology=khepera").morph.start_morphology == "khepera"
+    assert (
+        train_config("+experiment=exp3", "method=neatm", "morphology=khepera").morph.start_morphology
+        == "khepera"
+    )
     config = train_config("+experiment=exp3", "morphology=file", "morphology.name=m.json")
     assert config.morphology.name == "m.json"
 
