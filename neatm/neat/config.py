@@ -106,6 +106,7 @@ class NEATConfig:
     interspecies_mate_rate: float = 0.0  # Stanley: 0.001, the second parent from another species
     normalize_distance: bool = False  # Stanley's paper: N = larger genome size (1 below 20 genes)
     no_match_incompatible: bool = True  # Encog: no matching gene means incompatible; Stanley: W = 0
+    keep_leaderless_species: bool = False  # Stanley: a species outlives its representative
     elite_max: int = 0  # cap on elites per species; 0 = no cap (Stanley: 1, the champion)
     innovations_per_generation: bool = False  # Stanley: same-generation reuse only
     reevaluate_elites: bool = False  # Encog keeps elites' scores; True re-asks them (noisy fitness)
@@ -188,6 +189,7 @@ class NEATConfig:
             allow_recurrent=False,
             guarantee_input_link=False,
             innovations_per_generation=True,
+            keep_leaderless_species=True,
         )
         values.update(overrides)
         return cls(**values)

@@ -90,6 +90,3 @@ class InnovationTable:
                 raise ValueError(f"innovation split entry needs 6 numbers, got {[s, t, *ids]}")
             table._splits[(int(s), int(t))] = tuple(int(i) for i in ids)  # type: ignore[assignment]
         return table
-
-    def __len__(self) -> int:
-        return len(self._links) + len(self._splits)

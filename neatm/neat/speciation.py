@@ -1,8 +1,9 @@
 """Speciation: equation 3, threshold adjustment, first-fit assignment to leaders, offspring shares.
 
 Encog's OriginalNEATSpeciation (encog-neat-semantics.md section 5) without its optional quirks 10-12:
-the best species is the one that really holds the best genome, a species whose leader died is always
-dropped, and members are sorted in every branch.
+the best species is the one that really holds the best genome, a species whose leader died is dropped
+(or, with ``keep_leaderless_species``, kept with the dead leader as its representative, as Stanley's
+species keep a member of the previous generation), and members are sorted in every branch.
 """
 
 from __future__ import annotations
@@ -109,12 +110,15 @@ class Speciation:
         best_species = best.species_id
         # A. reset: each species keeps only its leader; dead-leader and stagnant species go
         kept = []
+        # every old leader is settled here: a kept species keeps it, a dropped one takes it along
+        leaders = {s.leader.id for s in self.species}
         for s in self.species:
-            s.members = [s.leader]
+            leader_alive = s.leader.id in alive
+            s.members = [s.leader] if leader_alive else []
             s.age += 1
             s.gens_no_improvement += 1
             s.offspring_count, s.share = 0, 0.0
-            if s.leader.id not in alive:
+            if not leader_alive and not cfg.keep_leaderless_species:
                 continue
             if s.gens_no_improvement > cfg.stagnation_generations and s.id != best_species:
                 continue
@@ -123,7 +127,6 @@ class Speciation:
             # Encog refuses to drop the last species; keep the freshest survivor's line if any
             kept = [s for s in self.species if s.leader.id in alive][-1:]
         self.species = kept
-        leaders = {s.leader.id for s in self.species}
         # B. threshold toward [min_species, max_species]
         if cfg.adjust_threshold:
             if len(self.species) > cfg.max_species:
@@ -133,6 +136,7 @@ class Speciation:
         # C. first fit against the leaders; a better newcomer becomes the leader
         for g in genomes:
             if g.id in leaders:
+                g.species_id = None  # set again below if its species was kept
                 continue
             for s in self.species:
                 if self.distance(g, s.leader) <= self.threshold:
@@ -143,7 +147,11 @@ class Speciation:
             else:
                 self.species.append(Species(self.next_species_id, g, [g]))
                 self.next_species_id += 1
+        # a species whose leader died (kept only with keep_leaderless_species) lives on in its best newcomer
+        self.species = [s for s in self.species if s.members]
         for s in self.species:
+            if s.leader.id not in alive:
+                s.leader = min(s.members, key=_rank_key)
             for g in s.members:
                 g.species_id = s.id
         best_species = best.species_id
