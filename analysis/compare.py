@@ -155,11 +155,13 @@ def log_analysis(client: MlflowClient, query: Query, result: Analysis, n_runs: i
 
 
 def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, Query]:
-    p = argparse.ArgumentParser(prog="python -m analysis.compare", description=__doc__.split("\n\n")[0])
+    p = argparse.ArgumentParser(
+        prog="python -m analysis.compare", description=__doc__.split("\n\n")[0].split(": ", 1)[1]
+    )
     add_query_arguments(p)
     p.add_argument("--method", action="append", default=[], help="only this method (repeatable)")
     p.add_argument(
-        "--out", type=Path, default=Path("analysis-out"), help="output folder (default: analysis-out)"
+        "--out", type=Path, default=Path("outputs/analysis"), help="output folder (default: outputs/analysis)"
     )
     p.add_argument(
         "--include-running", action="store_true", help="count runs still going, with their best so far"

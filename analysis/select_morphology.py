@@ -59,7 +59,7 @@ def select(client: MlflowClient, case: str, query: Query, name: str | None = Non
 
 def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, Query]:
     p = argparse.ArgumentParser(
-        prog="python -m analysis.select_morphology", description=__doc__.split("\n\n")[0]
+        prog="python -m analysis.select_morphology", description=__doc__.split("\n\n")[0].split(": ", 1)[1]
     )
     p.add_argument(
         "--case", required=True, help="the report's experiment, the runs' experiment tag (e.g. exp2)"
