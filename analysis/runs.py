@@ -71,6 +71,7 @@ class RunRecord:
     final_best: float
     #: metric name -> values indexed by generation, NaN where a generation was not logged.
     curves: dict[str, np.ndarray]
+    scale: str = ""
 
     def __str__(self) -> str:
         g = self.group
@@ -210,9 +211,17 @@ def load_runs(client: MlflowClient, query: Query, notes: Notes | None = None) ->
                 start_time=run.info.start_time or 0,
                 final_best=float(final),
                 curves=curves,
+                scale=tags.get("scale", ""),
             )
         )
-    return _latest_per_seed(records, notes)
+    records = _latest_per_seed(records, notes)
+    for g, runs in by_group(records).items():
+        scales = sorted({r.scale for r in runs})
+        if len(scales) > 1:
+            notes.add(
+                f"{g.experiment}/{g.label}: runs of different scales {scales} are pooled; filter by --sweep"
+            )
+    return records
 
 
 def _latest_per_seed(records: list[RunRecord], notes: Notes) -> list[RunRecord]:

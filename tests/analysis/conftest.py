@@ -72,9 +72,10 @@ def log_run(
     sweep: str = "grid",
     morphology: Morphology | None = None,
     morphology_tag: str | None = None,
+    scale: str = "quick",
     start_time: int | None = None,
 ) -> str:
-    tags = {"method": method, "seed": seed, "sweep": sweep, "scale": "test"}
+    tags = {"method": method, "seed": seed, "sweep": sweep, "scale": scale}
     tags["morphology"] = morphology_tag or ("minimal" if method == "neatm" else "khepera")
     if experiment is not None:
         tags["experiment"] = experiment
@@ -126,6 +127,8 @@ def store(tmp_path_factory) -> Store:
     ids["failed"] = log_run(client, exp_id, "exp2", "neatm", "4", [10, 20], status="FAILED")
     ids["no_metrics"] = log_run(client, exp_id, "exp2", "neat", "4", None)
     ids["untagged"] = log_run(client, exp_id, None, "neat", "7", [1, 2])
+    # A smoke-test run of another scale in the same experiment, outside the sweeps.
+    log_run(client, exp_id, "exp2", "neat", "9", [5, 6], sweep="smoke", scale="tiny")
     # Another sweep: one run per method, so its t-test is undefined.
     log_run(client, exp_id, "exp3", "neatm", "0", [40, 50], sweep="followup", morphology=MINIMAL)
     log_run(client, exp_id, "exp3", "neat", "0", [45, 60], sweep="followup", morphology=KHEPERA)

@@ -126,6 +126,10 @@ def test_all_sweeps_and_running_runs(store, tmp_path):
     assert any(
         "exp3: neat (khepera) vs neatm (minimal): t-tests need >= 2 runs" in n for n in result.notes.lines
     )
+    assert any(
+        "exp2/neat (khepera): runs of different scales ['quick', 'tiny'] are pooled" in n
+        for n in result.notes.lines
+    )
     running = next(r for r in result.summary if r["experiment"] == "exp1" and r["method"] == "neat")
     assert running["max"] == 120
     assert result.run_id is None
