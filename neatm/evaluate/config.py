@@ -19,9 +19,10 @@ class EvaluatorConfig:
     #: Episodes per genome; fitness is their mean (report section 4.2.6, table 12: 5 runs).
     runs: int = 5
     #: Genomes per unit of work (each with all its runs). The split depends on this alone, never on the
-    #: worker count, so fitness is the same for any number of workers. Documented default: 2 genomes
-    #: (10 worlds, 200 robots) keeps the batched kernels efficient and 16 workers busy at population 100.
-    chunk_genomes: int = 2
+    #: worker count, so fitness is the same for any number of workers. Documented default: 5 genomes
+    #: (25 worlds, 500 robots) amortise the per-step calls (activation falls from ~14 % of the time with
+    #: 1 genome to ~4 %), and population 100 makes 20 units, an even share for 2, 4, 5, 10 or 20 workers.
+    chunk_genomes: int = 5
     #: Times a unit of work may kill its worker before the generation fails (documented default).
     max_retries: int = 2
     #: Network activation: Encog's fixed synchronous cycles per control step (encog-neat-semantics.md: 4).

@@ -10,7 +10,7 @@ where it runs: it always runs on one thread.
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 
@@ -19,7 +19,7 @@ import torch
 
 from neatm.morph import morphology_of
 from neatm.neat.genome import Genome
-from neatm.nn import compile_genomes
+from neatm.nn import BatchedNetwork, compile_genomes
 from neatm.sim import SimConfig, TaskConfig, WorldBatch
 
 from .base import EpisodeResult
@@ -59,6 +59,30 @@ def single_threaded() -> Iterator[None]:
         numba.set_num_threads(numba_threads)
 
 
+def drive(worlds: WorldBatch, network: BatchedNetwork, on_step: Callable[[], None] | None = None) -> float:
+    """Run ``worlds`` to the end with ``network``'s genomes, genome g driving worlds g*k .. g*k+k-1.
+
+    Every robot of a genome's worlds is one agent of that genome. ``on_step`` is called after each
+    control step (a replay takes its frames there). Returns the seconds spent in activation.
+    """
+    if worlds.n_worlds % network.n_genomes:
+        raise ValueError(f"{worlds.n_worlds} worlds cannot be shared by {network.n_genomes} genomes")
+    activation = 0.0
+    while not worlds.done.all():
+        observations = worlds.observe()  # (worlds, robots, inputs)
+        t0 = time.perf_counter()
+        inputs = torch.from_numpy(observations).reshape(network.n_genomes, -1, observations.shape[2])
+        outputs = network.activate(inputs)  # (genomes, worlds per genome * robots, 2) in (0, 1)
+        commands = (2.0 * outputs - 1.0).reshape(observations.shape[0], observations.shape[1], -1)
+        commands = commands.numpy()
+        activation += time.perf_counter() - t0
+        worlds.act(commands)
+        worlds.step()
+        if on_step is not None:
+            on_step()
+    return activation
+
+
 def run_unit(unit: Unit) -> UnitResult:
     with single_threaded():
         start = time.perf_counter()
@@ -68,17 +92,7 @@ def run_unit(unit: Unit) -> UnitResult:
         worlds = WorldBatch(
             [m for m in morphologies for _ in range(runs)], unit.seeds * n_genomes, unit.task, unit.sim
         )
-        activation = 0.0
-        while not worlds.done.all():
-            observations = worlds.observe()  # (worlds, robots, inputs)
-            t0 = time.perf_counter()
-            inputs = torch.from_numpy(observations).reshape(n_genomes, -1, observations.shape[2])
-            outputs = network.activate(inputs)  # (genomes, runs * robots, 2) in (0, 1)
-            commands = (2.0 * outputs - 1.0).reshape(observations.shape[0], observations.shape[1], -1)
-            commands = commands.numpy()
-            activation += time.perf_counter() - t0
-            worlds.act(commands)
-            worlds.step()
+        activation = drive(worlds, network)
         results = worlds.results()
         total = time.perf_counter() - start
     episodes = [results[g * runs : (g + 1) * runs] for g in range(n_genomes)]

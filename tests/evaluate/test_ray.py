@@ -1,6 +1,8 @@
-"""The Ray backend gives the serial backend's fitness (needs the optional `ray` extra)."""
+"""The Ray backend gives the serial backend's fitness and survives dead actors (needs the `ray` extra)."""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import pytest
 from conftest import RUNS, SIM, TASK
@@ -11,14 +13,35 @@ pytestmark = pytest.mark.ray
 ray = pytest.importorskip("ray")
 
 
-def test_ray_actors_give_the_same_fitness_as_serial(genomes):
-    def run(backend):
-        config = EvaluatorConfig(backend=backend, workers=2, runs=RUNS, progress=False)
-        with make_evaluator(config, TASK, SIM, 7) as evaluator:
-            return evaluator.evaluate(genomes, 3), evaluator.evaluate(genomes[:2], 4)
+@pytest.fixture(scope="module")
+def local_ray():
+    """One local Ray for the module; its workers can import the test helpers."""
+    here = str(Path(__file__).parent)
+    ray.init(num_cpus=2, include_dashboard=False, runtime_env={"env_vars": {"PYTHONPATH": here}})
+    yield
+    ray.shutdown()
 
-    serial, ray_result = run("serial"), run("ray")
-    for expected, got in zip(serial, ray_result, strict=True):
-        assert (got.fitness == expected.fitness).all()
-        assert got.episodes == expected.episodes
-    assert not ray.is_initialized()  # the evaluator shut down the Ray it started
+
+def test_ray_actors_give_the_same_fitness_as_serial(local_ray, genomes):
+    def run(backend):
+        config = EvaluatorConfig(backend=backend, workers=2, runs=RUNS, chunk_genomes=2, progress=False)
+        with make_evaluator(config, TASK, SIM, 7) as evaluator:
+            return evaluator.evaluate(genomes, 3)
+
+    serial, on_ray = run("serial"), run("ray")
+    assert (on_ray.fitness == serial.fitness).all()
+    assert on_ray.episodes == serial.episodes
+    assert ray.is_initialized()  # an evaluator that joined a running Ray leaves it running
+
+
+def test_dead_actor_is_replaced_and_its_unit_rerun(local_ray, tmp_path):
+    from _evaluate_helpers import die_once
+
+    from neatm.evaluate.dispatch import Dispatcher
+    from neatm.evaluate.ray_backend import RayGroup
+
+    dispatcher = Dispatcher(RayGroup(die_once), 2, 2)
+    units = [(str(tmp_path / "marker"), i) for i in range(4)]
+    assert dict(dispatcher.map_unordered(units)) == {i: i * i for i in range(4)}
+    assert dispatcher.replaced == 1
+    dispatcher.close()

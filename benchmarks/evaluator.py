@@ -1,0 +1,211 @@
+"""Evaluator throughput: one exp2 generation, serial and on 2 worker processes, against a naive evaluator.
+
+The generation: 100 genomes of evolved size (8-12 inputs with random sensor morphologies, 5-10 hidden
+nodes, 30-60 links, grown as in ``benchmarks/activation.py``) x 5 runs x 20 robots, ``--steps`` control
+steps per episode (the report's 10,000 would take hours; the projection below scales up). Printed:
+episodes per second serial and with 2 workers (and the check that both give the same fitness), the
+share of time in physics, sensing, control, activation and the rest, the peak memory of each worker,
+the projected wall time of one report-scale generation (500 episodes x 10,000 steps) and of 250 of them
+on this machine, and the naive evaluator's speed per core.
+
+The naive evaluator (here only, for comparison): one world at a time (a one-world WorldBatch, so the
+physics, heuristic and bookkeeping are the same code), one network at a time (the reference activation
+of that world's genome on its 20 robots), sensing by pymunk segment queries (3 rays per cone: both
+edges and the axis; fewer than an exact reading needs, so this baseline is if anything flattered).
+
+    python benchmarks/evaluator.py [--population 100] [--runs 5] [--steps 500] [--workers 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pymunk
+from activation import evolved_genome  # the sibling benchmark's genomes of evolved size
+
+from neatm.evaluate import EvaluatorConfig, make_evaluator, scenario_seeds
+from neatm.evaluate.rollout import TIMING_KEYS, single_threaded
+from neatm.morph import morphology_of, with_morphology
+from neatm.neat import InnovationTable, NEATConfig, ReproductionContext
+from neatm.neat.activation import activate
+from neatm.sim import Morphology, Sensor, SensorType, SimConfig, TaskConfig, WorldBatch, task_for
+
+REPORT_STEPS = 10_000  # table 12
+REPORT_EPISODES = 500  # 100 genomes x 5 runs (section 4.3)
+REPORT_GENERATIONS = 250  # table 12
+NAIVE_RAYS = 3
+
+
+def population(n: int, seed: int) -> list:
+    """Genomes of evolved size, each with a random morphology of as many sensors as it has inputs."""
+    rng = np.random.default_rng(seed)
+    ids = iter(range(n * 1000))
+    ctx = ReproductionContext(rng, InnovationTable(1000, 1000), NEATConfig(), 0, lambda: next(ids))
+    genomes = []
+    for i in range(n):
+        n_inputs = int(rng.integers(8, 13))
+        genome = evolved_genome(ctx, n_inputs, int(rng.integers(5, 11)), int(rng.integers(30, 61)))
+        sensors = [
+            Sensor(
+                SensorType.IR if rng.random() < 0.5 else SensorType.ULTRASONIC,
+                float(rng.uniform(-math.pi, math.pi)),
+                float(rng.uniform(-math.pi / 2, math.pi / 2)),
+            )
+            for _ in range(n_inputs - 1)
+        ]
+        genome = with_morphology(genome, Morphology(tuple(sensors), name=f"random-{i}"))
+        genome.id = i
+        genomes.append(genome)
+    return genomes
+
+
+def pymunk_observe(batch: WorldBatch, morphology: Morphology, sim: SimConfig) -> np.ndarray:
+    """The naive sensing of a one-world batch: each cone read by pymunk segment queries, robot by robot."""
+    world = batch.worlds[0]
+    robots = batch.robots[0]
+    obs = np.zeros((batch.n_robots, morphology.n_inputs), dtype=np.float32)
+    rim = sim.robot_radius
+    for r in range(batch.n_robots):
+        x, y, heading = robots[r, :3]
+        obs[r, 0] = 1.0 if y <= sim.target_depth else 0.0
+        own = pymunk.ShapeFilter(group=r + 1)  # each robot's shape is in its own group (see naive_run)
+        for s, sensor in enumerate(morphology.sensors, start=1):
+            ir = sensor.type is SensorType.IR
+            reach = sim.ir_range if ir else sim.ultrasonic_range
+            half = (sim.ir_fov if ir else sim.ultrasonic_fov) / 2
+            blind = 0.0 if ir else sim.ultrasonic_blind
+            a = heading + sensor.bearing
+            ax, ay = x + rim * math.cos(a), y + rim * math.sin(a)
+            axis = a + sensor.orientation
+            nearest = math.inf
+            for k in range(NAIVE_RAYS):
+                phi = axis - half + 2 * half * k / (NAIVE_RAYS - 1)
+                end = (ax + reach * math.cos(phi), ay + reach * math.sin(phi))
+                hit = world.space.segment_query_first((ax, ay), end, 0.0, own)
+                if hit is not None:
+                    nearest = min(nearest, hit.alpha * reach)
+            obs[r, s] = 0.0 if nearest >= reach else 1.0 - max(nearest, blind) / reach
+    return obs
+
+
+def naive_run(genome, seed: int, task: TaskConfig, sim: SimConfig) -> int:
+    """One episode, one world, one network: returns the control steps it took."""
+    morphology = morphology_of(genome)
+    batch = WorldBatch([morphology], [seed], task, sim)
+    for r, body in enumerate(batch.worlds[0].robots):
+        for shape in body.shapes:
+            shape.filter = pymunk.ShapeFilter(group=r + 1)  # a query from robot r skips its own body
+    while not batch.done.all():
+        outputs, _ = activate(genome, pymunk_observe(batch, morphology, sim))
+        batch.act((2.0 * outputs - 1.0)[None])
+        batch.step()
+    return int(batch.steps[0])
+
+
+def peak_rss_mib(pid: int) -> float:
+    """Peak resident memory of a live process (Linux VmHWM)."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) / 1024
+    return math.nan
+
+
+def timed_generation(config: EvaluatorConfig, genomes, task, sim, seed: int):
+    """A warm-up generation (starts workers, loads compiled kernels), then the timed one."""
+    with make_evaluator(config, task, sim, seed) as evaluator:
+        evaluator.evaluate(genomes[: 2 * config.chunk_genomes], 0)
+        start = time.perf_counter()
+        result = evaluator.evaluate(genomes, 1)
+        wall = time.perf_counter() - start
+        memory = [peak_rss_mib(pid) for pid in evaluator.worker_pids()]
+    return result, wall, memory
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--population", type=int, default=100)
+    parser.add_argument("--runs", type=int, default=5)
+    parser.add_argument("--steps", type=int, default=500)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--naive-genomes", type=int, default=1, help="genomes (x runs) the naive loop runs")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+
+    task, sim = task_for("exp2", max_steps=args.steps), SimConfig()
+    genomes = population(args.population, args.seed)
+    episodes = args.population * args.runs
+    inputs = [g.n_inputs for g in genomes]
+    print(
+        f"exp2 generation: {args.population} genomes x {args.runs} runs x {task.n_robots} robots, "
+        f"{args.steps} steps per episode; genomes with {min(inputs)}-{max(inputs)} inputs"
+    )
+
+    base = EvaluatorConfig(runs=args.runs, progress=False)
+    serial, serial_wall, _ = timed_generation(replace(base, backend="serial"), genomes, task, sim, args.seed)
+    parallel, parallel_wall, memory = timed_generation(
+        replace(base, backend="processes", workers=args.workers), genomes, task, sim, args.seed
+    )
+    world_steps = sum(e.steps for runs in serial.episodes for e in runs)
+    same = np.array_equal(serial.fitness, parallel.fitness) and serial.episodes == parallel.episodes
+    speedup = serial_wall / parallel_wall
+    print(f"serial:    {episodes / serial_wall:7.2f} episodes/s ({serial_wall:.1f} s)")
+    print(
+        f"{args.workers} workers: {episodes / parallel_wall:7.2f} episodes/s ({parallel_wall:.1f} s), "
+        f"speedup {speedup:.2f}x; fitness identical to serial: {same}"
+    )
+
+    total = sum(serial.timings.values())
+    shares = {key: serial.timings[key] / total for key in TIMING_KEYS}
+    print("time shares (serial): " + ", ".join(f"{k} {100 * v:.1f} %" for k, v in shares.items()))
+    stepping = total - serial.timings["other"]
+    steady = {key: serial.timings[key] / stepping for key in TIMING_KEYS if key != "other"}
+    print(
+        "    per control step, set-up excluded (a report-scale episode's set-up is < 1 % of it): "
+        + ", ".join(f"{k} {100 * v:.1f} %" for k, v in steady.items())
+    )
+    print(
+        f"    per control step of one world: {1e6 * stepping / world_steps:.0f} us stepping, "
+        f"{1e3 * serial.timings['other'] / episodes:.1f} ms per episode for networks and world set-up"
+    )
+    print("peak memory per worker: " + ", ".join(f"{m:.0f} MiB" for m in memory))
+
+    # Report scale: the per-step part grows with the steps, the set-up part with the episodes.
+    serial_report = (stepping * REPORT_STEPS / args.steps + serial.timings["other"]) * (
+        REPORT_EPISODES / episodes
+    )
+    generation_minutes = serial_report / speedup / 60
+    print(
+        f"projected report-scale generation ({REPORT_EPISODES} episodes x {REPORT_STEPS} steps, every "
+        f"episode to the step limit): {serial_report / 60:.1f} min serial, {generation_minutes:.1f} min "
+        f"on {args.workers} workers; {REPORT_GENERATIONS} generations: "
+        f"{REPORT_GENERATIONS * generation_minutes / 60:.1f} h"
+    )
+
+    naive_steps = 0
+    seeds = scenario_seeds(args.seed, 1, args.runs)
+    with single_threaded():
+        start = time.perf_counter()
+        for genome in genomes[: args.naive_genomes]:
+            for seed in seeds:
+                naive_steps += naive_run(genome, seed, task, sim)
+        naive_wall = time.perf_counter() - start
+    naive_per_step = naive_wall / naive_steps
+    batched_per_step = serial_wall / world_steps
+    vs_naive = naive_per_step / batched_per_step
+    print(
+        f"naive (one world, one network, pymunk queries): {1e6 * naive_per_step:.0f} us per world-step "
+        f"vs batched serial {1e6 * batched_per_step:.0f} us: {vs_naive:.1f}x per core"
+    )
+    print(
+        f"evaluator: speedup_{args.workers}_workers={speedup:.2f} physics_share={shares['physics']:.2f} "
+        f"vs_naive={vs_naive:.1f} generation_minutes={generation_minutes:.1f}"
+    )
+
+
+if __name__ == "__main__":
+    main()
