@@ -10,8 +10,8 @@ on this machine, and the naive evaluator's speed per core.
 
 The naive evaluator (here only, for comparison): one world at a time (a one-world WorldBatch, so the
 physics, heuristic and bookkeeping are the same code), one network at a time (the reference activation
-of that world's genome on its 20 robots), sensing by pymunk segment queries (3 rays per cone: both
-edges and the axis; fewer than an exact reading needs, so this baseline is if anything flattered).
+of that world's genome on its 20 robots), sensing by pymunk queries with the same exact cone rule as the
+compiled kernel (checked: the readings agree).
 
     python benchmarks/evaluator.py [--population 100] [--runs 5] [--steps 500] [--workers 2]
 """
@@ -38,7 +38,6 @@ from neatm.sim import Morphology, Sensor, SensorType, SimConfig, TaskConfig, Wor
 REPORT_STEPS = 10_000  # table 12
 REPORT_EPISODES = 500  # 100 genomes x 5 runs (section 4.3)
 REPORT_GENERATIONS = 250  # table 12
-NAIVE_RAYS = 3
 
 
 def population(n: int, seed: int) -> list:
@@ -64,8 +63,43 @@ def population(n: int, seed: int) -> list:
     return genomes
 
 
+def pymunk_cone(space, apex, axis: float, half: float, reach: float, own: pymunk.ShapeFilter) -> float:
+    """Distance to the nearest point of any shape inside one cone, by pymunk queries (inf: nothing).
+
+    The same rule as the compiled kernel (neatm/sim/sensors.py): for a convex shape, the nearest point in
+    the cone is the shape's own nearest point if that lies in the cone, else a first hit along one of the
+    cone's two edge rays. Candidates come from a shape query with a kite that covers the cone.
+    """
+    ax, ay = apex
+    tip = reach / math.cos(half)  # the edges' tangents to the arc meet on the axis at this distance
+    kite = [(ax, ay)] + [
+        (ax + d * math.cos(axis + a), ay + d * math.sin(axis + a))
+        for d, a in ((reach, -half), (tip, 0.0), (reach, half))
+    ]
+    query = pymunk.Poly(None, kite)
+    query.filter = own
+    query.update(pymunk.Transform.identity())
+    edges = [(ax + reach * math.cos(axis + a), ay + reach * math.sin(axis + a)) for a in (-half, half)]
+    dx, dy, cos_half = math.cos(axis), math.sin(axis), math.cos(half)
+    nearest = math.inf
+    for info in space.shape_query(query):
+        shape = info.shape
+        point = shape.point_query(apex)
+        if point.distance <= 0.0:
+            return 0.0  # the apex is inside the shape
+        vx, vy = point.point.x - ax, point.point.y - ay
+        if vx * dx + vy * dy >= cos_half * math.hypot(vx, vy) - 1e-12:
+            nearest = min(nearest, point.distance)
+            continue
+        for end in edges:
+            hit = shape.segment_query(apex, end, 0.0)
+            if hit is not None:
+                nearest = min(nearest, hit.alpha * reach)
+    return nearest
+
+
 def pymunk_observe(batch: WorldBatch, morphology: Morphology, sim: SimConfig) -> np.ndarray:
-    """The naive sensing of a one-world batch: each cone read by pymunk segment queries, robot by robot."""
+    """The naive sensing of a one-world batch: each cone read by pymunk queries, robot by robot."""
     world = batch.worlds[0]
     robots = batch.robots[0]
     obs = np.zeros((batch.n_robots, morphology.n_inputs), dtype=np.float32)
@@ -80,31 +114,40 @@ def pymunk_observe(batch: WorldBatch, morphology: Morphology, sim: SimConfig) ->
             half = (sim.ir_fov if ir else sim.ultrasonic_fov) / 2
             blind = 0.0 if ir else sim.ultrasonic_blind
             a = heading + sensor.bearing
-            ax, ay = x + rim * math.cos(a), y + rim * math.sin(a)
-            axis = a + sensor.orientation
-            nearest = math.inf
-            for k in range(NAIVE_RAYS):
-                phi = axis - half + 2 * half * k / (NAIVE_RAYS - 1)
-                end = (ax + reach * math.cos(phi), ay + reach * math.sin(phi))
-                hit = world.space.segment_query_first((ax, ay), end, 0.0, own)
-                if hit is not None:
-                    nearest = min(nearest, hit.alpha * reach)
+            apex = (x + rim * math.cos(a), y + rim * math.sin(a))
+            nearest = pymunk_cone(world.space, apex, a + sensor.orientation, half, reach, own)
             obs[r, s] = 0.0 if nearest >= reach else 1.0 - max(nearest, blind) / reach
     return obs
 
 
-def naive_run(genome, seed: int, task: TaskConfig, sim: SimConfig) -> int:
-    """One episode, one world, one network: returns the control steps it took."""
-    morphology = morphology_of(genome)
-    batch = WorldBatch([morphology], [seed], task, sim)
+def naive_world(genome, seed: int, task: TaskConfig, sim: SimConfig) -> WorldBatch:
+    batch = WorldBatch([morphology_of(genome)], [seed], task, sim)
     for r, body in enumerate(batch.worlds[0].robots):
         for shape in body.shapes:
             shape.filter = pymunk.ShapeFilter(group=r + 1)  # a query from robot r skips its own body
+    return batch
+
+
+def naive_run(genome, seed: int, task: TaskConfig, sim: SimConfig) -> int:
+    """One episode, one world, one network: returns the control steps it took."""
+    batch, morphology = naive_world(genome, seed, task, sim), morphology_of(genome)
     while not batch.done.all():
         outputs, _ = activate(genome, pymunk_observe(batch, morphology, sim))
         batch.act((2.0 * outputs - 1.0)[None])
         batch.step()
     return int(batch.steps[0])
+
+
+def naive_sensing_error(genome, seed: int, task: TaskConfig, sim: SimConfig, steps: int = 20) -> float:
+    """Largest difference between the naive readings and the compiled kernel's, over a few steps."""
+    batch, morphology = naive_world(genome, seed, task, sim), morphology_of(genome)
+    rng = np.random.default_rng(seed)
+    error = 0.0
+    for _ in range(steps):
+        error = max(error, float(np.abs(pymunk_observe(batch, morphology, sim) - batch.observe()[0]).max()))
+        batch.act(rng.uniform(-1.0, 1.0, (1, task.n_robots, 2)))
+        batch.step()
+    return error
 
 
 def peak_rss_mib(pid: int) -> float:
@@ -116,14 +159,18 @@ def peak_rss_mib(pid: int) -> float:
 
 
 def timed_generation(config: EvaluatorConfig, genomes, task, sim, seed: int):
-    """A warm-up generation (starts workers, loads compiled kernels), then the timed one."""
+    """A warm-up generation (starts workers, loads compiled kernels), then the timed one.
+
+    Returns the result, its wall time, this process's CPU time (all of it, for the serial backend) and
+    the workers' peak memory.
+    """
     with make_evaluator(config, task, sim, seed) as evaluator:
         evaluator.evaluate(genomes[: 2 * config.chunk_genomes], 0)
-        start = time.perf_counter()
+        wall, cpu = time.perf_counter(), time.process_time()
         result = evaluator.evaluate(genomes, 1)
-        wall = time.perf_counter() - start
+        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
         memory = [peak_rss_mib(pid) for pid in evaluator.worker_pids()]
-    return result, wall, memory
+    return result, wall, cpu, memory
 
 
 def main() -> None:
@@ -146,8 +193,10 @@ def main() -> None:
     )
 
     base = EvaluatorConfig(runs=args.runs, progress=False)
-    serial, serial_wall, _ = timed_generation(replace(base, backend="serial"), genomes, task, sim, args.seed)
-    parallel, parallel_wall, memory = timed_generation(
+    serial, serial_wall, serial_cpu, _ = timed_generation(
+        replace(base, backend="serial"), genomes, task, sim, args.seed
+    )
+    parallel, parallel_wall, _, memory = timed_generation(
         replace(base, backend="processes", workers=args.workers), genomes, task, sim, args.seed
     )
     world_steps = sum(e.steps for runs in serial.episodes for e in runs)
@@ -186,20 +235,23 @@ def main() -> None:
         f"{REPORT_GENERATIONS * generation_minutes / 60:.1f} h"
     )
 
-    naive_steps = 0
+    # Per core: CPU seconds of this one-threaded process, so that other work on the machine cancels out.
     seeds = scenario_seeds(args.seed, 1, args.runs)
+    naive_steps = 0
     with single_threaded():
-        start = time.perf_counter()
+        error = naive_sensing_error(genomes[0], seeds[0], task, sim)
+        start = time.process_time()
         for genome in genomes[: args.naive_genomes]:
             for seed in seeds:
                 naive_steps += naive_run(genome, seed, task, sim)
-        naive_wall = time.perf_counter() - start
-    naive_per_step = naive_wall / naive_steps
-    batched_per_step = serial_wall / world_steps
+        naive_cpu = time.process_time() - start
+    naive_per_step = naive_cpu / naive_steps
+    batched_per_step = serial_cpu / world_steps
     vs_naive = naive_per_step / batched_per_step
     print(
-        f"naive (one world, one network, pymunk queries): {1e6 * naive_per_step:.0f} us per world-step "
-        f"vs batched serial {1e6 * batched_per_step:.0f} us: {vs_naive:.1f}x per core"
+        f"naive (one world, one network, pymunk queries; readings within {error:.1e} of the kernel's): "
+        f"{1e6 * naive_per_step:.0f} us CPU per world-step vs batched serial {1e6 * batched_per_step:.0f} "
+        f"us: {vs_naive:.1f}x per core"
     )
     print(
         f"evaluator: speedup_{args.workers}_workers={speedup:.2f} physics_share={shares['physics']:.2f} "
