@@ -11,7 +11,7 @@ from neatm.train import train
 
 from .helpers import TINY, train_config
 
-RUN = ["+experiment=exp1", "method=neatm", "generations=4", *TINY]
+RUN = ["+experiment=exp1", "method=neatm", "generations=3", *TINY]
 
 
 class Interrupt(KeyboardInterrupt):
@@ -35,9 +35,9 @@ def test_interrupted_and_resumed_equals_uninterrupted(in_tmp):
     whole = train(train_config(*RUN, f"tracking.uri={uri}"), in_tmp / "whole")
 
     with pytest.raises(Interrupt):
-        train(train_config(*RUN, f"tracking.uri={uri}"), in_tmp / "first", on_generation=_stop_after(1))
+        train(train_config(*RUN, f"tracking.uri={uri}"), in_tmp / "first", on_generation=_stop_after(0))
     first = json.loads((in_tmp / "first" / "checkpoint.json").read_text())
-    assert first["generation"] == 2
+    assert first["generation"] == 1
     client = MlflowClient(uri)
     assert client.get_run(first["run_id"]).info.status == "KILLED"
 
@@ -60,7 +60,7 @@ def test_interrupted_and_resumed_equals_uninterrupted(in_tmp):
         run = client.get_run(run_id)
         assert run.info.status == "FINISHED"
         steps = [m.step for m in client.get_metric_history(run_id, "best_fitness")]
-        assert sorted(steps) == [0, 1, 2, 3]  # every generation once: none lost, none repeated
+        assert sorted(steps) == [0, 1, 2]  # every generation once: none lost, none repeated
 
     def curve(run_id: str) -> list[float]:
         return [

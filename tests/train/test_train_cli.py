@@ -1,0 +1,149 @@
+"""`python -m neatm.train` as a user runs it: a real process, killed and resumed, and a multirun sweep."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from mlflow.tracking import MlflowClient
+
+from neatm.train import train
+
+from .helpers import SWEEPS, TINY, train_config
+
+RUN = ["+experiment=exp1", "method=neatm", "generations=4", *TINY]
+ARTIFACTS = {
+    "config.yaml",
+    "best/genome.json",
+    "best/morphology.json",
+    "best/individual.png",
+    "fitness_curve.png",
+    "checkpoint/checkpoint.json",
+}
+
+
+def _cli(*args: str, cwd: Path, **kwargs) -> subprocess.Popen:
+    env = {k: v for k, v in os.environ.items() if k != "MLFLOW_TRACKING_URI"}
+    return subprocess.Popen(
+        [sys.executable, "-m", "neatm.train", *args],
+        cwd=cwd,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        **kwargs,
+    )
+
+
+def _artifacts(client: MlflowClient, run_id: str, path: str | None = None) -> set[str]:
+    found = set()
+    for info in client.list_artifacts(run_id, path):
+        found |= _artifacts(client, run_id, info.path) if info.is_dir else {info.path}
+    return found
+
+
+def _generation_done(checkpoint: Path) -> int:
+    try:
+        return json.loads(checkpoint.read_text())["generation"]
+    except (FileNotFoundError, json.JSONDecodeError):
+        return 0
+
+
+def test_killed_run_resumes_from_its_mlflow_run_id(tmp_path):
+    first = _cli(*RUN, "hydra.run.dir=first", cwd=tmp_path)
+    checkpoint = tmp_path / "first" / "checkpoint.json"
+    deadline = time.monotonic() + 300
+    while _generation_done(checkpoint) < 2:
+        assert first.poll() is None, first.communicate()[0]
+        assert time.monotonic() < deadline, "the run made no progress"
+        time.sleep(0.05)
+    first.send_signal(signal.SIGKILL)
+    first.communicate()
+    assert first.returncode == -signal.SIGKILL
+    killed = json.loads(checkpoint.read_text())
+    assert 2 <= killed["generation"] < 4
+
+    # The default store is ./mlflow.db beside the run; resume needs only the run id.
+    second = _cli(f"resume={killed['run_id']}", "evaluator=serial", "hydra.run.dir=second", cwd=tmp_path)
+    out = second.communicate(timeout=300)[0]
+    assert second.returncode == 0, out
+    assert f"resuming at generation {killed['generation']}" in out
+
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+    run = client.get_run(killed["run_id"])
+    assert run.info.status == "FINISHED"
+    assert {k: run.data.tags[k] for k in ("experiment", "method", "seed", "morphology", "scale")} == {
+        "experiment": "exp1",
+        "method": "neatm",
+        "seed": "0",
+        "morphology": "minimal",
+        "scale": "tiny",
+    }
+    assert run.data.params["neat.population_size"] == "6"
+    for key in ("best_fitness", "mean_fitness", "coop_share", "species_count", "mean_sensors"):
+        steps = sorted(m.step for m in client.get_metric_history(run.info.run_id, key))
+        assert steps == [0, 1, 2, 3], key  # every generation exactly once across the kill
+    assert run.data.metrics["generations"] == 4
+    assert ARTIFACTS <= _artifacts(client, run.info.run_id)
+
+    # The same result as a run never interrupted (in this process, without tracking).
+    whole = train(train_config(*RUN, "tracking=off"), tmp_path / "whole")
+    best = sorted(client.get_metric_history(run.info.run_id, "best_fitness"), key=lambda m: m.step)
+    reference = json.loads(whole.checkpoint.read_text())
+    assert [m.value for m in best] == [h["best_fitness"] for h in reference["history"]]
+    resumed = json.loads((tmp_path / "second" / "checkpoint.json").read_text())
+    assert resumed["population"] == reference["population"]
+    assert run.data.metrics["final_best_fitness"] == whole.best_fitness
+
+
+def test_multirun_grid_makes_grouped_runs(tmp_path):
+    sweep = _cli(
+        "-m",
+        "-cd",
+        str(SWEEPS),
+        "-cn",
+        "report_grid",
+        "+experiment=exp1,exp2",
+        "method=neat,neatm",
+        "seed=3",
+        "scale=tiny",
+        "evaluator=serial",
+        "generations=2",
+        "task.max_steps=20",
+        "tracking.sweep=grid-test",
+        cwd=tmp_path,
+    )
+    out = sweep.communicate(timeout=300)[0]
+    assert sweep.returncode == 0, out
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+    experiment = client.get_experiment_by_name("neatm")
+    runs = client.search_runs([experiment.experiment_id], "tags.sweep = 'grid-test'")
+    assert sorted((r.data.tags["experiment"], r.data.tags["method"]) for r in runs) == [
+        ("exp1", "neat"),
+        ("exp1", "neatm"),
+        ("exp2", "neat"),
+        ("exp2", "neatm"),
+    ]
+    assert all(r.info.status == "FINISHED" and r.data.tags["seed"] == "3" for r in runs)
+    assert all(
+        r.data.tags["morphology"] == ("khepera" if r.data.tags["method"] == "neat" else "minimal")
+        for r in runs
+    )
+    assert all(len(client.get_metric_history(r.info.run_id, "best_fitness")) == 2 for r in runs)
+
+
+def test_bad_value_is_refused_before_any_work(tmp_path):
+    bad = _cli("+experiment=exp2", "neat.population_size=-1", cwd=tmp_path)
+    out = bad.communicate(timeout=120)[0]
+    assert bad.returncode == 2
+    assert "NEATConfig.population_size must be >= 2, got -1" in out
+    assert not (tmp_path / "mlflow.db").exists()
+
+    missing = _cli("method=neatm", cwd=tmp_path)
+    out = missing.communicate(timeout=120)[0]
+    assert missing.returncode == 2 and "choose an experiment: +experiment=" in out
