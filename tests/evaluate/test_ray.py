@@ -34,6 +34,7 @@ def test_ray_actors_give_the_same_fitness_as_serial(local_ray, genomes):
     assert ray.is_initialized()  # an evaluator that joined a running Ray leaves it running
 
 
+@pytest.mark.slow  # replacement actors start slowly (10-40 s on a loaded 2-core machine)
 def test_dead_actor_is_replaced_and_its_unit_rerun(local_ray, tmp_path):
     from _evaluate_helpers import die_once
 
