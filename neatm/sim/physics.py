@@ -23,17 +23,23 @@ _SQUARE_SPIN_FRICTION = 0.3826
 _WALL_THICKNESS = 0.5
 _VELOCITY_FIELDS = pb.BodyFields.VELOCITY | pb.BodyFields.ANGULAR_VELOCITY
 _STATE_FIELDS = pb.BodyFields.POSITION | pb.BodyFields.ANGLE | _VELOCITY_FIELDS
-_STATE = pb.get_body_layout(_STATE_FIELDS)
-_POS = _STATE[pb.BodyFields.POSITION][0]
-_ANGLE = _STATE[pb.BodyFields.ANGLE][0]
-_VEL = _STATE[pb.BodyFields.VELOCITY][0]
-_SPIN = _STATE[pb.BodyFields.ANGULAR_VELOCITY][0]
-# drive() writes records of (vx, vy, spin); pymunk documents the packing order, this guards against a change.
-if dict(pb.get_body_layout(_VELOCITY_FIELDS).fields) != {
-    pb.BodyFields.VELOCITY: (0, 2),
-    pb.BodyFields.ANGULAR_VELOCITY: (2, 1),
-}:
-    raise ImportError("this pymunk packs batch velocities differently; neatm.sim.physics needs updating")
+_LAYOUT = pb.get_body_layout(_STATE_FIELDS)
+_STRIDE = _LAYOUT.float_stride
+_VEL = _LAYOUT[pb.BodyFields.VELOCITY][0]
+#: Where x, y, angle, vx, vy and spin lie in the records ``World.read`` copies out.
+STATE_COLUMNS = np.array(
+    [
+        _LAYOUT[pb.BodyFields.POSITION][0],
+        _LAYOUT[pb.BodyFields.POSITION][0] + 1,
+        _LAYOUT[pb.BodyFields.ANGLE][0],
+        _VEL,
+        _VEL + 1,
+        _LAYOUT[pb.BodyFields.ANGULAR_VELOCITY][0],
+    ]
+)
+# drive() writes spin right after velocity; pymunk documents the packing order, this guards against a change.
+if _LAYOUT[pb.BodyFields.ANGULAR_VELOCITY][0] != _VEL + 2:
+    raise ImportError("this pymunk packs batch records differently; neatm.sim.physics needs updating")
 
 
 class PlacementError(RuntimeError):
@@ -131,11 +137,8 @@ class World:
             space.add(shape)
 
         self._state = pb.Buffer()
-        n_bodies = self._check_order()
-        # The velocities written back by drive(): every body's own, read by read(), except the controls'.
-        self._velocities = np.zeros((n_bodies, 3))
-        self._velocity_buffer = pb.Buffer()
-        self._velocity_buffer.set_float_buf(self._velocities.reshape(-1))
+        self._check_order()
+        self._rows = np.zeros((0, _STRIDE))
         self.joints: dict[tuple[int, int], pymunk.Constraint] = {}
 
     def _tie(self, anchor: pymunk.Body, body: pymunk.Body, max_force: float, max_torque: float) -> None:
@@ -146,41 +149,34 @@ class World:
             joint.max_force = limit
         self.space.add(pivot, gear)
 
-    def _check_order(self) -> int:
+    def _check_order(self) -> None:
         self._state.clear()
         pb.get_space_bodies(self.space, pb.BodyFields.BODY_ID, self._state)
         ids = np.frombuffer(self._state.int_buf(), dtype=np.uintp)
         expected = [b.id for b in self.robots + self.resources + self.controls]
         if list(ids[: len(expected)]) != expected:
             raise RuntimeError("pymunk.batch body order is not robots, resources, controls")
-        return len(ids)
 
     def read(self, out: np.ndarray) -> None:
-        """Write (x, y, angle, vx, vy, spin) of robots then resources into ``out`` ((R + M, 6)).
-
-        Also keeps every body's velocity for the next ``drive``, which must write them all back.
-        """
+        """Copy the robots' then the resources' records into ``out`` ((R + M, 6), columns in
+        ``STATE_COLUMNS`` order)."""
         self._state.clear()
         pb.get_space_bodies(self.space, _STATE_FIELDS, self._state)
-        rows = np.frombuffer(self._state.float_buf()).reshape(-1, _STATE.float_stride)
-        n = self.n_robots + self.n_resources
-        out[:, 0:2] = rows[:n, _POS : _POS + 2]
-        out[:, 2] = rows[:n, _ANGLE]
-        out[:, 3:5] = rows[:n, _VEL : _VEL + 2]
-        out[:, 5] = rows[:n, _SPIN]
-        self._velocities[:, 0:2] = rows[:, _VEL : _VEL + 2]
-        self._velocities[:, 2] = rows[:, _SPIN]
+        self._rows = np.frombuffer(self._state.float_buf()).reshape(-1, _STRIDE)
+        out[:] = self._rows[: self.n_robots + self.n_resources]
 
     def drive(self, velocity: np.ndarray, spin: np.ndarray) -> None:
-        """Set the control bodies' velocity ((R, 2)) and spin ((R,)); every other body keeps its own.
+        """Set the control bodies' velocity ((R, 2)) and spin ((R,)). Valid right after ``read``.
 
-        Valid right after ``read`` (the other bodies' velocities are the ones it read).
+        pymunk.batch writes every body, so this writes back the records ``read`` got, bit for bit (a no-op
+        for the other bodies), with the control bodies' motion changed: one bulk read and one bulk write
+        per control step, and no copies.
         """
-        v = self._velocities
+        rows = self._rows
         c = self.n_robots + self.n_resources
-        v[c : c + self.n_robots, 0:2] = velocity
-        v[c : c + self.n_robots, 2] = spin
-        pb.set_space_bodies(self.space, _VELOCITY_FIELDS, self._velocity_buffer)
+        rows[c : c + self.n_robots, _VEL : _VEL + 2] = velocity
+        rows[c : c + self.n_robots, _VEL + 2] = spin
+        pb.set_space_bodies(self.space, _STATE_FIELDS, self._state)
 
     def step(self, substeps: int, dt: float) -> None:
         step = self.space.step

@@ -52,51 +52,37 @@ def _circle(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, cx, cy, rad, best):
 
 
 @njit(cache=True, inline="always")
-def _ray_polygon(ax, ay, ex, ey, verts):
-    """Distance along the ray (a, e) to the first edge of a polygon, inf if missed."""
-    best = np.inf
-    n = verts.shape[0]
-    for i in range(n):
-        p0x, p0y = verts[i, 0], verts[i, 1]
-        sx, sy = verts[(i + 1) % n, 0] - p0x, verts[(i + 1) % n, 1] - p0y
-        denom = ex * sy - ey * sx
-        if abs(denom) < _EPS:
+def _ray_box(px, py, ex, ey, half):
+    """Distance along the ray (p, e) to the box [-half, half]^2 (slab test, local frame), inf if missed."""
+    t_in, t_out = 0.0, np.inf
+    for p, e in ((px, ex), (py, ey)):
+        if abs(e) < _EPS:
+            if abs(p) > half:
+                return np.inf
             continue
-        qx, qy = p0x - ax, p0y - ay
-        t = (qx * sy - qy * sx) / denom
-        u = (qx * ey - qy * ex) / denom
-        if t >= 0.0 and -1e-12 <= u <= 1.0 + 1e-12 and t < best:
-            best = t
-    return best
+        t1, t2 = (-half - p) / e, (half - p) / e
+        t_in = max(t_in, min(t1, t2))
+        t_out = min(t_out, max(t1, t2))
+    return t_in if t_in <= t_out else np.inf
 
 
 @njit(cache=True, inline="always")
-def _polygon(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, verts, cx, cy, bound, best):
-    """Nearest point of a convex counter-clockwise polygon in the cone; ``bound`` its circumradius."""
-    if math.hypot(cx - ax, cy - ay) - bound >= best:
+def _square(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, cx, cy, c, s, half, best):
+    """Nearest point of a square (centre c, angle with cosine c and sine s, half side) in the cone."""
+    # The apex in the square's frame, where the square is the box [-half, half]^2.
+    rx, ry = ax - cx, ay - cy
+    px, py = c * rx + s * ry, -s * rx + c * ry
+    qx, qy = min(max(px, -half), half) - px, min(max(py, -half), half) - py
+    dist = math.sqrt(qx * qx + qy * qy)
+    if dist == 0.0:
+        return 0.0  # the apex is inside
+    if dist >= best:
         return best
-    n = verts.shape[0]
-    inside = True
-    near = np.inf
-    nx = ny = 0.0
-    for i in range(n):
-        p0x, p0y = verts[i, 0], verts[i, 1]
-        sx, sy = verts[(i + 1) % n, 0] - p0x, verts[(i + 1) % n, 1] - p0y
-        qx, qy = ax - p0x, ay - p0y
-        if sx * qy - sy * qx < 0.0:
-            inside = False
-        u = min(max((qx * sx + qy * sy) / (sx * sx + sy * sy), 0.0), 1.0)
-        px, py = p0x + u * sx - ax, p0y + u * sy - ay
-        d = math.sqrt(px * px + py * py)
-        if d < near:
-            near, nx, ny = d, px, py
-    if inside:
-        return 0.0
-    if near >= best:
-        return best
-    if _in_cone(nx, ny, dx, dy, cos_half):
-        return near
-    return min(best, _ray_polygon(ax, ay, e1x, e1y, verts), _ray_polygon(ax, ay, e2x, e2y, verts))
+    if _in_cone(c * qx - s * qy, s * qx + c * qy, dx, dy, cos_half):
+        return dist
+    t1 = _ray_box(px, py, c * e1x + s * e1y, -s * e1x + c * e1y, half)
+    t2 = _ray_box(px, py, c * e2x + s * e2y, -s * e2x + c * e2y, half)
+    return min(best, t1, t2)
 
 
 @njit(cache=True, inline="always")
@@ -126,32 +112,34 @@ def _walls(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, size, best):
     return best
 
 
-@njit(cache=True)
-def square_vertices(resources, half_sides, out):
-    """Counter-clockwise corners (W, M, 4, 2) of square resources with poses (W, M, >=3)."""
-    for w in range(resources.shape[0]):
-        for m in range(resources.shape[1]):
-            x, y, a = resources[w, m, 0], resources[w, m, 1], resources[w, m, 2]
-            c, s = math.cos(a), math.sin(a)
-            h = half_sides[m]
-            for k in range(4):
-                lx = h if (k == 1 or k == 2) else -h
-                ly = h if k >= 2 else -h
-                out[w, m, k, 0] = x + c * lx - s * ly
-                out[w, m, k, 1] = y + s * lx + c * ly
+#: Columns of a cone table row: rim direction, axis, the two edge rays (unit vectors in the robot's frame),
+#: cos(half field of view), range, blind distance.
+CONE_COLUMNS = 11
+
+
+def cone_table(sensors) -> np.ndarray:
+    """(S, CONE_COLUMNS) rows for sensors given as (bearing, orientation, range, fov, blind) tuples.
+
+    Precomputed so that the kernel turns each cone into the world frame with one rotation per robot
+    instead of trigonometry per cone.
+    """
+    table = np.zeros((len(sensors), CONE_COLUMNS))
+    for i, (bearing, orientation, reach, fov, blind) in enumerate(sensors):
+        axis, half = bearing + orientation, fov / 2
+        table[i] = (
+            math.cos(bearing), math.sin(bearing), math.cos(axis), math.sin(axis),
+            math.cos(axis + half), math.sin(axis + half), math.cos(axis - half), math.sin(axis - half),
+            math.cos(half), reach, blind,
+        )  # fmt: skip
+    return table
 
 
 @njit(cache=True)
 def sense(
     robots,  # (W, R, >=3) x, y, heading
-    verts,  # (W, M, 4, 2) resource corners
-    centers,  # (W, M, >=2) resource centres
-    bounds,  # (M,) resource circumradii
-    bearing,  # (W, S) per world's morphology
-    orientation,
-    ranges,
-    half_fov,
-    blind,
+    squares,  # (W, M, >=3) resource x, y, angle
+    half_sides,  # (M,)
+    cones,  # (W, S, CONE_COLUMNS) each world's morphology, see cone_table
     n_sensors,  # (W,)
     radius,
     arena,
@@ -161,17 +149,22 @@ def sense(
 ):
     """Fill ``out`` with every active world's observations: column 0 the bottom sensor, then the cones."""
     n_worlds, n_robots = robots.shape[0], robots.shape[1]
-    n_res = verts.shape[1]
+    n_res = squares.shape[1]
     near_robots = np.empty(n_robots, dtype=np.int64)
     near_res = np.empty(n_res, dtype=np.int64)
+    cos_res, sin_res = np.empty(n_res), np.empty(n_res)
+    bounds = half_sides * math.sqrt(2.0)
     for w in range(n_worlds):
         if not active[w]:
             continue
+        for m in range(n_res):
+            cos_res[m], sin_res[m] = math.cos(squares[w, m, 2]), math.sin(squares[w, m, 2])
         reach = radius
         for s in range(n_sensors[w]):
-            reach = max(reach, radius + ranges[w, s])
+            reach = max(reach, radius + cones[w, s, 9])
         for r in range(n_robots):
             x, y, h = robots[w, r, 0], robots[w, r, 1], robots[w, r, 2]
+            ch, sh = math.cos(h), math.sin(h)
             out[w, r, 0] = 1.0 if y <= target_depth else 0.0
             # Objects within reach of any of this robot's sensors: the cones only look at these.
             n_near_robots = 0
@@ -182,22 +175,19 @@ def sense(
                     n_near_robots += 1
             n_near_res = 0
             for m in range(n_res):
-                vx, vy = centers[w, m, 0] - x, centers[w, m, 1] - y
+                vx, vy = squares[w, m, 0] - x, squares[w, m, 1] - y
                 if vx * vx + vy * vy < (reach + bounds[m]) ** 2:
                     near_res[n_near_res] = m
                     n_near_res += 1
             for s in range(n_sensors[w]):
-                a = h + bearing[w, s]
-                ax, ay = x + radius * math.cos(a), y + radius * math.sin(a)
-                phi = a + orientation[w, s]
-                half = half_fov[w, s]
-                dx, dy = math.cos(phi), math.sin(phi)
-                e1x, e1y = math.cos(phi + half), math.sin(phi + half)
-                e2x, e2y = math.cos(phi - half), math.sin(phi - half)
+                c = cones[w, s]
+                ax, ay = x + radius * (ch * c[0] - sh * c[1]), y + radius * (sh * c[0] + ch * c[1])
+                dx, dy = ch * c[2] - sh * c[3], sh * c[2] + ch * c[3]
+                e1x, e1y = ch * c[4] - sh * c[5], sh * c[4] + ch * c[5]
+                e2x, e2y = ch * c[6] - sh * c[7], sh * c[6] + ch * c[7]
+                cos_half, rng, blind = c[8], c[9], c[10]
                 # Inward normals of the two edge lines: an object wholly outside either is not seen.
                 n1x, n1y, n2x, n2y = e1y, -e1x, -e2y, e2x
-                cos_half = math.cos(half)
-                rng = ranges[w, s]
                 best = _walls(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, arena, rng)
                 for i in range(n_near_robots):
                     if best == 0.0:
@@ -219,19 +209,19 @@ def sense(
                         break
                     m = near_res[i]
                     bound = bounds[m]
-                    vx, vy = centers[w, m, 0] - ax, centers[w, m, 1] - ay
+                    vx, vy = squares[w, m, 0] - ax, squares[w, m, 1] - ay
                     if (
                         vx * dx + vy * dy - bound >= best
                         or vx * n1x + vy * n1y < -bound
                         or vx * n2x + vy * n2y < -bound
                     ):
                         continue
-                    best = _polygon(
+                    best = _square(
                         ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y,
-                        verts[w, m], centers[w, m, 0], centers[w, m, 1], bound, best,
+                        squares[w, m, 0], squares[w, m, 1], cos_res[m], sin_res[m], half_sides[m], best,
                     )  # fmt: skip
                 if best < rng:
-                    out[w, r, 1 + s] = 1.0 - max(best, blind[w, s]) / rng
+                    out[w, r, 1 + s] = 1.0 - max(best, blind) / rng
                 else:
                     out[w, r, 1 + s] = 0.0
             for s in range(1 + n_sensors[w], out.shape[2]):
@@ -258,22 +248,21 @@ def pickups(
     tested exactly (separating axes). Aligned: the heading is within ``alignment`` of a face's normal.
     """
     quarter = math.pi / 2
+    field_bound = math.sqrt(depth * depth + width * width) / 2
     for w in range(robots.shape[0]):
         for r in range(robots.shape[1]):
             out[w, r] = -1
             if not active[w] or attached[w, r] >= 0:
                 continue
-            h = robots[w, r, 2]
+            x, y, h = robots[w, r, 0], robots[w, r, 1], robots[w, r, 2]
             ux, uy = math.cos(h), math.sin(h)
-            fx = robots[w, r, 0] + (radius + depth / 2) * ux
-            fy = robots[w, r, 1] + (radius + depth / 2) * uy
+            fx = x + (radius + depth / 2) * ux
+            fy = y + (radius + depth / 2) * uy
             nearest = np.inf
             for m in range(centers.shape[1]):
-                if not available[w, m]:
-                    continue
                 hs = half_sides[m]
                 dx, dy = centers[w, m, 0] - fx, centers[w, m, 1] - fy
-                if math.hypot(dx, dy) > hs * 1.4143 + math.hypot(depth, width) / 2:
+                if not available[w, m] or dx * dx + dy * dy > (hs * 1.4143 + field_bound) ** 2:
                     continue
                 theta = centers[w, m, 2]
                 skew = (h - theta + quarter / 2) % quarter - quarter / 2
@@ -288,7 +277,7 @@ def pickups(
                         overlap = False
                         break
                 if overlap:
-                    d = math.hypot(centers[w, m, 0] - robots[w, r, 0], centers[w, m, 1] - robots[w, r, 1])
+                    d = (centers[w, m, 0] - x) ** 2 + (centers[w, m, 1] - y) ** 2
                     if d < nearest:
                         nearest = d
                         out[w, r] = m

@@ -17,13 +17,16 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .config import SimConfig, TaskConfig
+from .drive import drive_law
 from .morphology import Morphology, SensorType
-from .physics import World, place
-from .sensors import pickups, sense, square_vertices
+from .physics import STATE_COLUMNS, World, place
+from .sensors import CONE_COLUMNS, cone_table, pickups, sense
 
 if TYPE_CHECKING:
     from neatm.evaluate.base import EpisodeResult
 
+#: The target area lies along the wall y = 0: the guidance heuristic steers attached robots this way.
+TARGET_HEADING = -math.pi / 2
 #: Resource status: never collected (yellow in figure 10), collected (cyan), collected then out (magenta).
 UNCOLLECTED, COLLECTED, PUSHED_OUT = 0, 1, 2
 
@@ -55,8 +58,8 @@ class WorldBatch:
     ``observe()`` -> float32 (W, R, max_inputs); ``act(commands)`` with (W, R, 2) wheel commands in
     [-1, 1] (left, right); ``step()`` one control step (the pickup heuristic drives attached robots);
     ``done`` (W,); ``results()`` one EpisodeResult per world. ``timings`` accumulates seconds per phase
-    (``physics``: pymunk stepping; ``sensing``: the sensor kernel; ``control``: drive law, state
-    transfer, heuristic and bookkeeping).
+    (``physics``: pymunk stepping only; ``sensing``: ``observe``; ``control``: the rest of ``step``,
+    i.e. drive law and heuristic, bulk state transfer, bookkeeping, pickups).
     """
 
     def __init__(
@@ -100,7 +103,6 @@ class WorldBatch:
         self.values = np.array(task.values())[sizes]
         self.value_total = float(self.values.sum())
         self._half_sides = self.sides / 2
-        self._bounds = self._half_sides * math.sqrt(2)
 
         self.worlds = []
         for w, ss in enumerate(sequences):
@@ -109,27 +111,22 @@ class WorldBatch:
             )
             self.worlds.append(World(sim, task, resources, robots))
 
-        # Per-world sensor parameters, padded to the widest morphology.
-        n_sens = max(len(m.sensors) for m in morphologies)
-        shape = (n_worlds, max(n_sens, 1))
-        self._bearing, self._orientation = np.zeros(shape), np.zeros(shape)
-        self._range, self._half_fov, self._blind = np.ones(shape), np.full(shape, 0.5), np.zeros(shape)
+        # Per-world cone tables, padded to the widest morphology.
+        self._cones = np.zeros((n_worlds, max(1, max(len(m.sensors) for m in morphologies)), CONE_COLUMNS))
         self._n_sensors = np.array([len(m.sensors) for m in morphologies], dtype=np.int64)
         for w, m in enumerate(morphologies):
-            for s, sensor in enumerate(m.sensors):
-                ir = sensor.type is SensorType.IR
-                self._bearing[w, s] = sensor.bearing
-                self._orientation[w, s] = sensor.orientation
-                self._range[w, s] = sim.ir_range if ir else sim.ultrasonic_range
-                self._half_fov[w, s] = (sim.ir_fov if ir else sim.ultrasonic_fov) / 2
-                self._blind[w, s] = 0.0 if ir else sim.ultrasonic_blind
+            if m.sensors:
+                self._cones[w, : len(m.sensors)] = cone_table([self._sensor_model(s) for s in m.sensors])
 
         self._state = np.zeros((n_worlds, n_robots + n_res, 6))  # x, y, angle, vx, vy, spin
+        self._raw = np.zeros_like(self._state)  # the same in pymunk's record order
         for w, world in enumerate(self.worlds):
-            world.read(self._state[w])
-        self._verts = np.zeros((n_worlds, n_res, 4, 2))
+            world.read(self._raw[w])
+        np.take(self._raw, STATE_COLUMNS, axis=2, out=self._state)
         self._obs = np.zeros((n_worlds, n_robots, self.max_inputs), dtype=np.float32)
         self._commands = np.zeros((n_worlds, n_robots, 2))
+        self._velocity = np.zeros((n_worlds, n_robots, 2))
+        self._spin = np.zeros((n_worlds, n_robots))
         self._pickup = np.full((n_worlds, n_robots), -1, dtype=np.int64)
 
         self.attached = np.full((n_worlds, n_robots), -1, dtype=np.int64)
@@ -141,6 +138,19 @@ class WorldBatch:
         self.timings = {"physics": 0.0, "sensing": 0.0, "control": 0.0}
         self._control_dt = 1.0 / sim.control_hz
         self._physics_dt = 1.0 / sim.physics_hz
+
+    def _sensor_model(self, sensor) -> tuple[float, float, float, float, float]:
+        """(bearing, orientation, range, field of view, blind distance) of a sensor under this SimConfig."""
+        sim = self.sim
+        if sensor.type is SensorType.IR:
+            return sensor.bearing, sensor.orientation, sim.ir_range, sim.ir_fov, 0.0
+        return (
+            sensor.bearing,
+            sensor.orientation,
+            sim.ultrasonic_range,
+            sim.ultrasonic_fov,
+            sim.ultrasonic_blind,
+        )
 
     # ----------------------------------------------------------------- views of the state
     @property
@@ -162,10 +172,8 @@ class WorldBatch:
         """Sensor readings of every robot: float32 (W, R, max_inputs); a finished world's rows are stale."""
         t = time.perf_counter()
         resources = self.resources
-        square_vertices(resources, self._half_sides, self._verts)
         sense(
-            self.robots, self._verts, resources, self._bounds,
-            self._bearing, self._orientation, self._range, self._half_fov, self._blind, self._n_sensors,
+            self.robots, resources, self._half_sides, self._cones, self._n_sensors,
             self.sim.robot_radius, self.sim.arena_size, self.sim.target_depth, ~self._done, self._obs,
         )  # fmt: skip
         self.timings["sensing"] += time.perf_counter() - t
@@ -186,22 +194,28 @@ class WorldBatch:
         live = np.flatnonzero(~self._done)
         if len(live) == 0:
             return
-        velocity, spin = self._drive(self._wheels())
-        t1 = time.perf_counter()
-        substeps, dt = self.sim.substeps, self._physics_dt
+        sim, velocity, spin = self.sim, self._velocity, self._spin
+        drive_law(
+            self.robots, self._commands, self.attached, self._done, sim.max_speed, sim.axle_length,
+            self._control_dt, sim.guidance_gain, TARGET_HEADING, velocity, spin,
+        )  # fmt: skip
+        substeps, dt, clock = sim.substeps, self._physics_dt, time.perf_counter
+        physics = 0.0
         for w in live:
             world = self.worlds[w]
             world.drive(velocity[w], spin[w])
+            t1 = clock()
             world.step(substeps, dt)
-            world.read(self._state[w])
-        t2 = time.perf_counter()
+            physics += clock() - t1
+            world.read(self._raw[w])
+        self._state[live] = self._raw[live][..., STATE_COLUMNS]
         self.steps[live] += 1
         self._check_finite(live)
         self._bookkeep()
         self._pick_up()
         self._done |= (self.steps >= self.task.max_steps) | np.all(self.status == COLLECTED, axis=1)
-        self.timings["physics"] += t2 - t1
-        self.timings["control"] += (t1 - t0) + (time.perf_counter() - t2)
+        self.timings["physics"] += physics
+        self.timings["control"] += time.perf_counter() - t0 - physics
 
     def results(self) -> list[EpisodeResult]:
         """One EpisodeResult per world (when ``done`` is all true; earlier, the state so far)."""
@@ -242,32 +256,6 @@ class WorldBatch:
         )
 
     # ----------------------------------------------------------------- pieces of a step
-    def _wheels(self) -> np.ndarray:
-        """The commands, with the guidance heuristic's for attached robots: steer toward the target area."""
-        wheels = self._commands
-        held = self.attached >= 0
-        if not held.any():
-            return wheels
-        heading = self.robots[..., 2]
-        error = np.angle(np.exp(1j * (-math.pi / 2 - heading)))  # the target area lies toward -y
-        turn = np.clip(self.sim.guidance_gain * error, -1.0, 1.0)
-        forward = np.clip(np.cos(error), 0.0, 1.0)
-        guided = np.stack([forward - turn, forward + turn], axis=-1)
-        guided /= np.maximum(1.0, np.abs(guided).max(axis=-1, keepdims=True))
-        return np.where(held[..., None], guided, wheels)
-
-    def _drive(self, wheels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Differential drive -> control-body velocity along the chord of the step's arc, and spin."""
-        sim = self.sim
-        left, right = wheels[..., 0] * sim.max_speed, wheels[..., 1] * sim.max_speed
-        speed = (left + right) / 2
-        spin = (right - left) / sim.axle_length
-        half_turn = spin * self._control_dt / 2
-        chord = self.robots[..., 2] + half_turn
-        speed = speed * np.sinc(half_turn / math.pi)
-        velocity = np.stack([speed * np.cos(chord), speed * np.sin(chord)], axis=-1)
-        return velocity, spin
-
     def _check_finite(self, live: np.ndarray) -> None:
         bad = live[~np.isfinite(self._state[live]).all(axis=(1, 2))]
         for w in bad:

@@ -146,7 +146,7 @@ def test_same_seed_same_episode():
 
 def test_non_finite_physics_ends_world_with_failure():
     batch = WorldBatch([KHEPERA, KHEPERA], [1, 2], task_for("exp1"))
-    batch.worlds[0].robots[3].position = (math.nan, 5.0)  # as if the solver had blown up
+    batch.worlds[0].robots[3].force = (math.inf, 0.0)  # as if the solver had blown up
     drive(batch, (0.5, 0.5), 3)
     assert batch.done.tolist() == [True, False]
     first, second = batch.results()

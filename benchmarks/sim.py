@@ -1,0 +1,164 @@
+"""Throughput of the foraging world: the full lock-step batch against bare pymunk and a naive loop.
+
+For 64 worlds of the exp2 mix (Khepera morphology) driven by random wheel commands, world-control-steps
+per second of
+  (a) full:  WorldBatch observe/act/step (sensing kernel, heuristic, drive law, bulk state, physics);
+  (b) bare:  fresh copies of the same worlds replaying (a)'s control-body motion: per step only the bulk
+      velocity write and the pymunk steps (also shown: nothing driven, the robots standing);
+  (c) naive: one world at a time, state read one attribute at a time, each sensor cone approximated by
+      a fan of pymunk segment queries, control velocities set one robot at a time.
+The last line: ``sim: full_vs_bare=X full_vs_naive=Y generation_core_minutes=Z`` with Z the projected time
+of one report-scale generation (500 episodes of 10,000 control steps) on one core, from (a).
+Usage: python benchmarks/sim.py [--worlds 64] [--steps 150] [--rounds 3] [--rays 5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import time
+
+import numpy as np
+import pymunk
+
+from neatm.sim import KHEPERA, SensorType, SimConfig, WorldBatch, task_for
+
+EPISODES_PER_GENERATION = 500  # 100 genomes x 5 runs (tables 6 and 12)
+STEPS_PER_EPISODE = 10_000  # table 12
+
+
+def make_batch(n_worlds: int, sim: SimConfig) -> WorldBatch:
+    return WorldBatch([KHEPERA] * n_worlds, list(range(n_worlds)), task_for("exp2"), sim)
+
+
+def full(n_worlds: int, steps: int, sim: SimConfig, rng: np.random.Generator):
+    """Rate, per-phase microseconds per world-step, and the control-body motion of every step."""
+    batch = make_batch(n_worlds, sim)
+    batch.observe()  # compiles the kernels (cached on disk after the first run)
+    batch.act(rng.uniform(-1, 1, (n_worlds, batch.n_robots, 2)))
+    batch.step()
+    batch = make_batch(n_worlds, sim)
+    motion = []
+    start = time.process_time()
+    for _ in range(steps):
+        batch.observe()
+        batch.act(rng.uniform(-1, 1, (n_worlds, batch.n_robots, 2)))
+        batch.step()
+        motion.append((batch._velocity.copy(), batch._spin.copy()))
+    seconds = time.process_time() - start
+    phases = {k: v / (n_worlds * steps) * 1e6 for k, v in batch.timings.items()}
+    return n_worlds * steps / seconds, phases, motion
+
+
+def bare(n_worlds: int, sim: SimConfig, motion) -> float:
+    """Fresh copies of the same worlds replaying the full run's control-body motion: per step only the
+    bulk velocity write (with the bulk read it needs) and the pymunk steps; no sensing, no drive law, no
+    heuristic, no bookkeeping. With ``motion`` None nothing is driven and the robots stand."""
+    batch = make_batch(n_worlds, sim)
+    dt, substeps = 1.0 / sim.physics_hz, sim.substeps
+    raw = np.zeros_like(batch._raw)
+    steps = len(motion) if motion else 100
+    start = time.process_time()
+    for k in range(steps):
+        for w, world in enumerate(batch.worlds):
+            if motion:
+                world.read(raw[w])
+                world.drive(motion[k][0][w], motion[k][1][w])
+            world.step(substeps, dt)
+    return n_worlds * steps / (time.process_time() - start)
+
+
+def naive(n_worlds: int, steps: int, sim: SimConfig, rng: np.random.Generator, rays: int) -> float:
+    batch = make_batch(n_worlds, sim)
+    for world in batch.worlds:  # a robot's rays must not see its own body
+        for i, body in enumerate(world.robots):
+            for shape in body.shapes:
+                shape.filter = pymunk.ShapeFilter(group=i + 1)
+    sensors = [
+        (
+            s.bearing,
+            s.orientation,
+            sim.ir_range if s.type is SensorType.IR else sim.ultrasonic_range,
+            sim.ir_fov if s.type is SensorType.IR else sim.ultrasonic_fov,
+            0.0 if s.type is SensorType.IR else sim.ultrasonic_blind,
+        )
+        for s in KHEPERA.sensors
+    ]
+    fan = np.linspace(-0.5, 0.5, rays) if rays > 1 else np.zeros(1)
+    dt, substeps, period = 1.0 / sim.physics_hz, sim.substeps, 1.0 / sim.control_hz
+    rad = sim.robot_radius
+    start = time.process_time()
+    for world in batch.worlds:
+        space = world.space
+        for _ in range(steps):
+            readings = []
+            for i, body in enumerate(world.robots):
+                x, y = body.position
+                h = body.angle
+                robot_filter = pymunk.ShapeFilter(group=i + 1)
+                row = [1.0 if y <= sim.target_depth else 0.0]
+                for bearing, orientation, reach, fov, blind in sensors:
+                    ax, ay = x + rad * math.cos(h + bearing), y + rad * math.sin(h + bearing)
+                    nearest = reach
+                    for f in fan:
+                        phi = h + bearing + orientation + f * fov
+                        end = (ax + reach * math.cos(phi), ay + reach * math.sin(phi))
+                        hit = space.segment_query_first((ax, ay), end, 0.0, robot_filter)
+                        if hit is not None:
+                            nearest = min(nearest, hit.alpha * reach)
+                    row.append(1.0 - max(nearest, blind) / reach if nearest < reach else 0.0)
+                readings.append(row)
+            commands = rng.uniform(-1, 1, (len(world.robots), 2))
+            for body, control, (left, right) in zip(world.robots, world.controls, commands, strict=True):
+                speed = sim.max_speed * (left + right) / 2
+                spin = sim.max_speed * (right - left) / sim.axle_length
+                half = spin * period / 2
+                chord = body.angle + half
+                speed *= math.sin(half) / half if half else 1.0
+                control.velocity = (speed * math.cos(chord), speed * math.sin(chord))
+                control.angular_velocity = spin
+            for _ in range(substeps):
+                space.step(dt)
+            for body in world.resources:  # collection bookkeeping, one resource at a time
+                _ = body.position.y, body.angle
+    return n_worlds * steps / (time.process_time() - start)
+
+
+def main(argv: list[str] | None = None) -> None:
+    formatter = argparse.RawDescriptionHelpFormatter
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=formatter)
+    parser.add_argument("--worlds", type=int, default=64)
+    parser.add_argument("--steps", type=int, default=150, help="control steps per timed round")
+    parser.add_argument("--rounds", type=int, default=3, help="alternating full/bare rounds (median)")
+    parser.add_argument("--rays", type=int, default=5, help="segment queries per cone in the naive loop")
+    args = parser.parse_args(argv)
+    if min(args.worlds, args.steps, args.rounds, args.rays) < 1:
+        parser.error("--worlds, --steps, --rounds and --rays must be positive")
+    sim = SimConfig()
+    rng = np.random.default_rng(0)
+    full_rates, bare_rates, standing_rates, phases = [], [], [], []
+    for _ in range(args.rounds):
+        rate, phase, motion = full(args.worlds, args.steps, sim, rng)
+        full_rates.append(rate)
+        phases.append(phase)
+        bare_rates.append(bare(args.worlds, sim, motion))
+        standing_rates.append(bare(args.worlds, sim, None))
+    naive_rate = naive(args.worlds, max(5, args.steps // 10), sim, rng, args.rays)
+    f, b = statistics.median(full_rates), statistics.median(bare_rates)
+    phase = {k: statistics.median(p[k] for p in phases) for k in phases[0]}
+    print(f"worlds={args.worlds} steps={args.steps} rounds={args.rounds} (exp2, khepera, random commands)")
+    print(f"(a) full : {f:9.0f} world-steps/s  ({1e6 / f:.0f} us per world-step)")
+    print("          per world-step: " + ", ".join(f"{k} {v:.0f} us" for k, v in phase.items()))
+    print(f"(b) bare : {b:9.0f} world-steps/s  ({1e6 / b:.0f} us per world-step)")
+    standing = statistics.median(standing_rates)
+    print(f"    bare, robots standing: {standing:.0f} world-steps/s (full_vs_standing={f / standing:.3f})")
+    rays = f"{args.rays} rays per cone"
+    print(f"(c) naive: {naive_rate:9.0f} world-steps/s  ({1e6 / naive_rate:.0f} us per world-step, {rays})")
+    minutes = EPISODES_PER_GENERATION * STEPS_PER_EPISODE / f / 60
+    ratios = f"full_vs_bare={f / b:.3f} full_vs_naive={f / naive_rate:.1f}"
+    print(f"sim: {ratios} generation_core_minutes={minutes:.1f}")
+
+
+if __name__ == "__main__":
+    main()
