@@ -22,7 +22,8 @@ import time
 import numpy as np
 import pymunk
 
-from neatm.sim import KHEPERA, SensorType, SimConfig, WorldBatch, task_for
+from neatm.sim import KHEPERA, SimConfig, WorldBatch, task_for
+from neatm.sim.sensors import sensor_model
 
 EPISODES_PER_GENERATION = 500  # 100 genomes x 5 runs (tables 6 and 12)
 STEPS_PER_EPISODE = 10_000  # table 12
@@ -75,16 +76,7 @@ def naive(n_worlds: int, steps: int, sim: SimConfig, rng: np.random.Generator, r
         for i, body in enumerate(world.robots):
             for shape in body.shapes:
                 shape.filter = pymunk.ShapeFilter(group=i + 1)
-    sensors = [
-        (
-            s.bearing,
-            s.orientation,
-            sim.ir_range if s.type is SensorType.IR else sim.ultrasonic_range,
-            sim.ir_fov if s.type is SensorType.IR else sim.ultrasonic_fov,
-            0.0 if s.type is SensorType.IR else sim.ultrasonic_blind,
-        )
-        for s in KHEPERA.sensors
-    ]
+    sensors = [sensor_model(s, sim) for s in KHEPERA.sensors]
     fan = np.linspace(-0.5, 0.5, rays) if rays > 1 else np.zeros(1)
     dt, substeps, period = 1.0 / sim.physics_hz, sim.substeps, 1.0 / sim.control_hz
     rad = sim.robot_radius

@@ -16,6 +16,9 @@ import math
 import numpy as np
 from numba import njit
 
+from .config import SimConfig
+from .morphology import Sensor, SensorType
+
 _EPS = 1e-12
 
 
@@ -110,6 +113,13 @@ def _walls(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, size, best):
             if along > _EPS:
                 best = min(best, gap / along)
     return best
+
+
+def sensor_model(sensor: Sensor, sim: SimConfig) -> tuple[float, float, float, float, float]:
+    """(bearing, orientation, range, field of view, blind distance) of a sensor under a SimConfig."""
+    if sensor.type is SensorType.IR:
+        return sensor.bearing, sensor.orientation, sim.ir_range, sim.ir_fov, 0.0
+    return sensor.bearing, sensor.orientation, sim.ultrasonic_range, sim.ultrasonic_fov, sim.ultrasonic_blind
 
 
 #: Columns of a cone table row: rim direction, axis, the two edge rays (unit vectors in the robot's frame),

@@ -18,9 +18,9 @@ import numpy as np
 
 from .config import SimConfig, TaskConfig
 from .drive import drive_law
-from .morphology import Morphology, SensorType
+from .morphology import Morphology
 from .physics import STATE_COLUMNS, World, place
-from .sensors import CONE_COLUMNS, cone_table, pickups, sense
+from .sensors import CONE_COLUMNS, cone_table, pickups, sense, sensor_model
 
 if TYPE_CHECKING:
     from neatm.evaluate.base import EpisodeResult
@@ -116,7 +116,7 @@ class WorldBatch:
         self._n_sensors = np.array([len(m.sensors) for m in morphologies], dtype=np.int64)
         for w, m in enumerate(morphologies):
             if m.sensors:
-                self._cones[w, : len(m.sensors)] = cone_table([self._sensor_model(s) for s in m.sensors])
+                self._cones[w, : len(m.sensors)] = cone_table([sensor_model(s, sim) for s in m.sensors])
 
         self._state = np.zeros((n_worlds, n_robots + n_res, 6))  # x, y, angle, vx, vy, spin
         self._raw = np.zeros_like(self._state)  # the same in pymunk's record order
@@ -138,19 +138,6 @@ class WorldBatch:
         self.timings = {"physics": 0.0, "sensing": 0.0, "control": 0.0}
         self._control_dt = 1.0 / sim.control_hz
         self._physics_dt = 1.0 / sim.physics_hz
-
-    def _sensor_model(self, sensor) -> tuple[float, float, float, float, float]:
-        """(bearing, orientation, range, field of view, blind distance) of a sensor under this SimConfig."""
-        sim = self.sim
-        if sensor.type is SensorType.IR:
-            return sensor.bearing, sensor.orientation, sim.ir_range, sim.ir_fov, 0.0
-        return (
-            sensor.bearing,
-            sensor.orientation,
-            sim.ultrasonic_range,
-            sim.ultrasonic_fov,
-            sim.ultrasonic_blind,
-        )
 
     # ----------------------------------------------------------------- views of the state
     @property

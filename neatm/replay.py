@@ -1,0 +1,160 @@
+"""Render one episode of the foraging world: ``python -m neatm.replay``.
+
+The robots are driven by a command source, a callable from observations (W, R, inputs) to wheel commands
+(W, R, 2) in [-1, 1]. Built in: ``random`` (new uniform commands every step), ``wander`` (random commands
+held for 20 steps), ``forward``, ``spin`` and constant ``L,R`` (e.g. ``0.8,1``). Other parts add their own
+with ``register_command_source`` (a saved genome, for instance).
+
+Examples:
+  python -m neatm.replay --seed 3 --morphology khepera --experiment exp2 --steps 300 --out replay.gif
+  python -m neatm.replay --seed 3 --morphology my_morph.json --commands 0.8,1 --out last.png
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from neatm.sim import Morphology, SimConfig, TaskConfig, WorldBatch, get_morphology, task_for
+from neatm.sim.render import render_frame, save_gif, save_png
+from neatm.sim.world import Snapshot
+
+CommandSource = Callable[[np.ndarray], np.ndarray]
+#: name -> factory(argument, seed, morphology) -> CommandSource; ``argument`` is what follows ``name:``.
+COMMAND_SOURCES: dict[str, Callable[[str, int, Morphology], CommandSource]] = {}
+
+
+def register_command_source(name: str, factory: Callable[[str, int, Morphology], CommandSource]) -> None:
+    """Make ``--commands NAME`` (or ``NAME:ARGUMENT``) available; the factory gets the argument ('' if
+    none), the episode seed and the morphology."""
+    COMMAND_SOURCES[name] = factory
+
+
+def _random(hold: int) -> Callable[[str, int, Morphology], CommandSource]:
+    def factory(argument: str, seed: int, morphology: Morphology) -> CommandSource:
+        # Its own stream of the seed: the world's placement uses SeedSequence(seed) itself.
+        rng = np.random.default_rng(np.random.SeedSequence(seed).spawn(1)[0])
+        held: dict[str, np.ndarray] = {}
+        count = [0]
+
+        def source(observations: np.ndarray) -> np.ndarray:
+            if count[0] % hold == 0:
+                held["c"] = rng.uniform(-1.0, 1.0, (*observations.shape[:2], 2))
+            count[0] += 1
+            return held["c"]
+
+        return source
+
+    return factory
+
+
+def _constant(left: float, right: float) -> Callable[[str, int, Morphology], CommandSource]:
+    def factory(argument: str, seed: int, morphology: Morphology) -> CommandSource:
+        return lambda observations: np.broadcast_to([left, right], (*observations.shape[:2], 2))
+
+    return factory
+
+
+register_command_source("random", _random(1))
+register_command_source("wander", _random(20))
+register_command_source("forward", _constant(1.0, 1.0))
+register_command_source("spin", _constant(-1.0, 1.0))
+
+
+def command_source(spec: str, seed: int, morphology: Morphology) -> CommandSource:
+    """A command source from ``--commands``: a registered name, ``name:argument`` or ``L,R``."""
+    name, _, argument = spec.partition(":")
+    if name in COMMAND_SOURCES:
+        return COMMAND_SOURCES[name](argument, seed, morphology)
+    parts = spec.split(",")
+    if len(parts) == 2:
+        try:
+            left, right = float(parts[0]), float(parts[1])
+        except ValueError:
+            left = right = float("nan")
+        if abs(left) <= 1 and abs(right) <= 1:
+            return _constant(left, right)(spec, seed, morphology)
+    raise ValueError(
+        f"unknown command source {spec!r}: use one of {sorted(COMMAND_SOURCES)} or two wheel commands "
+        "in [-1, 1] such as 0.8,1"
+    )
+
+
+def run_episode(
+    morphology: Morphology,
+    seed: int,
+    source: CommandSource,
+    task: TaskConfig,
+    sim: SimConfig | None = None,
+    steps: int | None = None,
+    every: int = 1,
+) -> tuple[list[Snapshot], WorldBatch]:
+    """Run one world for ``steps`` control steps (default: until it is done); a snapshot every ``every``."""
+    if every < 1 or (steps is not None and steps < 1):
+        raise ValueError("steps and every must be positive")
+    batch = WorldBatch([morphology], [seed], task, sim)
+    snapshots = [batch.snapshot(0)]
+    limit = task.max_steps if steps is None else min(steps, task.max_steps)
+    for k in range(1, limit + 1):
+        batch.act(source(batch.observe()))
+        batch.step()
+        if k % every == 0 or batch.done[0]:
+            snapshots.append(batch.snapshot(0))
+        if batch.done[0]:
+            break
+    return snapshots, batch
+
+
+def render(
+    snapshots: list[Snapshot], sim: SimConfig, out: str | Path, scale: float = 30.0, sensors: bool = True
+):
+    """``.gif``: every snapshot, animated; ``.png``: the last one. Returns the path written."""
+    out = Path(out)
+    if out.suffix.lower() == ".gif":
+        return save_gif([render_frame(s, sim, scale, sensors) for s in snapshots], out)
+    if out.suffix.lower() == ".png":
+        return save_png(render_frame(snapshots[-1], sim, scale, sensors), out)
+    raise ValueError(f"output {out} must end in .gif or .png")
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(
+        prog="python -m neatm.replay",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--seed", type=int, default=0, help="episode seed (start positions)")
+    parser.add_argument("--morphology", default="khepera", help="a named morphology or a JSON file")
+    parser.add_argument("--experiment", default="exp2", help="exp1, exp2 or exp3 (table 5)")
+    parser.add_argument("--commands", default="wander", help="command source (see above)")
+    parser.add_argument("--steps", type=int, default=300, help="control steps (10 per simulated second)")
+    parser.add_argument("--every", type=int, default=2, help="keep one frame every this many steps")
+    parser.add_argument("--scale", type=float, default=30.0, help="pixels per metre")
+    parser.add_argument("--no-sensors", action="store_true", help="do not draw the sensor fields")
+    parser.add_argument("--out", default="replay.gif", help="output .gif (animation) or .png (last frame)")
+    args = parser.parse_args(argv)
+    try:
+        if Path(args.out).suffix.lower() not in (".gif", ".png"):
+            raise ValueError(f"--out {args.out} must end in .gif or .png")
+        if args.seed < 0 or args.steps < 1 or args.every < 1 or not args.scale > 0:
+            raise ValueError("--seed must be >= 0 and --steps, --every, --scale positive")
+        morphology = get_morphology(args.morphology)
+        task = task_for(args.experiment)
+        source = command_source(args.commands, args.seed, morphology)
+    except ValueError as e:  # MorphologyError is a ValueError
+        parser.error(str(e))
+    sim = SimConfig()
+    snapshots, batch = run_episode(morphology, args.seed, source, task, sim, args.steps, args.every)
+    path = render(snapshots, sim, args.out, args.scale, not args.no_sensors)
+    (result,) = batch.results()
+    print(
+        f"{path}: {len(snapshots) if path.suffix == '.gif' else 1} frame(s), {result.steps} steps, "
+        f"value {result.value_collected:g}/{result.value_total:g}, fitness {result.fitness:.2f}"
+    )
+
+
+if __name__ == "__main__":
+    main()

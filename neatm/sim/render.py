@@ -1,0 +1,104 @@
+"""Pictures of a foraging world: PNG frames and animated GIFs in the report's colours (figure 10).
+
+Uncollected resources are yellow, collected ones cyan, collected then pushed out magenta; robots are
+green circles with a black heading mark (darker green while the pickup heuristic holds a resource);
+sensor fields are translucent grey; the target area is a pale band along its wall.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from pathlib import Path
+
+from PIL import Image, ImageDraw
+
+from .config import SimConfig
+from .sensors import sensor_model
+from .world import COLLECTED, PUSHED_OUT, Snapshot
+
+BACKGROUND = (255, 255, 255)
+TARGET_AREA = (222, 235, 222)
+WALL = (0, 0, 0)
+ROBOT = (40, 170, 60)
+ROBOT_HOLDING = (10, 100, 30)
+HEADING = (0, 0, 0)
+RESOURCE = {0: (255, 220, 0), COLLECTED: (0, 220, 230), PUSHED_OUT: (230, 0, 200)}  # 0: uncollected
+SENSOR_FIELD = (90, 90, 90, 40)
+
+
+def render_frame(
+    snapshot: Snapshot, sim: SimConfig, scale: float = 30.0, sensors: bool = True
+) -> Image.Image:
+    """One RGB frame of a world; ``scale`` pixels per metre."""
+    if not scale > 0:
+        raise ValueError(f"scale must be positive, got {scale!r}")
+    margin = 4
+    size = int(round(sim.arena_size * scale)) + 2 * margin
+
+    def px(x: float, y: float) -> tuple[float, float]:
+        return margin + x * scale, margin + (sim.arena_size - y) * scale  # image y points down
+
+    image = Image.new("RGB", (size, size), BACKGROUND)
+    draw = ImageDraw.Draw(image)
+    draw.rectangle([px(0, sim.target_depth), px(sim.arena_size, 0)], fill=TARGET_AREA)
+    draw.rectangle([px(0, sim.arena_size), px(sim.arena_size, 0)], outline=WALL, width=2)
+
+    if sensors and snapshot.morphology.sensors:
+        overlay = Image.new("RGBA", image.size, (0, 0, 0, 0))
+        fields = ImageDraw.Draw(overlay)
+        models = [sensor_model(s, sim) for s in snapshot.morphology.sensors]
+        r = sim.robot_radius
+        for x, y, h in snapshot.robots:
+            for bearing, orientation, reach, fov, _ in models:
+                ax, ay = x + r * math.cos(h + bearing), y + r * math.sin(h + bearing)
+                axis = math.degrees(h + bearing + orientation)
+                cx, cy = px(ax, ay)
+                box = [cx - reach * scale, cy - reach * scale, cx + reach * scale, cy + reach * scale]
+                half = math.degrees(fov) / 2
+                # PIL measures angles clockwise on screen: the world's angle a is -a there.
+                fields.pieslice(box, -axis - half, -axis + half, fill=SENSOR_FIELD)
+        image = Image.alpha_composite(image.convert("RGBA"), overlay).convert("RGB")
+        draw = ImageDraw.Draw(image)
+
+    for (x, y, a), side, status in zip(snapshot.resources, snapshot.sides, snapshot.status, strict=True):
+        c, s = math.cos(a), math.sin(a)
+        h = side / 2
+        corners = [
+            px(x + c * lx - s * ly, y + s * lx + c * ly) for lx, ly in ((-h, -h), (h, -h), (h, h), (-h, h))
+        ]
+        draw.polygon(corners, fill=RESOURCE[int(status)], outline=(60, 60, 60))
+
+    r = sim.robot_radius
+    for (x, y, h), held in zip(snapshot.robots, snapshot.attached, strict=True):
+        cx, cy = px(x, y)
+        draw.ellipse(
+            [cx - r * scale, cy - r * scale, cx + r * scale, cy + r * scale],
+            fill=ROBOT_HOLDING if held >= 0 else ROBOT,
+        )
+        draw.line(
+            [(cx, cy), px(x + r * math.cos(h), y + r * math.sin(h))],
+            fill=HEADING,
+            width=max(1, int(scale / 15)),
+        )
+    return image
+
+
+def save_png(frame: Image.Image, path: str | Path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    frame.save(path, format="PNG")
+    return path
+
+
+def save_gif(frames: Sequence[Image.Image], path: str | Path, fps: float = 10.0) -> Path:
+    """An animated GIF, looping, at ``fps`` frames per second."""
+    if not frames:
+        raise ValueError("no frames to save")
+    if not fps > 0:
+        raise ValueError(f"fps must be positive, got {fps!r}")
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    first, *rest = [f.convert("P", palette=Image.Palette.ADAPTIVE, colors=64) for f in frames]
+    first.save(path, format="GIF", save_all=True, append_images=rest, duration=int(round(1000 / fps)), loop=0)
+    return path

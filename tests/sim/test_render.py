@@ -1,0 +1,74 @@
+"""Rendering: a replay of a few hundred steps into a temporary folder, and its frames."""
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from neatm.replay import command_source, main, render, run_episode
+from neatm.sim import KHEPERA, MINIMAL, SimConfig, task_for
+from neatm.sim.render import RESOURCE, ROBOT, render_frame
+
+
+def colours(image: Image.Image) -> set[tuple[int, int, int]]:
+    return {
+        tuple(int(v) for v in c) for c in np.unique(np.asarray(image.convert("RGB")).reshape(-1, 3), axis=0)
+    }
+
+
+def test_replay_gif_frames(tmp_path):
+    sim = SimConfig()
+    source = command_source("wander", 4, KHEPERA)
+    snapshots, batch = run_episode(KHEPERA, 4, source, task_for("exp2"), sim, steps=200, every=10)
+    assert [s.step for s in snapshots] == list(range(0, 201, 10))
+    path = render(snapshots, sim, tmp_path / "replay.gif", scale=12)
+    with Image.open(path) as gif:
+        assert gif.n_frames == len(snapshots)
+        assert gif.size == (12 * 20 + 8,) * 2
+        gif.seek(gif.n_frames - 1)
+        last = gif.convert("RGB")
+    assert RESOURCE[0] in colours(last)  # uncollected resources are yellow
+    first, final = (np.asarray(render_frame(s, sim, 12)) for s in (snapshots[0], snapshots[-1]))
+    assert not np.array_equal(first, final)  # the robots moved
+
+
+def test_png_colours_follow_figure_10():
+    sim = SimConfig()
+    snapshots, _ = run_episode(MINIMAL, 1, command_source("0,0", 1, MINIMAL), task_for("exp2"), sim, steps=1)
+    snap = snapshots[-1]
+    snap.status[:3] = [0, 1, 2]  # uncollected, collected, collected then pushed out
+    seen = colours(render_frame(snap, sim, scale=10, sensors=False))
+    assert {RESOURCE[0], RESOURCE[1], RESOURCE[2], ROBOT} <= seen
+    with_fields = colours(render_frame(snap, sim, scale=10, sensors=True))
+    assert len(with_fields) > len(seen)  # translucent sensor fields blend new colours
+
+
+def test_replay_command_line(tmp_path, capsys):
+    out = tmp_path / "last.png"
+    main(["--seed", "2", "--morphology", "minimal", "--steps", "5", "--commands", "0.5,1", "--out", str(out)])
+    assert out.exists() and "5 steps" in capsys.readouterr().out
+    morph = tmp_path / "m.json"
+    KHEPERA.save(morph)
+    main(
+        [
+            "--seed",
+            "2",
+            "--morphology",
+            str(morph),
+            "--steps",
+            "4",
+            "--every",
+            "2",
+            "--out",
+            str(tmp_path / "a.gif"),
+        ]
+    )
+    with Image.open(tmp_path / "a.gif") as gif:
+        assert gif.n_frames == 3
+
+
+@pytest.mark.parametrize(
+    "argv", [["--commands", "fly"], ["--morphology", "nope"], ["--experiment", "exp9"], ["--out", "x.mp3"]]
+)
+def test_replay_refuses_bad_arguments(argv, tmp_path):
+    with pytest.raises(SystemExit):
+        main([*argv, "--steps", "1"])
