@@ -31,6 +31,7 @@ from neatm.sim.morphology import get_morphology
 from neatm.track import MlflowTracker, episode_summary, fitness_curve, generation_metrics
 
 from .config import ConfigError, TrainConfig, to_container, to_train_config
+from .replay import write_replay
 
 #: Child of the run seed's SeedSequence that seeds evolution (evaluation is child 1: evaluate/seeding.py).
 EVOLUTION_STREAM = 0
@@ -253,7 +254,7 @@ def start_tracking(run: Run, state: Checkpoint, resuming: bool, sweep: str | Non
 
 
 def finish(run: Run, population: Population, state: Checkpoint) -> None:
-    """The end of a run: fitness curve, replay of the final best, final metrics."""
+    """The end of a run: fitness curve, replay GIF of the final best, final metrics."""
     config, tracker = run.config, run.tracker
     if not (run.output_dir / "best" / "genome.json").exists():
         run.write_best(population, state.best_generation)  # a resume of a run whose best was never written
@@ -263,6 +264,13 @@ def finish(run: Run, population: Population, state: Checkpoint) -> None:
         title=f"{config.experiment} x {config.method}, seed {config.seed}",
         stop_fitness=config.stop_fitness,
     )
+    if config.replay.enabled:
+        # The last generation's scenarios: the final best scored there, or kept its earlier score.
+        gif = write_replay(
+            population.best, config, max(state.generation - 1, 0), run.output_dir / "replay.gif"
+        )
+        if tracker is not None:
+            tracker.log_artifact(gif)
     final = {
         "final_best_fitness": state.best_fitness,
         "generations": float(state.generation),

@@ -13,7 +13,7 @@ CONF = ROOT / "conf"
 SWEEPS = ROOT / "sweeps"
 
 #: A run of a few seconds whose fitness is not all zero: 300 steps let robots bring in a resource.
-TINY = ["scale=tiny", "evaluator=serial", "task.max_steps=300", "replay.steps=30"]
+TINY = ["scale=tiny", "evaluator=serial", "task.max_steps=300", "replay.steps=30", "replay.every=5"]
 
 
 def compose_cfg(*overrides: str, config_dir: Path = CONF, config_name: str = "config", **kwargs):

@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 
 from mlflow.tracking import MlflowClient
+from PIL import Image
 
 from neatm.train import train
 
@@ -24,6 +25,7 @@ ARTIFACTS = {
     "best/individual.png",
     "fitness_curve.png",
     "checkpoint/checkpoint.json",
+    "replay.gif",
 }
 
 
@@ -90,6 +92,8 @@ def test_killed_run_resumes_from_its_mlflow_run_id(tmp_path):
         assert steps == [0, 1, 2, 3], key  # every generation exactly once across the kill
     assert run.data.metrics["generations"] == 4
     assert ARTIFACTS <= _artifacts(client, run.info.run_id)
+    with Image.open(tmp_path / "second" / "replay.gif") as gif:
+        assert gif.n_frames == 1 + 30 // 5  # the start, then every 5th of 30 steps
 
     # The same result as a run never interrupted (in this process, without tracking).
     whole = train(train_config(*RUN, "tracking=off"), tmp_path / "whole")
