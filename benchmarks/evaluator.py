@@ -234,6 +234,13 @@ def main() -> None:
         f"on {args.workers} workers; {REPORT_GENERATIONS} generations: "
         f"{REPORT_GENERATIONS * generation_minutes / 60:.1f} h"
     )
+    # The same from CPU time: what the machine would do with nobody else on it.
+    core_minutes = serial_report * (serial_cpu / serial_wall) / 60
+    print(
+        f"    from CPU time (an idle machine): {core_minutes:.1f} core-minutes per generation, "
+        f"{core_minutes / args.workers:.1f} min on {args.workers} idle cores; {REPORT_GENERATIONS} "
+        f"generations: {REPORT_GENERATIONS * core_minutes / args.workers / 60:.1f} h"
+    )
 
     # Per core: CPU seconds of this one-threaded process, so that other work on the machine cancels out.
     seeds = scenario_seeds(args.seed, 1, args.runs)
