@@ -1,7 +1,9 @@
 # Section 4.3.2's follow-up: standard NEAT on the best NEAT-M morphologies of experiments 2 and 3,
 # each evolved in both experiments, 10 seeds: 2 experiments x 2 morphologies x 10 seeds = 40 runs.
-# First pick the morphologies from the grid's runs (python -m analysis.select_morphology writes them):
-#   morphologies/exp2-best.json and morphologies/exp3-best.json
+# First pick the morphologies from the grid's runs:
+#   mkdir -p morphologies
+#   python -m analysis.select_morphology --case exp2 --sweep report-grid --out morphologies/exp2-best.json
+#   python -m analysis.select_morphology --case exp3 --sweep report-grid --out morphologies/exp3-best.json
 # then:
 #   python -m neatm.train -m -cd sweeps -cn fixed_morphology
 # Other files: morphology.name=a.json,b.json on the command line replaces the list below.

@@ -31,7 +31,7 @@ def fitness_curve(
         ax.set_ylabel("fitness")
         ax.set_title(title)
         ax.grid(alpha=0.3)
-        ax.legend(loc="lower right")
+        ax.legend(loc="best", fontsize=8)
         fig.tight_layout()
         fig.savefig(path)
     finally:
