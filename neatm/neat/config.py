@@ -154,12 +154,15 @@ class NEATConfig:
     def stanley(cls, **overrides: Any) -> NEATConfig:
         """Stanley's NEAT 1.2 settings (test.ne, used for XOR) in this operator model.
 
-        Per offspring: 25 % mutation only, else crossover, whose child is also mutated unless a 20 %
-        mate-only draw; a mutation is add node (3 %), else add link (5 %), else weights on every link.
-        Threshold 3.0 fixed, fully connected start, champion-only elitism, survival threshold 20 %,
-        no recurrent links, innovations reused within a generation only, disabled-gene rule 75 %.
+        Per offspring: add node 3 %, add link 5 % (up to 20 tries, no recurrent links), otherwise 75 %
+        crossover, whose child is also mutated unless a 20 % mate-only draw, and 25 % weight mutation of
+        every link. Threshold 3.0 fixed, fully connected start, champion-only elitism, survival threshold
+        20 %, species outlive their representative, innovations reused within a generation only,
+        disabled-gene rule 75 %, interspecies mating 0.1 %. Stanley's weights are unbounded; here they
+        are clamped to [-5, 5] (Encog <= 3.3's range) and perturbed by N(0, 1), close to NEAT 1.2's
+        uniform +-2.5.
         """
-        mutation = 0.25
+        structural = 0.03 + 0.05
         values: dict[str, Any] = dict(
             population_size=150,
             survival_rate=0.2,
@@ -168,20 +171,21 @@ class NEATConfig:
             compat_threshold=3.0,
             adjust_threshold=False,
             initial_density=1.0,
-            weight_range=8.0,
+            weight_range=5.0,
             initial_weight_range=1.0,
-            p_crossover=1.0 - mutation,
-            p_add_node=mutation * 0.03,
-            p_add_link=mutation * 0.97 * 0.05,
-            p_weights=mutation * 0.97 * 0.95,
+            p_crossover=0.75 * (1 - structural),
+            p_weights=0.25 * (1 - structural),
+            p_add_node=0.03,
+            p_add_link=0.05,
             p_remove_link=0.0,
             weight_mutations=[
                 WeightMutationSpec(0.9, WeightMutator.perturb, 1.0, 0, 1.0),
                 WeightMutationSpec(0.1, WeightMutator.reset, 0.0, 0, 0.1),
             ],
+            max_tries=20,  # newlink_tries
             crossover_mutation_prob=0.8,
             crossover_disable_prob=0.75,
-            crossover_tie_both=True,
+            crossover_tie_both=False,  # NEAT 1.2's code favours the smaller genome on a tie, as Encog
             interspecies_mate_rate=0.001,
             normalize_distance=False,  # NEAT 1.2's code divides by 1.0
             no_match_incompatible=False,

@@ -72,6 +72,8 @@ class Population:
             raise ValueError("seed_genome must start with its bias node")
         self._setup(config, n_inputs, n_outputs, operators, distance, payload_codec)
         self.rng = np.random.default_rng(seed)
+        if not isinstance(self.rng.bit_generator, np.random.PCG64):
+            raise ValueError("seed: a Generator must use PCG64 (its state is saved with the population)")
         template = Genome(-1, seed_genome.nodes, [])
         self.innovations = InnovationTable.for_genome(template)
         self.generation = 0

@@ -32,7 +32,9 @@ def test_stanley_settings():
     s = NEATConfig.stanley()
     assert s.population_size == 150
     assert s.compat_threshold == 3.0
-    assert s.p_add_node / (s.p_add_node + s.p_add_link + s.p_weights) == pytest.approx(0.03)
+    assert (s.p_add_node, s.p_add_link) == (0.03, 0.05)
+    assert s.p_crossover / (s.p_crossover + s.p_weights) == pytest.approx(0.75)
+    assert s.weight_mutations[0].proportion == 1.0  # most weight mutations touch every link
     assert s.crossover_mutation_prob == pytest.approx(0.8)
     assert NEATConfig.stanley(population_size=50).population_size == 50
 

@@ -241,3 +241,11 @@ def test_default_config_runs_a_task():
     cfg = NEATConfig()
     pop = evolve(cfg, lambda gs: [xor_score(g, cfg)[0] for g in gs], 5, n_inputs=2, n_outputs=1, seed=2)
     assert len(pop.genomes) == 100 and pop.best.fitness > 0
+
+
+def test_seed_forms():
+    a = Population(CFG, 2, 1, seed=np.random.SeedSequence(5))
+    b = Population(CFG, 2, 1, seed=np.random.default_rng(np.random.SeedSequence(5)))
+    assert fingerprint(a) == fingerprint(b)
+    with pytest.raises(ValueError, match="PCG64"):
+        Population(CFG, 2, 1, seed=np.random.Generator(np.random.MT19937(1)))
