@@ -8,6 +8,7 @@ with ``register_command_source`` (a saved genome, for instance).
 Examples:
   python -m neatm.replay --seed 3 --morphology khepera --experiment exp2 --steps 300 --out replay.gif
   python -m neatm.replay --seed 3 --morphology my_morph.json --commands 0.8,1 --out last.png
+  python -m neatm.replay --seed 3 --genome outputs/.../best/genome.json --steps 1000 --out best.gif
 """
 
 from __future__ import annotations
@@ -18,6 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
+from neatm.evaluate.rollout import genome_commands
+from neatm.morph import SENSOR_CODEC, morphology_of
+from neatm.neat.serialization import load_genome
 from neatm.sim import Morphology, SimConfig, TaskConfig, WorldBatch, get_morphology, task_for
 from neatm.sim.render import render_frame, save_gif, save_png
 from neatm.sim.world import Snapshot
@@ -130,6 +134,11 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--morphology", default="khepera", help="a named morphology or a JSON file")
     parser.add_argument("--experiment", default="exp2", help="exp1, exp2 or exp3 (table 5)")
     parser.add_argument("--commands", default="wander", help="command source (see above)")
+    parser.add_argument(
+        "--genome",
+        help="a saved genome (genome.json): its network drives every robot, as the evaluator drives it, "
+        "and its sensors are the morphology (replaces --morphology and --commands)",
+    )
     parser.add_argument("--steps", type=int, default=300, help="control steps (10 per simulated second)")
     parser.add_argument("--every", type=int, default=2, help="keep one frame every this many steps")
     parser.add_argument("--scale", type=float, default=30.0, help="pixels per metre")
@@ -141,10 +150,14 @@ def main(argv: list[str] | None = None) -> None:
             raise ValueError(f"--out {args.out} must end in .gif or .png")
         if args.seed < 0 or args.steps < 1 or args.every < 1 or not args.scale > 0:
             raise ValueError("--seed must be >= 0 and --steps, --every, --scale positive")
-        morphology = get_morphology(args.morphology)
         task = task_for(args.experiment)
-        source = command_source(args.commands, args.seed, morphology)
-    except ValueError as e:  # MorphologyError is a ValueError
+        if args.genome:
+            genome = load_genome(args.genome, SENSOR_CODEC)
+            morphology, source = morphology_of(genome), genome_commands(genome)
+        else:
+            morphology = get_morphology(args.morphology)
+            source = command_source(args.commands, args.seed, morphology)
+    except (ValueError, OSError) as e:  # MorphologyError and PopulationFileError are ValueErrors
         parser.error(str(e))
     sim = SimConfig()
     snapshots, batch = run_episode(morphology, args.seed, source, task, sim, args.steps, args.every)

@@ -9,12 +9,14 @@ where it runs: it always runs on one thread.
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numba
+import numpy as np
 import torch
 
 from neatm.morph import morphology_of
@@ -59,22 +61,35 @@ def single_threaded() -> Iterator[None]:
         numba.set_num_threads(numba_threads)
 
 
-def drive(worlds: WorldBatch, network: BatchedNetwork, on_step: Callable[[], None] | None = None) -> float:
-    """Run ``worlds`` to the end with ``network``'s genomes, genome g driving worlds g*k .. g*k+k-1.
+def network_commands(network: BatchedNetwork, observations: np.ndarray) -> np.ndarray:
+    """Wheel commands (W, R, 2) in [-1, 1] for observations (W, R, inputs), genome g driving worlds
+    g*k .. g*k+k-1 (every robot of a genome's worlds is one agent of its network)."""
+    inputs = torch.from_numpy(observations).reshape(network.n_genomes, -1, observations.shape[2])
+    outputs = network.activate(inputs)  # (genomes, worlds per genome * robots, 2) in (0, 1)
+    return (2.0 * outputs - 1.0).reshape(observations.shape[0], observations.shape[1], -1).numpy()
 
-    Every robot of a genome's worlds is one agent of that genome. ``on_step`` is called after each
-    control step (a replay takes its frames there). Returns the seconds spent in activation.
+
+def genome_commands(
+    genome: Genome, cycles: int = 4, stateful: bool = False
+) -> Callable[[np.ndarray], np.ndarray]:
+    """A replay command source: one genome's network driving every robot, as the evaluator drives it."""
+    network = compile_genomes([genome], cycles=cycles, stateful=stateful)
+    return functools.partial(network_commands, network)
+
+
+def drive(worlds: WorldBatch, network: BatchedNetwork, on_step: Callable[[], None] | None = None) -> float:
+    """Run ``worlds`` to the end with ``network``'s genomes (see ``network_commands``).
+
+    ``on_step`` is called after each control step (a replay takes its frames there). Returns the seconds
+    spent in activation.
     """
     if worlds.n_worlds % network.n_genomes:
         raise ValueError(f"{worlds.n_worlds} worlds cannot be shared by {network.n_genomes} genomes")
     activation = 0.0
     while not worlds.done.all():
-        observations = worlds.observe()  # (worlds, robots, inputs)
+        observations = worlds.observe()
         t0 = time.perf_counter()
-        inputs = torch.from_numpy(observations).reshape(network.n_genomes, -1, observations.shape[2])
-        outputs = network.activate(inputs)  # (genomes, worlds per genome * robots, 2) in (0, 1)
-        commands = (2.0 * outputs - 1.0).reshape(observations.shape[0], observations.shape[1], -1)
-        commands = commands.numpy()
+        commands = network_commands(network, observations)
         activation += time.perf_counter() - t0
         worlds.act(commands)
         worlds.step()
