@@ -37,8 +37,14 @@ STATE_COLUMNS = np.array(
         _LAYOUT[pb.BodyFields.ANGULAR_VELOCITY][0],
     ]
 )
-# drive() writes spin right after velocity; pymunk documents the packing order, this guards against a change.
-if _LAYOUT[pb.BodyFields.ANGULAR_VELOCITY][0] != _VEL + 2:
+# read() copies (vx, vy, spin) as one block and drive() writes such records; pymunk documents the packing
+# order, this guards against a change.
+if _LAYOUT[pb.BodyFields.ANGULAR_VELOCITY][0] != _VEL + 2 or dict(
+    pb.get_body_layout(_VELOCITY_FIELDS).fields
+) != {
+    pb.BodyFields.VELOCITY: (0, 2),
+    pb.BodyFields.ANGULAR_VELOCITY: (2, 1),
+}:
     raise ImportError("this pymunk packs batch records differently; neatm.sim.physics needs updating")
 
 
@@ -137,8 +143,11 @@ class World:
             space.add(shape)
 
         self._state = pb.Buffer()
-        self._check_order()
-        self._rows = np.zeros((0, _STRIDE))
+        n_bodies = self._check_order()
+        # What drive() writes: every body's (vx, vy, spin) as read() found it, the controls' changed.
+        self._velocities = np.zeros((n_bodies, 3))
+        self._velocity_buffer = pb.Buffer()
+        self._velocity_buffer.set_float_buf(self._velocities.reshape(-1))
         self.joints: dict[tuple[int, int], pymunk.Constraint] = {}
 
     def _tie(self, anchor: pymunk.Body, body: pymunk.Body, max_force: float, max_torque: float) -> None:
@@ -149,34 +158,34 @@ class World:
             joint.max_force = limit
         self.space.add(pivot, gear)
 
-    def _check_order(self) -> None:
+    def _check_order(self) -> int:
         self._state.clear()
         pb.get_space_bodies(self.space, pb.BodyFields.BODY_ID, self._state)
         ids = np.frombuffer(self._state.int_buf(), dtype=np.uintp)
         expected = [b.id for b in self.robots + self.resources + self.controls]
         if list(ids[: len(expected)]) != expected:
             raise RuntimeError("pymunk.batch body order is not robots, resources, controls")
+        return len(ids)
 
     def read(self, out: np.ndarray) -> None:
         """Copy the robots' then the resources' records into ``out`` ((R + M, 6), columns in
-        ``STATE_COLUMNS`` order)."""
+        ``STATE_COLUMNS`` order), and keep every body's velocity for the next ``drive``."""
         self._state.clear()
         pb.get_space_bodies(self.space, _STATE_FIELDS, self._state)
-        self._rows = np.frombuffer(self._state.float_buf()).reshape(-1, _STRIDE)
-        out[:] = self._rows[: self.n_robots + self.n_resources]
+        rows = np.frombuffer(self._state.float_buf()).reshape(-1, _STRIDE)
+        out[:] = rows[: self.n_robots + self.n_resources]
+        self._velocities[:] = rows[:, _VEL : _VEL + 3]
 
     def drive(self, velocity: np.ndarray, spin: np.ndarray) -> None:
         """Set the control bodies' velocity ((R, 2)) and spin ((R,)). Valid right after ``read``.
 
-        pymunk.batch writes every body, so this writes back the records ``read`` got, bit for bit (a no-op
-        for the other bodies), with the control bodies' motion changed: one bulk read and one bulk write
-        per control step, and no copies.
+        pymunk.batch writes every body, so the others get back the velocities ``read`` found.
         """
-        rows = self._rows
+        v = self._velocities
         c = self.n_robots + self.n_resources
-        rows[c : c + self.n_robots, _VEL : _VEL + 2] = velocity
-        rows[c : c + self.n_robots, _VEL + 2] = spin
-        pb.set_space_bodies(self.space, _STATE_FIELDS, self._state)
+        v[c : c + self.n_robots, :2] = velocity
+        v[c : c + self.n_robots, 2] = spin
+        pb.set_space_bodies(self.space, _VELOCITY_FIELDS, self._velocity_buffer)
 
     def step(self, substeps: int, dt: float) -> None:
         step = self.space.step

@@ -160,8 +160,10 @@ def sense(
     """Fill ``out`` with every active world's observations: column 0 the bottom sensor, then the cones."""
     n_worlds, n_robots = robots.shape[0], robots.shape[1]
     n_res = squares.shape[1]
-    near_robots = np.empty(n_robots, dtype=np.int64)
-    near_res = np.empty(n_res, dtype=np.int64)
+    # This robot's neighbours (other robots, then resources as index n_robots + m), sorted by a lower
+    # bound on their distance from any point of its rim: a cone stops at the first one beyond its best.
+    near = np.empty(n_robots + n_res, dtype=np.int64)
+    near_bound = np.empty(n_robots + n_res)
     cos_res, sin_res = np.empty(n_res), np.empty(n_res)
     bounds = half_sides * math.sqrt(2.0)
     for w in range(n_worlds):
@@ -169,67 +171,70 @@ def sense(
             continue
         for m in range(n_res):
             cos_res[m], sin_res[m] = math.cos(squares[w, m, 2]), math.sin(squares[w, m, 2])
-        reach = radius
+        reach = 0.0
         for s in range(n_sensors[w]):
-            reach = max(reach, radius + cones[w, s, 9])
+            reach = max(reach, cones[w, s, 9])
         for r in range(n_robots):
             x, y, h = robots[w, r, 0], robots[w, r, 1], robots[w, r, 2]
             ch, sh = math.cos(h), math.sin(h)
             out[w, r, 0] = 1.0 if y <= target_depth else 0.0
-            # Objects within reach of any of this robot's sensors: the cones only look at these.
-            n_near_robots = 0
-            for q in range(n_robots):
-                vx, vy = robots[w, q, 0] - x, robots[w, q, 1] - y
-                if q != r and vx * vx + vy * vy < (reach + radius) ** 2:
-                    near_robots[n_near_robots] = q
-                    n_near_robots += 1
-            n_near_res = 0
-            for m in range(n_res):
-                vx, vy = squares[w, m, 0] - x, squares[w, m, 1] - y
-                if vx * vx + vy * vy < (reach + bounds[m]) ** 2:
-                    near_res[n_near_res] = m
-                    n_near_res += 1
+            n_near = 0
+            for k in range(n_robots + n_res):
+                if k < n_robots:
+                    if k == r:
+                        continue
+                    vx, vy, size = robots[w, k, 0] - x, robots[w, k, 1] - y, radius
+                else:
+                    vx, vy, size = (
+                        squares[w, k - n_robots, 0] - x,
+                        squares[w, k - n_robots, 1] - y,
+                        bounds[k - n_robots],
+                    )
+                if vx * vx + vy * vy >= (reach + radius + size) ** 2:
+                    continue
+                lower = math.sqrt(vx * vx + vy * vy) - size - radius
+                i = n_near
+                while i > 0 and near_bound[i - 1] > lower:  # insertion sort: a handful of neighbours
+                    near[i], near_bound[i] = near[i - 1], near_bound[i - 1]
+                    i -= 1
+                near[i], near_bound[i] = k, lower
+                n_near += 1
             for s in range(n_sensors[w]):
-                c = cones[w, s]
-                ax, ay = x + radius * (ch * c[0] - sh * c[1]), y + radius * (sh * c[0] + ch * c[1])
-                dx, dy = ch * c[2] - sh * c[3], sh * c[2] + ch * c[3]
-                e1x, e1y = ch * c[4] - sh * c[5], sh * c[4] + ch * c[5]
-                e2x, e2y = ch * c[6] - sh * c[7], sh * c[6] + ch * c[7]
-                cos_half, rng, blind = c[8], c[9], c[10]
+                bx, by = cones[w, s, 0], cones[w, s, 1]
+                ax, ay = x + radius * (ch * bx - sh * by), y + radius * (sh * bx + ch * by)
+                lx, ly = cones[w, s, 2], cones[w, s, 3]
+                dx, dy = ch * lx - sh * ly, sh * lx + ch * ly
+                lx, ly = cones[w, s, 4], cones[w, s, 5]
+                e1x, e1y = ch * lx - sh * ly, sh * lx + ch * ly
+                lx, ly = cones[w, s, 6], cones[w, s, 7]
+                e2x, e2y = ch * lx - sh * ly, sh * lx + ch * ly
+                cos_half, rng, blind = cones[w, s, 8], cones[w, s, 9], cones[w, s, 10]
                 # Inward normals of the two edge lines: an object wholly outside either is not seen.
                 n1x, n1y, n2x, n2y = e1y, -e1x, -e2y, e2x
                 best = _walls(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, arena, rng)
-                for i in range(n_near_robots):
-                    if best == 0.0:
+                for i in range(n_near):
+                    if near_bound[i] >= best:
                         break
-                    q = near_robots[i]
-                    vx, vy = robots[w, q, 0] - ax, robots[w, q, 1] - ay
+                    k = near[i]
+                    if k < n_robots:
+                        cx, cy, size = robots[w, k, 0], robots[w, k, 1], radius
+                    else:
+                        m = k - n_robots
+                        cx, cy, size = squares[w, m, 0], squares[w, m, 1], bounds[m]
+                    vx, vy = cx - ax, cy - ay
                     if (
-                        vx * dx + vy * dy - radius >= best
-                        or vx * n1x + vy * n1y < -radius
-                        or vx * n2x + vy * n2y < -radius
+                        vx * dx + vy * dy - size >= best
+                        or vx * n1x + vy * n1y < -size
+                        or vx * n2x + vy * n2y < -size
                     ):
                         continue
-                    best = _circle(
-                        ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y,
-                        robots[w, q, 0], robots[w, q, 1], radius, best,
-                    )  # fmt: skip
-                for i in range(n_near_res):
-                    if best == 0.0:
-                        break
-                    m = near_res[i]
-                    bound = bounds[m]
-                    vx, vy = squares[w, m, 0] - ax, squares[w, m, 1] - ay
-                    if (
-                        vx * dx + vy * dy - bound >= best
-                        or vx * n1x + vy * n1y < -bound
-                        or vx * n2x + vy * n2y < -bound
-                    ):
-                        continue
-                    best = _square(
-                        ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y,
-                        squares[w, m, 0], squares[w, m, 1], cos_res[m], sin_res[m], half_sides[m], best,
-                    )  # fmt: skip
+                    if k < n_robots:
+                        best = _circle(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, cx, cy, radius, best)
+                    else:
+                        best = _square(
+                            ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y,
+                            cx, cy, cos_res[m], sin_res[m], half_sides[m], best,
+                        )  # fmt: skip
                 if best < rng:
                     out[w, r, 1 + s] = 1.0 - max(best, blind) / rng
                 else:

@@ -132,29 +132,36 @@ def sampled_distance(apex, axis, half, objects, rng_max):
 @given(
     st.floats(0, 2 * np.pi),
     st.lists(st.tuples(st.floats(-3, 3), st.floats(-3, 3), st.floats(0, np.pi)), min_size=1, max_size=4),
+    st.lists(st.tuples(st.floats(-3, 3), st.floats(-3, 3)), max_size=3),
 )
-def test_exact_cone_matches_brute_force(heading, offsets):
+def test_exact_cone_matches_brute_force(heading, offsets, others):
+    """Squares and other robots around one robot: its forward ultrasonic reads the sampled nearest point."""
     centre = np.array([10.0, 10.0])
-    robots = [[*centre, heading]]
-    resources = []
-    for dx, dy, angle in offsets:
-        p = centre + [dx, dy]
-        if np.hypot(dx, dy) > 0.75:  # keep objects off the robot itself
-            resources.append([*p, angle])
+    placed = [(centre, 0.15)]
+    resources, robots = [], [[*centre, heading]]
+    for kind, items in (("square", offsets), ("robot", others)):
+        for item in items:
+            p, size = centre + item[:2], (0.2 * math.sqrt(2) if kind == "square" else 0.15)
+            if all(np.hypot(*(p - q)) > size + r + 0.01 for q, r in placed):  # no overlaps
+                placed.append((p, size))
+                if kind == "square":
+                    resources.append([*p, item[2]])
+                else:
+                    robots.append([*p, 0.0])
     if not resources:
         return
-    sizes = (0,) * len(resources)
-    value = reading(robots, resources=resources, sizes=sizes)[1]
+    value = reading(robots, resources=resources, sizes=(0,) * len(resources))[1]
     apex = centre + 0.15 * np.array([math.cos(heading), math.sin(heading)])
     axis = np.array([math.cos(heading), math.sin(heading)])
-    objects = []
+    objects = [("circle", (np.array(r[:2]), 0.15)) for r in robots[1:]]
     for x, y, a in resources:
         c, s = math.cos(a), math.sin(a)
         local = [(-0.2, -0.2), (0.2, -0.2), (0.2, 0.2), (-0.2, 0.2)]
         objects.append(("poly", [(x + c * lx - s * ly, y + s * lx + c * ly) for lx, ly in local]))
     expected = sampled_distance(apex, axis, SIM.ultrasonic_fov / 2, objects, 4.0)
+    expected = max(expected, SIM.ultrasonic_blind)  # the blind zone reads as 20 cm
     if np.isinf(expected):
-        assert value == 0.0 or value < 0.01  # nothing, or a sliver between samples
+        assert value < 0.01  # nothing, or a sliver between samples
     else:
         exact = (1 - value) * 4.0
         assert exact <= expected + 1e-6 and exact == pytest.approx(expected, abs=5e-3)
