@@ -106,6 +106,7 @@ class NEATConfig:
     interspecies_mate_rate: float = 0.0  # Stanley: 0.001, the second parent from another species
     normalize_distance: bool = False  # Stanley's paper: N = larger genome size (1 below 20 genes)
     no_match_incompatible: bool = True  # Encog: no matching gene means incompatible; Stanley: W = 0
+    stagnation_penalty: float = 0.0  # 0: Encog drops stagnant species; > 0: Stanley's share x 0.01
     keep_leaderless_species: bool = False  # Stanley: a species outlives its representative
     elite_max: int = 0  # cap on elites per species; 0 = no cap (Stanley: 1, the champion)
     innovations_per_generation: bool = False  # Stanley: same-generation reuse only
@@ -124,6 +125,7 @@ class NEATConfig:
             "crossover_mutation_prob",
             "crossover_disable_prob",
             "interspecies_mate_rate",
+            "stagnation_penalty",
         ):
             _check(0 <= getattr(self, name) <= 1, name, getattr(self, name), "in [0, 1]")
         for name in ("c1", "c2", "c3", "threshold_step"):
@@ -194,6 +196,7 @@ class NEATConfig:
             guarantee_input_link=False,
             innovations_per_generation=True,
             keep_leaderless_species=True,
+            stagnation_penalty=0.01,  # dropoff_age 15
         )
         values.update(overrides)
         return cls(**values)

@@ -120,7 +120,7 @@ class Speciation:
             s.offspring_count, s.share = 0, 0.0
             if not leader_alive and not cfg.keep_leaderless_species:
                 continue
-            if s.gens_no_improvement > cfg.stagnation_generations and s.id != best_species:
+            if self._drops(s, best_species):
                 continue
             kept.append(s)
         if not kept:
@@ -162,6 +162,8 @@ class Speciation:
         cfg, pop = self.config, self.config.population_size
         for s in self.species:
             s.share = sum(g.fitness for g in s.members) / len(s.members)
+            if cfg.stagnation_penalty > 0 and self._stagnant(s, best_species):
+                s.share *= cfg.stagnation_penalty  # Encog leaves the share whole and drops the species
             s.members.sort(key=_rank_key)
         total = sum(s.share for s in self.species)
         keep = []
@@ -174,7 +176,7 @@ class Speciation:
             is_best = s.id == best_species
             if is_best and count == 0:
                 count = 1
-            if count == 0 or (s.gens_no_improvement > cfg.stagnation_generations and not is_best):
+            if count == 0 or self._drops(s, best_species):
                 continue
             s.offspring_count = count
             keep.append(s)
@@ -193,6 +195,13 @@ class Speciation:
             diff += take
         first.offspring_count += diff  # what is left over (or still missing) goes to the best species
         self.species = [s for s in self.species if s.offspring_count > 0]
+
+    def _stagnant(self, s: Species, best_species: int | None) -> bool:
+        return s.gens_no_improvement > self.config.stagnation_generations and s.id != best_species
+
+    def _drops(self, s: Species, best_species: int | None) -> bool:
+        """Encog drops a stagnant species; with ``stagnation_penalty`` it lives on with a cut share."""
+        return self.config.stagnation_penalty == 0 and self._stagnant(s, best_species)
 
     def to_dict(self) -> dict[str, Any]:
         return {

@@ -117,3 +117,20 @@ def test_stagnant_species_are_dropped_but_not_the_best():
     assert all(b[0] not in s.members for s in sp.species)  # the stagnant leader went with its species
     assert b[0].species_id is None
     assert sum(s.offspring_count for s in sp.species) == 20
+
+
+def test_stanley_stagnation_penalty_keeps_the_species_with_a_cut_share():
+    cfg = NEATConfig(
+        population_size=200, stagnation_generations=2, adjust_threshold=False, stagnation_penalty=0.01
+    )
+    sp = Speciation(cfg, lambda a, b: neat_distance(a, b, cfg))
+    a = [g([(1, 0.0)], gid=i, fitness=1.0) for i in range(10)]
+    b = [g([(2, 0.0)], gid=10 + i, fitness=1.0) for i in range(10)]
+    sp.speciate(a + b, a[0])
+    assert {s.leader.id: s.offspring_count for s in sp.species} == {0: 100, 10: 100}
+    for _ in range(3):
+        sp.speciate(a + b, a[0])
+    by_leader = {s.leader.id: s for s in sp.species}
+    assert by_leader[10].share == pytest.approx(0.01)  # stagnant: share x 0.01, but still there
+    assert by_leader[10].offspring_count == 2  # round(0.01 / 1.01 * 200)
+    assert by_leader[0].offspring_count == 198  # the best species is never penalised
