@@ -4,11 +4,14 @@ For 64 worlds of the exp2 mix (Khepera morphology) driven by random wheel comman
 per second of
   (a) full:  WorldBatch observe/act/step (sensing kernel, heuristic, drive law, bulk state, physics);
   (b) bare:  fresh copies of the same worlds replaying (a)'s control-body motion: per step only the bulk
-      velocity write and the pymunk steps (also shown: nothing driven, the robots standing);
+      state read and velocity write that driving needs, and the pymunk steps (also shown: nothing
+      driven, the robots standing);
   (c) naive: one world at a time, state read one attribute at a time, each sensor cone approximated by
       a fan of pymunk segment queries, control velocities set one robot at a time.
-The last line: ``sim: full_vs_bare=X full_vs_naive=Y generation_core_minutes=Z`` with Z the projected time
-of one report-scale generation (500 episodes of 10,000 control steps) on one core, from (a).
+Rates are per second of this process's CPU time (``time.process_time``), so that other jobs on a shared
+machine do not distort them; (a) and (b) alternate over rounds and the medians are compared. The last
+line: ``sim: full_vs_bare=X full_vs_naive=Y generation_core_minutes=Z`` with Z the projected time of one
+report-scale generation (500 episodes of 10,000 control steps) on one core, from (a).
 Usage: python benchmarks/sim.py [--worlds 64] [--steps 150] [--rounds 3] [--rays 5]
 """
 
@@ -34,7 +37,7 @@ def make_batch(n_worlds: int, sim: SimConfig) -> WorldBatch:
 
 
 def full(n_worlds: int, steps: int, sim: SimConfig, rng: np.random.Generator):
-    """Rate, per-phase microseconds per world-step, and the control-body motion of every step."""
+    """Rate, the WorldBatch's phase shares, and the control-body motion of every step."""
     batch = make_batch(n_worlds, sim)
     batch.observe()  # compiles the kernels (cached on disk after the first run)
     batch.act(rng.uniform(-1, 1, (n_worlds, batch.n_robots, 2)))
@@ -48,7 +51,8 @@ def full(n_worlds: int, steps: int, sim: SimConfig, rng: np.random.Generator):
         batch.step()
         motion.append((batch._velocity.copy(), batch._spin.copy()))
     seconds = time.process_time() - start
-    phases = {k: v / (n_worlds * steps) * 1e6 for k, v in batch.timings.items()}
+    total = sum(batch.timings.values())
+    phases = {k: v / total for k, v in batch.timings.items()}  # wall-clock shares of the step
     return n_worlds * steps / seconds, phases, motion
 
 
@@ -58,13 +62,13 @@ def bare(n_worlds: int, sim: SimConfig, motion) -> float:
     heuristic, no bookkeeping. With ``motion`` None nothing is driven and the robots stand."""
     batch = make_batch(n_worlds, sim)
     dt, substeps = 1.0 / sim.physics_hz, sim.substeps
-    raw = np.zeros_like(batch._raw)
+    raw = np.zeros((batch.n_robots + batch.n_resources, 6))
     steps = len(motion) if motion else 100
     start = time.process_time()
     for k in range(steps):
         for w, world in enumerate(batch.worlds):
             if motion:
-                world.read(raw[w])
+                world.read(raw)
                 world.drive(motion[k][0][w], motion[k][1][w])
             world.step(substeps, dt)
     return n_worlds * steps / (time.process_time() - start)
@@ -136,12 +140,12 @@ def main(argv: list[str] | None = None) -> None:
         phases.append(phase)
         bare_rates.append(bare(args.worlds, sim, motion))
         standing_rates.append(bare(args.worlds, sim, None))
-    naive_rate = naive(args.worlds, max(5, args.steps // 10), sim, rng, args.rays)
+    naive_rate = naive(args.worlds, max(5, args.steps // 5), sim, rng, args.rays)
     f, b = statistics.median(full_rates), statistics.median(bare_rates)
     phase = {k: statistics.median(p[k] for p in phases) for k in phases[0]}
     print(f"worlds={args.worlds} steps={args.steps} rounds={args.rounds} (exp2, khepera, random commands)")
     print(f"(a) full : {f:9.0f} world-steps/s  ({1e6 / f:.0f} us per world-step)")
-    print("          per world-step: " + ", ".join(f"{k} {v:.0f} us" for k, v in phase.items()))
+    print("          WorldBatch.timings shares: " + ", ".join(f"{k} {v:.0%}" for k, v in phase.items()))
     print(f"(b) bare : {b:9.0f} world-steps/s  ({1e6 / b:.0f} us per world-step)")
     standing = statistics.median(standing_rates)
     print(f"    bare, robots standing: {standing:.0f} world-steps/s (full_vs_standing={f / standing:.3f})")
