@@ -6,7 +6,7 @@ solving generation (elites keep their scores, so they are not re-evaluated); the
 an unsolved run counting its whole budget. Stanley and Miikkulainen (2002): 4,755 evaluations on average,
 no failure in 100 runs. Last line: ``xor: solved S/N, median evaluations E``.
 
-    python benchmarks/xor.py [--seeds 20] [--generations 100] [--jobs 1]
+    python benchmarks/xor.py [--seeds 20] [--generations 100] [--jobs 1] [--config stanley|report]
 """
 
 from __future__ import annotations
@@ -19,10 +19,12 @@ from concurrent.futures import ProcessPoolExecutor
 from neatm.neat import NEATConfig
 from neatm.neat.xor import run_xor
 
+CONFIGS = {"stanley": NEATConfig.stanley, "report": NEATConfig}
 
-def one(seed: int, generations: int) -> tuple[int, bool, int, int, int, float]:
+
+def one(seed: int, generations: int, config: str) -> tuple[int, bool, int, int, int, float]:
     t = time.perf_counter()
-    run = run_xor(NEATConfig.stanley(), seed, generations)
+    run = run_xor(CONFIGS[config](), seed, generations)
     hidden = len(run.winner.hidden_nodes) if run.winner else -1
     return seed, run.solved, run.generations, run.evaluations, hidden, time.perf_counter() - t
 
@@ -32,15 +34,16 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--generations", type=int, default=100)
     ap.add_argument("--jobs", type=int, default=1, help="worker processes (the runs are independent)")
+    ap.add_argument("--config", choices=sorted(CONFIGS), default="stanley", help="report: tables 6-8")
     args = ap.parse_args()
     if args.seeds < 1 or args.generations < 1 or args.jobs < 1:
         ap.error("--seeds, --generations and --jobs must be >= 1")
     seeds = range(args.seeds)
     if args.jobs == 1:
-        results = [one(s, args.generations) for s in seeds]
+        results = [one(s, args.generations, args.config) for s in seeds]
     else:
         with ProcessPoolExecutor(args.jobs) as pool:
-            results = list(pool.map(one, seeds, [args.generations] * args.seeds))
+            results = list(pool.map(one, seeds, [args.generations] * args.seeds, [args.config] * args.seeds))
     for seed, solved, gens, evals, hidden, secs in results:
         status = f"solved in generation {gens} ({hidden} hidden)" if solved else "not solved"
         print(f"seed {seed:2d}: {status}, {evals} evaluations, {secs:.1f} s")
