@@ -14,7 +14,8 @@ START_METHODS = ("spawn", "forkserver")
 class EvaluatorConfig:
     #: Where the episodes run.
     backend: str = "processes"
-    #: Worker processes (or Ray actors); 0 = one per usable core. Ignored by the serial backend.
+    #: Worker processes (or Ray actors); 0 = one per usable core (of the Ray cluster, for Ray). Ignored by
+    #: the serial backend.
     workers: int = 0
     #: Episodes per genome; fitness is their mean (report section 4.2.6, table 12: 5 runs).
     runs: int = 5

@@ -140,11 +140,12 @@ def make_evaluator(config: EvaluatorConfig, task: TaskConfig, sim: SimConfig, se
     """The evaluator ``config`` asks for; call ``close()`` (or use it as a context manager) when done."""
     if config.backend == "serial":
         return BatchedEvaluator(config, task, sim, seed)
-    workers = config.workers or usable_cores()
     if config.backend == "processes":
         group = ProcessGroup(run_unit, config.start_method, preload=["neatm.evaluate.rollout"])
+        workers = config.workers or usable_cores()
     else:
         from .ray_backend import RayGroup  # optional extra: imported only when asked for
 
         group = RayGroup(run_unit, config.ray_address)
+        workers = config.workers or group.cluster_cores()
     return BatchedEvaluator(config, task, sim, seed, Dispatcher(group, workers, config.max_retries))

@@ -43,6 +43,10 @@ class RayGroup:
         # One core per actor: a unit runs single-threaded; no automatic restart, the dispatcher replaces.
         self._actor = ray.remote(num_cpus=1, max_restarts=0)(_Runner)
 
+    def cluster_cores(self) -> int:
+        """CPUs of the whole Ray cluster: one actor each when ``workers`` is 0."""
+        return max(1, int(ray.cluster_resources().get("CPU", 1)))
+
     def start(self) -> RayWorker:
         return RayWorker(self._actor.remote(self.function))
 

@@ -24,11 +24,15 @@ def local_ray():
 
 def test_ray_actors_give_the_same_fitness_as_serial(local_ray, genomes):
     def run(backend):
-        config = EvaluatorConfig(backend=backend, workers=2, runs=RUNS, chunk_genomes=2, progress=False)
+        # workers=0: one actor per CPU of the cluster (the local Ray has 2).
+        config = EvaluatorConfig(backend=backend, workers=0, runs=RUNS, chunk_genomes=2, progress=False)
         with make_evaluator(config, TASK, SIM, 7) as evaluator:
-            return evaluator.evaluate(genomes, 3)
+            result = evaluator.evaluate(genomes, 3)
+            actors = len(evaluator.dispatcher.workers) if evaluator.dispatcher else 0
+        return result, actors
 
-    serial, on_ray = run("serial"), run("ray")
+    (serial, _), (on_ray, actors) = run("serial"), run("ray")
+    assert actors == 2
     assert (on_ray.fitness == serial.fitness).all()
     assert on_ray.episodes == serial.episodes
     assert ray.is_initialized()  # an evaluator that joined a running Ray leaves it running
