@@ -38,6 +38,7 @@ def write_json_atomic(path: str | Path, data: Any) -> Path:
             f.write("\n")
             f.flush()
             os.fsync(f.fileno())
+        os.chmod(tmp, 0o644)  # mkstemp's 0600 would hide a run's state from the other users of a store
         os.replace(tmp, path)
     except BaseException:
         os.unlink(tmp)
