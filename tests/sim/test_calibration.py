@@ -73,7 +73,10 @@ def test_one_two_three_rule(size, n, line):
         assert moved < 0.02, f"{n} robots should not move a size-{size} resource"
 
 
-@pytest.mark.parametrize("size, n", [(1, 1), (1, 2), (2, 2), (2, 3)])
-def test_rule_holds_with_15_degree_heading_error(size, n):
-    moved = push(size, n, line=False, error=math.radians(15))
-    assert (moved > 0.1) == (n >= size + 1)
+@pytest.mark.parametrize("size, n, line", CASES)
+def test_rule_holds_with_15_degree_heading_error(size, n, line):
+    moved = push(size, n, line, error=math.radians(15))
+    if n >= size + 1:
+        assert moved > 0.3
+    else:
+        assert moved < 0.02
