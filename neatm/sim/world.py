@@ -1,9 +1,10 @@
 """A lock-step batch of foraging worlds: observe, act, step, results.
 
-Every world has its own morphology and seed; all share one task and one physics configuration. Geometry
-(sensors, pickup field) runs in compiled kernels over all worlds at once, the drive law and bookkeeping in
-numpy over all robots; Python loops only over worlds (one pymunk space each) and over rare events
-(a pickup, a collection). Finished worlds drop out of the work.
+Every world has its own morphology and seed; all share one task and one physics configuration. The
+sensors, the pickup field and the drive law (with the guidance heuristic) run in compiled kernels over
+all robots of all worlds at once, the bookkeeping in numpy; Python loops only over worlds (one pymunk
+space each, its state read and written in bulk) and over rare events (a pickup, a collection).
+Finished worlds drop out of the work.
 """
 
 from __future__ import annotations
