@@ -21,12 +21,17 @@ from .loop import train
 EXPERIMENTS = ("exp1", "exp2", "exp3")
 
 
+def check_choices(choices: dict, resume: str | None) -> None:
+    """A new run must name its experiment (a resume takes it from the checkpoint)."""
+    if resume is None and choices.get("experiment") is None:
+        raise ConfigError(f"choose an experiment: +experiment=<one of {', '.join(EXPERIMENTS)}>")
+
+
 @hydra.main(version_base="1.3", config_path="../../conf", config_name="config")
 def main(cfg: DictConfig) -> float:
     hydra_cfg = HydraConfig.get()
     try:
-        if cfg.get("resume") is None and hydra_cfg.runtime.choices.get("experiment") is None:
-            raise ConfigError(f"choose an experiment: +experiment=<one of {', '.join(EXPERIMENTS)}>")
+        check_choices(hydra_cfg.runtime.choices, cfg.get("resume"))
         config = to_train_config(cfg)
         sweep = config.tracking.sweep
         if sweep is None and hydra_cfg.mode == RunMode.MULTIRUN:

@@ -10,12 +10,14 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
 from mlflow.tracking import MlflowClient
 from PIL import Image
 
-from neatm.train import train
+from neatm.train import ConfigError, train
+from neatm.train.__main__ import check_choices
 
-from .helpers import SWEEPS, TINY, train_config
+from .helpers import SWEEPS, TINY, compose_cfg, train_config
 
 RUN = ["+experiment=exp1", "method=neatm", "generations=4", *TINY]
 ARTIFACTS = {
@@ -148,6 +150,9 @@ def test_bad_value_is_refused_before_any_work(tmp_path):
     assert "NEATConfig.population_size must be >= 2, got -1" in out
     assert not (tmp_path / "mlflow.db").exists()
 
-    missing = _cli("method=neatm", cwd=tmp_path)
-    out = missing.communicate(timeout=120)[0]
-    assert missing.returncode == 2 and "choose an experiment: +experiment=" in out
+
+def test_a_new_run_must_name_its_experiment():
+    cfg = compose_cfg("method=neatm", return_hydra_config=True)
+    with pytest.raises(ConfigError, match=r"choose an experiment: \+experiment="):
+        check_choices(cfg.hydra.runtime.choices, cfg.resume)
+    check_choices(cfg.hydra.runtime.choices, "some/checkpoint.json")  # a resume knows its experiment
