@@ -25,6 +25,8 @@ from neatm.track.config import tracking_uri as configured_uri
 CURVE_METRICS = ("best_fitness", "coop_share", "best_coop_share")
 MORPHOLOGY_ARTIFACT = "best/morphology.json"
 REQUIRED_TAGS = ("experiment", "method")
+#: Params that differ between the seeds of one study by design (the trainer logs its whole config).
+PER_RUN_PARAMS = ("seed", "resume", "tracking.", "replay.")
 FINISHED, RUNNING_STATES, FAILED_STATES = "FINISHED", {"RUNNING", "SCHEDULED"}, {"FAILED", "KILLED"}
 
 
@@ -71,7 +73,8 @@ class RunRecord:
     final_best: float
     #: metric name -> values indexed by generation, NaN where a generation was not logged.
     curves: dict[str, np.ndarray]
-    scale: str = ""
+    #: The run's configuration as logged (MLflow params), less what differs between seeds by design.
+    config: dict[str, str] = field(default_factory=dict)
 
     def __str__(self) -> str:
         g = self.group
@@ -211,17 +214,25 @@ def load_runs(client: MlflowClient, query: Query, notes: Notes | None = None) ->
                 start_time=run.info.start_time or 0,
                 final_best=float(final),
                 curves=curves,
-                scale=tags.get("scale", ""),
+                config={k: v for k, v in run.data.params.items() if not k.startswith(PER_RUN_PARAMS)},
             )
         )
     records = _latest_per_seed(records, notes)
     for g, runs in by_group(records).items():
-        scales = sorted({r.scale for r in runs})
-        if len(scales) > 1:
-            notes.add(
-                f"{g.experiment}/{g.label}: runs of different scales {scales} are pooled; filter by --sweep"
-            )
+        differing = config_differences(runs)
+        if differing:
+            shown = "; ".join(f"{k} {v}" for k, v in list(differing.items())[:4])
+            more = f" (+{len(differing) - 4} more)" if len(differing) > 4 else ""
+            notes.add(f"{g.experiment}/{g.label}: runs with different configs are pooled: {shown}{more}")
     return records
+
+
+def config_differences(runs: Iterable[RunRecord]) -> dict[str, list[str]]:
+    """Config keys whose value is not the same in every run (a missing key counts as a value)."""
+    runs = list(runs)
+    keys = sorted({k for r in runs for k in r.config})
+    values = {k: sorted({r.config.get(k, "<unset>") for r in runs}) for k in keys}
+    return {k: v for k, v in values.items() if len(v) > 1}
 
 
 def _latest_per_seed(records: list[RunRecord], notes: Notes) -> list[RunRecord]:

@@ -8,7 +8,7 @@ import json
 from dataclasses import dataclass
 
 import pytest
-from mlflow.entities import Metric
+from mlflow.entities import Metric, Param
 from mlflow.tracking import MlflowClient
 
 from neatm.sim.morphology import KHEPERA, MINIMAL, Morphology, Sensor, SensorType
@@ -72,10 +72,10 @@ def log_run(
     sweep: str = "grid",
     morphology: Morphology | None = None,
     morphology_tag: str | None = None,
-    scale: str = "quick",
+    params: dict[str, str] | None = None,
     start_time: int | None = None,
 ) -> str:
-    tags = {"method": method, "seed": seed, "sweep": sweep, "scale": scale}
+    tags = {"method": method, "seed": seed, "sweep": sweep, "scale": "quick"}
     tags["morphology"] = morphology_tag or ("minimal" if method == "neatm" else "khepera")
     if experiment is not None:
         tags["experiment"] = experiment
@@ -96,6 +96,9 @@ def log_run(
                 Metric("generations", len(curve), 0, len(curve) - 1),
             ]
         client.log_batch(run_id, metrics=metrics)
+    config = {"seed": seed, "generations": "5", "neat.population_size": "20", "tracking.sweep": sweep}
+    config.update(params or {})
+    client.log_batch(run_id, params=[Param(k, v) for k, v in config.items()])
     if morphology is not None:
         client.log_text(run_id, json.dumps(morphology.to_dict()), "best/morphology.json")
     if status != "RUNNING":
@@ -127,8 +130,8 @@ def store(tmp_path_factory) -> Store:
     ids["failed"] = log_run(client, exp_id, "exp2", "neatm", "4", [10, 20], status="FAILED")
     ids["no_metrics"] = log_run(client, exp_id, "exp2", "neat", "4", None)
     ids["untagged"] = log_run(client, exp_id, None, "neat", "7", [1, 2])
-    # A smoke-test run of another scale in the same experiment, outside the sweeps.
-    log_run(client, exp_id, "exp2", "neat", "9", [5, 6], sweep="smoke", scale="tiny")
+    # A smoke-test run with another config in the same experiment, outside the sweeps.
+    log_run(client, exp_id, "exp2", "neat", "9", [5, 6], sweep="smoke", params={"generations": "2"})
     # Another sweep: one run per method, so its t-test is undefined.
     log_run(client, exp_id, "exp3", "neatm", "0", [40, 50], sweep="followup", morphology=MINIMAL)
     log_run(client, exp_id, "exp3", "neat", "0", [45, 60], sweep="followup", morphology=KHEPERA)

@@ -127,7 +127,7 @@ def test_all_sweeps_and_running_runs(store, tmp_path):
         "exp3: neat (khepera) vs neatm (minimal): t-tests need >= 2 runs" in n for n in result.notes.lines
     )
     assert any(
-        "exp2/neat (khepera): runs of different scales ['quick', 'tiny'] are pooled" in n
+        "exp2/neat (khepera): runs with different configs are pooled: generations ['2', '5']" == n
         for n in result.notes.lines
     )
     running = next(r for r in result.summary if r["experiment"] == "exp1" and r["method"] == "neat")
