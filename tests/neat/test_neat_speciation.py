@@ -134,3 +134,12 @@ def test_stanley_stagnation_penalty_keeps_the_species_with_a_cut_share():
     assert by_leader[10].share == pytest.approx(0.01)  # stagnant: share x 0.01, but still there
     assert by_leader[10].offspring_count == 2  # round(0.01 / 1.01 * 200)
     assert by_leader[0].offspring_count == 198  # the best species is never penalised
+
+
+def test_all_zero_fitness_divides_evenly():
+    cfg = NEATConfig(population_size=30, adjust_threshold=False)
+    sp = Speciation(cfg, lambda a, b: neat_distance(a, b, cfg))
+    genomes = [g([(k % 3, 0.0)], gid=k, fitness=0.0) for k in range(30)]
+    sp.speciate(genomes, genomes[0])
+    assert len(sp.species) == 3  # innovations 0, 1, 2 share no gene: incompatible
+    assert [s.offspring_count for s in sp.species] == [10, 10, 10]
