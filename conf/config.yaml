@@ -16,3 +16,7 @@ hydra:
     # Creates the MLflow store and experiment once, before a multirun's jobs race to do it.
     prepare_store:
       _target_: neatm.track.store.PrepareStore
+  job:
+    name: train  # the job log is train.log (not __main__.log)
+  help:
+    app_name: python -m neatm.train
