@@ -218,12 +218,7 @@ def load_runs(client: MlflowClient, query: Query, notes: Notes | None = None) ->
             )
         )
     records = _latest_per_seed(records, notes)
-    for g, runs in by_group(records).items():
-        differing = config_differences(runs)
-        if differing:
-            shown = "; ".join(f"{k} {v}" for k, v in list(differing.items())[:4])
-            more = f" (+{len(differing) - 4} more)" if len(differing) > 4 else ""
-            notes.add(f"{g.experiment}/{g.label}: runs with different configs are pooled: {shown}{more}")
+    _note_mixed_configs(records, notes)
     return records
 
 
@@ -233,6 +228,16 @@ def config_differences(runs: Iterable[RunRecord]) -> dict[str, list[str]]:
     keys = sorted({k for r in runs for k in r.config})
     values = {k: sorted({r.config.get(k, "<unset>") for r in runs}) for k in keys}
     return {k: v for k, v in values.items() if len(v) > 1}
+
+
+def _note_mixed_configs(records: list[RunRecord], notes: Notes) -> None:
+    """A group pooling runs of different configs (e.g. a scale file edited mid-sweep) is not one sample."""
+    for g, runs in by_group(records).items():
+        differing = config_differences(runs)
+        if differing:
+            shown = "; ".join(f"{k} {v}" for k, v in list(differing.items())[:4])
+            more = f" (+{len(differing) - 4} more)" if len(differing) > 4 else ""
+            notes.add(f"{g.experiment}/{g.label}: runs with different configs are pooled: {shown}{more}")
 
 
 def _latest_per_seed(records: list[RunRecord], notes: Notes) -> list[RunRecord]:
