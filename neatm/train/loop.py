@@ -238,13 +238,14 @@ def start_tracking(run: Run, state: Checkpoint, resuming: bool, sweep: str | Non
         if resuming and state.run_id is not None:
             tracker.reopen(state.run_id)
             logged = tracker.logged_generations()
-            for g, metrics in enumerate(state.history):
-                if g not in logged:
-                    tracker.log_metrics(metrics, step=g)
-        else:
+        else:  # a new run, or the resume of a run that had tracking off: its history goes in too
             name = config.tracking.run_name or f"{config.experiment}-{config.method}-s{config.seed}"
             state.run_id = tracker.start(run_tags(config, sweep), state.config, run_name=name)
             tracker.log_artifact(run.output_dir / "config.yaml")
+            logged = set()
+        for g, metrics in enumerate(state.history):
+            if g not in logged:
+                tracker.log_metrics(metrics, step=g)
     where = f" (MLflow run {state.run_id} at {tracker.uri})" if tracker is not None else ""
     _print(
         f"neatm.train: {config.experiment} x {config.method}, seed {config.seed}, scale {config.scale}, "
