@@ -154,3 +154,11 @@ def test_non_finite_physics_ends_world_with_failure():
     assert second.failure is None and second.steps == 3
     obs = batch.observe()
     assert np.isfinite(obs).all()
+
+
+def test_timings_split_physics_sensing_control():
+    batch = WorldBatch([KHEPERA], [4], task_for("exp1"))
+    assert batch.timings == {"physics": 0.0, "sensing": 0.0, "control": 0.0}
+    batch.observe()
+    drive(batch, (0.5, 0.5), 2)
+    assert batch.timings["sensing"] > 0 and batch.timings["physics"] > 0 and batch.timings["control"] > 0
