@@ -25,6 +25,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+import psutil
 import pymunk
 from activation import evolved_genome  # the sibling benchmark's genomes of evolved size
 
@@ -161,16 +162,19 @@ def peak_rss_mib(pid: int) -> float:
 def timed_generation(config: EvaluatorConfig, genomes, task, sim, seed: int):
     """A warm-up generation (starts workers, loads compiled kernels), then the timed one.
 
-    Returns the result, its wall time, this process's CPU time (all of it, for the serial backend) and
-    the workers' peak memory.
+    Returns the result, its wall time, this process's CPU time (all of it, for the serial backend), each
+    worker's CPU time and peak memory.
     """
     with make_evaluator(config, task, sim, seed) as evaluator:
         evaluator.evaluate(genomes[: 2 * config.chunk_genomes], 0)
+        workers = [psutil.Process(pid) for pid in evaluator.worker_pids()]
+        before = [sum(w.cpu_times()[:2]) for w in workers]
         wall, cpu = time.perf_counter(), time.process_time()
         result = evaluator.evaluate(genomes, 1)
         wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
-        memory = [peak_rss_mib(pid) for pid in evaluator.worker_pids()]
-    return result, wall, cpu, memory
+        worker_cpu = [sum(w.cpu_times()[:2]) - b for w, b in zip(workers, before, strict=True)]
+        memory = [peak_rss_mib(w.pid) for w in workers]
+    return result, wall, cpu, worker_cpu, memory
 
 
 def main() -> None:
@@ -193,10 +197,10 @@ def main() -> None:
     )
 
     base = EvaluatorConfig(runs=args.runs, progress=False)
-    serial, serial_wall, serial_cpu, _ = timed_generation(
+    serial, serial_wall, serial_cpu, _, _ = timed_generation(
         replace(base, backend="serial"), genomes, task, sim, args.seed
     )
-    parallel, parallel_wall, _, memory = timed_generation(
+    parallel, parallel_wall, _, worker_cpu, memory = timed_generation(
         replace(base, backend="processes", workers=args.workers), genomes, task, sim, args.seed
     )
     world_steps = sum(e.steps for runs in serial.episodes for e in runs)
@@ -206,6 +210,12 @@ def main() -> None:
     print(
         f"{args.workers} workers: {episodes / parallel_wall:7.2f} episodes/s ({parallel_wall:.1f} s), "
         f"speedup {speedup:.2f}x; fitness identical to serial: {same}"
+    )
+    # What the wall clock would show with the cores to ourselves: the busiest worker's CPU time.
+    print(
+        f"    workers' CPU time {' + '.join(f'{c:.1f}' for c in worker_cpu)} s vs serial {serial_cpu:.1f} s: "
+        f"speedup bound by the busiest worker {serial_cpu / max(worker_cpu):.2f}x (wall-clock figures "
+        "above depend on what else runs on the machine)"
     )
 
     total = sum(serial.timings.values())
