@@ -8,7 +8,7 @@ kind of worker. Each unit runs whole on one worker, so where it runs never chang
 from __future__ import annotations
 
 from collections import Counter, deque
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Generator, Sequence
 from typing import Any, Literal, Protocol
 
 Outcome = tuple[Any, Literal["done", "error", "died"], Any]
@@ -63,13 +63,15 @@ class Dispatcher:
 
     def map_unordered(
         self, units: Sequence[Any], on_start: Callable[[], None] | None = None
-    ) -> Iterator[tuple[int, Any]]:
+    ) -> Generator[tuple[int, Any]]:
         """Yield (index, result) for every unit as it finishes.
 
         A unit whose worker dies is put back at the front of the queue on a fresh worker, up to
         ``max_retries`` times. On any exception (or when the caller stops iterating) every worker is
         stopped at once, since busy ones hold stale work; the next call starts fresh ones.
         """
+        if self._busy:  # an earlier map was abandoned mid-way: its workers hold stale units
+            self.stop(force=True)
         deaths: Counter[int] = Counter()
         queue = deque(range(len(units)))
         try:

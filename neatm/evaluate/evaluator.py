@@ -13,7 +13,8 @@ import os
 import sys
 import time
 import weakref
-from collections.abc import Iterator, Sequence
+from collections.abc import Generator, Sequence
+from contextlib import closing
 
 import numpy as np
 from tqdm import tqdm
@@ -94,8 +95,9 @@ class BatchedEvaluator:
             leave=False,
             disable=not (self.config.progress and sys.stderr.isatty()),
         )
-        with bar:
-            for index, result in self._run(units):
+        # closing(): if anything here fails, the dispatcher stops its workers at once.
+        with bar, closing(self._run(units)) as results:
+            for index, result in results:
                 offset = index * self.config.chunk_genomes
                 episodes[offset : offset + len(result.episodes)] = result.episodes
                 for key in TIMING_KEYS:
@@ -104,7 +106,7 @@ class BatchedEvaluator:
         fitness = np.array([np.mean([e.fitness for e in runs]) for runs in episodes], dtype=np.float64)
         return GenerationResult(fitness, episodes, time.perf_counter() - start, timings)
 
-    def _run(self, units: list[Unit]) -> Iterator[tuple[int, UnitResult]]:
+    def _run(self, units: list[Unit]) -> Generator[tuple[int, UnitResult]]:
         if self._dispatcher is None:
             return ((index, run_unit(unit)) for index, unit in enumerate(units))
         return self._dispatcher.map_unordered(units)

@@ -112,3 +112,15 @@ def test_ctrl_c_stops_cleanly_with_no_orphan_workers(tmp_path: Path):
     while _alive(pids) and time.monotonic() < deadline:
         time.sleep(0.1)
     assert _alive(pids) == []
+
+
+def test_abandoned_map_stops_its_workers_and_the_next_map_is_clean():
+    d = _dispatcher(square)
+    try:
+        results = d.map_unordered(list(range(6)))
+        next(results)
+        results.close()  # what closing() does when the evaluator fails mid-generation
+        assert d.workers == []
+        assert dict(d.map_unordered([2, 3])) == {0: 4, 1: 9}
+    finally:
+        d.close()
