@@ -162,3 +162,27 @@ def test_timings_split_physics_sensing_control():
     batch.observe()
     drive(batch, (0.5, 0.5), 2)
     assert batch.timings["sensing"] > 0 and batch.timings["physics"] > 0 and batch.timings["control"] > 0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("experiment", ["exp1", "exp2", "exp3"])
+def test_full_length_episodes_stay_sound(experiment):
+    """Whole 10,000-step episodes under wandering commands: no failures, nothing escapes the arena."""
+    from neatm.sim import MINIMAL
+
+    batch = WorldBatch([KHEPERA, MINIMAL] * 2, [100, 101, 102, 103], task_for(experiment))
+    rng = np.random.default_rng(0)
+    k = 0
+    while not batch.done.all():
+        batch.observe()
+        if k % 20 == 0:
+            commands = rng.uniform(-1, 1, (4, 20, 2))
+        batch.act(commands)
+        batch.step()
+        k += 1
+    results = batch.results()
+    assert all(r.failure is None for r in results)
+    assert all(0 <= r.fitness <= 120 and r.steps <= 10_000 for r in results)
+    for positions in (batch.robots[..., :2], batch.resources[..., :2]):
+        assert np.all((positions > -0.05) & (positions < 20.05))
+    assert np.abs(batch.robots[..., 3:5]).max() <= 0.51
