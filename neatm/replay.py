@@ -163,9 +163,11 @@ def main(argv: list[str] | None = None) -> None:
     snapshots, batch = run_episode(morphology, args.seed, source, task, sim, args.steps, args.every)
     path = render(snapshots, sim, args.out, args.scale, not args.no_sensors)
     (result,) = batch.results()
+    # Equation 5's time bonus assumes the episode ran to its end; a cut replay would earn it unfairly.
+    score = f"fitness {result.fitness:.2f}" if batch.done[0] else f"cut before the {task.max_steps}-step end"
     print(
         f"{path}: {len(snapshots) if path.suffix == '.gif' else 1} frame(s), {result.steps} steps, "
-        f"value {result.value_collected:g}/{result.value_total:g}, fitness {result.fitness:.2f}"
+        f"value {result.value_collected:g}/{result.value_total:g}, {score}"
     )
 
 
