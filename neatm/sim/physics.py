@@ -39,9 +39,8 @@ STATE_COLUMNS = np.array(
 )
 # read() copies (vx, vy, spin) as one block and drive() writes such records; pymunk documents the packing
 # order, this guards against a change.
-if _LAYOUT[pb.BodyFields.ANGULAR_VELOCITY][0] != _VEL + 2 or dict(
-    pb.get_body_layout(_VELOCITY_FIELDS).fields
-) != {
+_VELOCITY_LAYOUT = dict(pb.get_body_layout(_VELOCITY_FIELDS).fields)
+if _LAYOUT[pb.BodyFields.ANGULAR_VELOCITY][0] != _VEL + 2 or _VELOCITY_LAYOUT != {
     pb.BodyFields.VELOCITY: (0, 2),
     pb.BodyFields.ANGULAR_VELOCITY: (2, 1),
 }:
@@ -92,7 +91,7 @@ class World:
         space = pymunk.Space()
         space.iterations = sim.solver_iterations
         space.collision_slop = sim.collision_slop
-        space.damping = 1.0
+        space.damping = 1.0  # no drag: all resistance is the friction joints'
         self.space = space
         shape_friction = math.sqrt(sim.contact_friction)  # pymunk multiplies the two shapes' frictions
 
