@@ -12,7 +12,7 @@ Rates are per second of this process's CPU time (``time.process_time``), so that
 machine do not distort them; (a) and (b) alternate over rounds and the medians are compared. The last
 line: ``sim: full_vs_bare=X full_vs_naive=Y generation_core_minutes=Z`` with Z the projected time of one
 report-scale generation (500 episodes of 10,000 control steps) on one core, from (a).
-Usage: python benchmarks/sim.py [--worlds 64] [--steps 150] [--rounds 3] [--rays 5]
+Usage: python benchmarks/sim.py [--worlds 64] [--steps 200] [--rounds 3] [--rays 5]
 """
 
 from __future__ import annotations
@@ -125,7 +125,7 @@ def main(argv: list[str] | None = None) -> None:
     formatter = argparse.RawDescriptionHelpFormatter
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=formatter)
     parser.add_argument("--worlds", type=int, default=64)
-    parser.add_argument("--steps", type=int, default=150, help="control steps per timed round")
+    parser.add_argument("--steps", type=int, default=200, help="control steps per timed round")
     parser.add_argument("--rounds", type=int, default=3, help="alternating full/bare rounds (median)")
     parser.add_argument("--rays", type=int, default=5, help="segment queries per cone in the naive loop")
     args = parser.parse_args(argv)
