@@ -14,6 +14,8 @@ SWEEPS = ROOT / "sweeps"
 
 #: A run of a few seconds whose fitness is not all zero: 300 steps let robots bring in a resource.
 TINY = ["scale=tiny", "evaluator=serial", "task.max_steps=300", "replay.steps=30", "replay.every=5"]
+#: The run the kill-and-resume tests interrupt, and compare with the same run left alone.
+RUN = ["+experiment=exp1", "method=neatm", "generations=4", *TINY]
 
 
 def compose_cfg(*overrides: str, config_dir: Path = CONF, config_name: str = "config", **kwargs):
@@ -23,3 +25,7 @@ def compose_cfg(*overrides: str, config_dir: Path = CONF, config_name: str = "co
 
 def train_config(*overrides: str) -> TrainConfig:
     return to_train_config(compose_cfg(*overrides))
+
+
+def without_timing(history: list[dict[str, float]]) -> list[dict[str, float]]:
+    return [{k: v for k, v in h.items() if k != "eval_seconds"} for h in history]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -14,12 +15,11 @@ import pytest
 from mlflow.tracking import MlflowClient
 from PIL import Image
 
-from neatm.train import ConfigError, train
+from neatm.train import ConfigError
 from neatm.train.__main__ import check_choices
 
-from .helpers import SWEEPS, TINY, compose_cfg, train_config
+from .helpers import RUN, SWEEPS, compose_cfg
 
-RUN = ["+experiment=exp1", "method=neatm", "generations=4", *TINY]
 ARTIFACTS = {
     "config.yaml",
     "best/genome.json",
@@ -58,7 +58,7 @@ def _generation_done(checkpoint: Path) -> int:
         return 0
 
 
-def test_killed_run_resumes_from_its_mlflow_run_id(tmp_path):
+def test_killed_run_resumes_from_its_mlflow_run_id(tmp_path, uninterrupted):
     first = _cli(*RUN, "hydra.run.dir=first", cwd=tmp_path)
     checkpoint = tmp_path / "first" / "checkpoint.json"
     deadline = time.monotonic() + 300
@@ -76,7 +76,10 @@ def test_killed_run_resumes_from_its_mlflow_run_id(tmp_path):
     second = _cli(f"resume={killed['run_id']}", "evaluator=serial", "hydra.run.dir=second", cwd=tmp_path)
     out = second.communicate(timeout=300)[0]
     assert second.returncode == 0, out
-    assert f"resuming at generation {killed['generation']}" in out
+    # The run id's checkpoint is MLflow's copy: the kill may have come between writing the local file
+    # and copying it, so the resume may redo the last generation (whose metrics were not logged yet).
+    resumed_at = int(re.search(r"resuming at generation (\d+)", out).group(1))
+    assert resumed_at in (killed["generation"] - 1, killed["generation"])
 
     client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
     run = client.get_run(killed["run_id"])
@@ -97,14 +100,12 @@ def test_killed_run_resumes_from_its_mlflow_run_id(tmp_path):
     with Image.open(tmp_path / "second" / "replay.gif") as gif:
         assert gif.n_frames == 1 + 30 // 5  # the start, then every 5th of 30 steps
 
-    # The same result as a run never interrupted (in this process, without tracking).
-    whole = train(train_config(*RUN, "tracking=off"), tmp_path / "whole")
+    # The same result as a run never interrupted.
     best = sorted(client.get_metric_history(run.info.run_id, "best_fitness"), key=lambda m: m.step)
-    reference = json.loads(whole.checkpoint.read_text())
-    assert [m.value for m in best] == [h["best_fitness"] for h in reference["history"]]
+    assert [m.value for m in best] == [h["best_fitness"] for h in uninterrupted["history"]]
     resumed = json.loads((tmp_path / "second" / "checkpoint.json").read_text())
-    assert resumed["population"] == reference["population"]
-    assert run.data.metrics["final_best_fitness"] == whole.best_fitness
+    assert resumed["population"] == uninterrupted["population"]
+    assert run.data.metrics["final_best_fitness"] == uninterrupted["best_fitness"]
 
 
 def test_multirun_grid_makes_grouped_runs(tmp_path):

@@ -9,9 +9,7 @@ from mlflow.tracking import MlflowClient
 
 from neatm.train import train
 
-from .helpers import TINY, train_config
-
-RUN = ["+experiment=exp1", "method=neatm", "generations=3", *TINY]
+from .helpers import RUN, train_config, without_timing
 
 
 class Interrupt(KeyboardInterrupt):
@@ -26,14 +24,8 @@ def _stop_after(generation: int):
     return hook
 
 
-def _without_timing(history):
-    return [{k: v for k, v in h.items() if k != "eval_seconds"} for h in history]
-
-
-def test_interrupted_and_resumed_equals_uninterrupted(in_tmp):
+def test_interrupted_and_resumed_equals_uninterrupted(in_tmp, uninterrupted):
     uri = f"sqlite:///{in_tmp}/mlflow.db"
-    whole = train(train_config(*RUN, f"tracking.uri={uri}"), in_tmp / "whole")
-
     with pytest.raises(Interrupt):
         train(train_config(*RUN, f"tracking.uri={uri}"), in_tmp / "first", on_generation=_stop_after(0))
     first = json.loads((in_tmp / "first" / "checkpoint.json").read_text())
@@ -41,33 +33,25 @@ def test_interrupted_and_resumed_equals_uninterrupted(in_tmp):
     client = MlflowClient(uri)
     assert client.get_run(first["run_id"]).info.status == "KILLED"
 
-    # Resume from the checkpoint file; the experiment settings come from the checkpoint.
-    resumed = train(
-        train_config("+experiment=exp1", "evaluator=serial", f"tracking.uri={uri}", f"resume={in_tmp}/first"),
-        in_tmp / "rest",
+    # Resume from the checkpoint folder; the run's settings come from the checkpoint.
+    invocation = train_config(
+        "+experiment=exp1", "evaluator=serial", f"tracking.uri={uri}", f"resume={in_tmp}/first"
     )
-    assert resumed.run_id == first["run_id"] != whole.run_id
-    assert (resumed.generations, resumed.best_fitness) == (whole.generations, whole.best_fitness)
+    resumed = train(invocation, in_tmp / "rest")
+    assert resumed.run_id == first["run_id"]
+    assert resumed.generations == 4 and resumed.best_fitness == uninterrupted["best_fitness"]
 
-    a = json.loads(whole.checkpoint.read_text())
-    b = json.loads(resumed.checkpoint.read_text())
-    assert b["population"] == a["population"]  # genomes, species, innovations, RNG state: identical
-    assert _without_timing(b["history"]) == _without_timing(a["history"])
-    assert b["genome_stats"] == a["genome_stats"]
-    assert a["history"][-1]["best_so_far"] > 0  # a run with something to compare
+    state = json.loads(resumed.checkpoint.read_text())
+    assert state["population"] == uninterrupted["population"]  # genomes, species, innovations, RNG
+    assert without_timing(state["history"]) == without_timing(uninterrupted["history"])
+    assert state["genome_stats"] == uninterrupted["genome_stats"]
+    assert uninterrupted["best_fitness"] > 0  # a run with something to compare
 
-    for run_id in (whole.run_id, resumed.run_id):
-        run = client.get_run(run_id)
-        assert run.info.status == "FINISHED"
-        steps = [m.step for m in client.get_metric_history(run_id, "best_fitness")]
-        assert sorted(steps) == [0, 1, 2]  # every generation once: none lost, none repeated
-
-    def curve(run_id: str) -> list[float]:
-        return [
-            m.value for m in sorted(client.get_metric_history(run_id, "mean_fitness"), key=lambda m: m.step)
-        ]
-
-    assert curve(resumed.run_id) == curve(whole.run_id)
+    run = client.get_run(resumed.run_id)
+    assert run.info.status == "FINISHED"
+    logged = sorted(client.get_metric_history(resumed.run_id, "mean_fitness"), key=lambda m: m.step)
+    assert [m.step for m in logged] == [0, 1, 2, 3]  # every generation once: none lost, none repeated
+    assert [m.value for m in logged] == [h["mean_fitness"] for h in uninterrupted["history"]]
 
 
 def test_stops_at_the_convergence_fitness(in_tmp):
