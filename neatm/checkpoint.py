@@ -12,11 +12,11 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+from neatm.neat.serialization import write_json
 
 FORMAT = "neatm.checkpoint"
 VERSION = 1
@@ -25,25 +25,6 @@ FILENAME = "checkpoint.json"
 
 class CheckpointError(ValueError):
     """A checkpoint file is missing, truncated, foreign or of another version."""
-
-
-def write_json_atomic(path: str | Path, data: Any) -> Path:
-    """Write JSON to a temp file beside ``path`` and rename it over ``path``: readers never see half."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            json.dump(data, f, allow_nan=True)
-            f.write("\n")
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)  # mkstemp's 0600 would hide a run's state from the other users of a store
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
-    return path
 
 
 @dataclass
@@ -121,7 +102,11 @@ class Checkpoint:
         return cls(**fields)
 
     def save(self, path: str | Path) -> Path:
-        return write_json_atomic(path, self.to_dict())
+        """Write atomically (a temp file beside ``path``, then ``os.replace``): readers never see half."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        write_json(path, self.to_dict())
+        return path
 
     @classmethod
     def load(cls, path: str | Path) -> Checkpoint:

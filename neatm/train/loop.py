@@ -23,7 +23,7 @@ import yaml
 from neatm.checkpoint import FILENAME, Checkpoint, CheckpointError
 from neatm.evaluate import make_evaluator
 from neatm.morph.draw import draw_individual
-from neatm.morph.genes import SENSOR_CODEC, morphology_of
+from neatm.morph.genes import SENSOR_CODEC, save_morphology
 from neatm.morph.population import make_population, population_hooks
 from neatm.neat.population import Population
 from neatm.neat.serialization import save_genome
@@ -107,7 +107,7 @@ def _print(line: str) -> None:
 
 
 class Run:
-    """The state of one run between generations, and what it writes when the best improves."""
+    """Where one run writes (its folder, checkpoint and tracker), and what it writes for a new best."""
 
     def __init__(self, config: TrainConfig, output_dir: Path, tracker: MlflowTracker | None):
         self.config, self.output_dir, self.tracker = config, output_dir, tracker
@@ -119,10 +119,8 @@ class Run:
         folder = self.output_dir / "best"
         folder.mkdir(parents=True, exist_ok=True)
         save_genome(best, folder / "genome.json", SENSOR_CODEC)
-        morphology = morphology_of(
-            best, name=f"{self.config.experiment}-{self.config.method}-s{self.config.seed}"
-        )
-        morphology.save(folder / "morphology.json")
+        name = f"{self.config.experiment}-{self.config.method}-s{self.config.seed}"
+        save_morphology(best, folder / "morphology.json", name=name)
         title = f"generation {generation}, genome {best.id}, fitness {best.fitness:.2f}"
         draw_individual(best, folder / "individual.png", title=title)
         if self.tracker is not None:

@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from neatm.checkpoint import FILENAME, Checkpoint, CheckpointError, write_json_atomic
+from neatm.checkpoint import FILENAME, Checkpoint, CheckpointError
 
 
 def _checkpoint() -> Checkpoint:
@@ -38,8 +38,10 @@ def test_fresh_checkpoint_has_no_best():
 def test_write_is_atomic_and_leaves_no_temp_files(tmp_path):
     path = tmp_path / FILENAME
     _checkpoint().save(path)
+    broken = _checkpoint()
+    broken.config = {"not json": object()}
     with pytest.raises(TypeError):
-        write_json_atomic(path, {"not json": object()})
+        broken.save(path)
     assert Checkpoint.load(path) == _checkpoint()  # the failed write did not touch the old file
     assert [p.name for p in tmp_path.iterdir()] == [FILENAME]
 
