@@ -28,14 +28,15 @@ class Summary:
     #: Sample standard deviation (ddof=1), the usual estimate for 10 runs.
     std: float
     shapiro_p: float
-    why_nan: str = ""
+    #: Why a statistic is NaN, or why the Shapiro-Wilk p is to be read with care; empty when neither.
+    caveat: str = ""
 
 
 @dataclass(frozen=True)
 class TTest:
     student_p: float
     welch_p: float
-    why_nan: str = ""
+    caveat: str = ""
 
 
 def _sample(values) -> np.ndarray:
@@ -52,7 +53,7 @@ def _constant(a: np.ndarray) -> bool:
 def summarise(values) -> Summary:
     a = _sample(values)
     if a.size == 0:
-        return Summary(0, *(math.nan,) * 5, why_nan="no runs")
+        return Summary(0, *(math.nan,) * 5, caveat="no runs")
     std = float(np.std(a, ddof=1)) if a.size >= 2 else math.nan
     why = ""
     if a.size < MIN_SHAPIRO:
@@ -61,6 +62,10 @@ def summarise(values) -> Summary:
         p, why = math.nan, "Shapiro-Wilk is undefined when every run has the same value"
     else:
         p = float(stats.shapiro(a).pvalue)
+        ties = a.size - np.unique(a).size
+        if ties:
+            # Scores are discrete at small scales; with 3 runs, one tie alone gives p = 0.
+            why = f"{ties} tied value(s) among {a.size} runs: the Shapiro-Wilk p ({p:.3g}) is unreliable"
     return Summary(a.size, float(a.max()), float(a.min()), float(a.mean()), std, p, why)
 
 

@@ -21,8 +21,8 @@ def summary_rows(groups: dict[Group, list[RunRecord]], notes: Notes) -> list[Row
     rows = []
     for g, runs in groups.items():
         s = summarise([r.final_best for r in runs])
-        if s.why_nan:
-            notes.add(f"{g.experiment}/{g.label}: {s.why_nan}")
+        if s.caveat:
+            notes.add(f"{g.experiment}/{g.label}: {s.caveat}")
         rows.append(
             {
                 "experiment": g.experiment,
@@ -49,8 +49,8 @@ def pvalue_rows(groups: dict[Group, list[RunRecord]], notes: Notes) -> list[Row]
         for a, b in itertools.combinations(members, 2):
             xa, xb = [r.final_best for r in groups[a]], [r.final_best for r in groups[b]]
             t = t_tests(xa, xb)
-            if t.why_nan:
-                notes.add(f"{exp}: {a.label} vs {b.label}: {t.why_nan}")
+            if t.caveat:
+                notes.add(f"{exp}: {a.label} vs {b.label}: {t.caveat}")
             rows.append(
                 {
                     "experiment": exp,

@@ -15,14 +15,14 @@ def sample_with(mean: float, std: float, n: int = 10, seed: int = 0) -> np.ndarr
 
 
 def test_summary_matches_numpy_and_scipy():
-    x = np.array([110.01, 112.63, 110.5, 111.2, 110.9, 110.3, 111.8, 110.05, 110.7, 111.2])
+    x = np.array([110.01, 112.63, 110.5, 111.2, 110.9, 110.3, 111.8, 110.05, 110.7, 111.25])
     s = summarise(x)
     assert s.n == 10
     assert (s.maximum, s.minimum) == (112.63, 110.01)
     assert s.mean == pytest.approx(x.mean())
     assert s.std == pytest.approx(np.std(x, ddof=1))
     assert s.shapiro_p == pytest.approx(stats.shapiro(x).pvalue)
-    assert s.why_nan == ""
+    assert s.caveat == ""  # no ties, 10 runs
 
 
 def test_known_small_sample():
@@ -58,7 +58,7 @@ def test_reproduces_the_reports_p_values(a, b, p):
 
 def test_shapiro_needs_three_runs():
     s = summarise([1.0, 2.0])
-    assert math.isnan(s.shapiro_p) and "3 runs" in s.why_nan
+    assert math.isnan(s.shapiro_p) and "3 runs" in s.caveat
     assert s.std == pytest.approx(math.sqrt(0.5))
     one = summarise([4.0])
     assert one.n == 1 and one.mean == 4.0 and math.isnan(one.std) and math.isnan(one.shapiro_p)
@@ -69,11 +69,11 @@ def test_undefined_cases_are_nan_with_a_reason_not_warnings():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         flat = summarise([110.0, 110.0, 110.0])
-        assert math.isnan(flat.shapiro_p) and "same value" in flat.why_nan
+        assert math.isnan(flat.shapiro_p) and "same value" in flat.caveat
         both_flat = t_tests([1.0, 1.0], [2.0, 2.0])
-        assert math.isnan(both_flat.student_p) and both_flat.why_nan
+        assert math.isnan(both_flat.student_p) and both_flat.caveat
         one_run = t_tests([1.0], [2.0, 3.0])
-        assert math.isnan(one_run.welch_p) and "1/2" in one_run.why_nan
+        assert math.isnan(one_run.welch_p) and "1/2" in one_run.caveat
 
 
 def test_bad_samples_are_refused():
@@ -81,3 +81,10 @@ def test_bad_samples_are_refused():
         summarise([1.0, float("nan"), 2.0])
     with pytest.raises(ValueError, match="1-d"):
         t_tests([[1.0, 2.0]], [1.0, 2.0])
+
+
+def test_ties_are_flagged():
+    # Discrete scores: with 3 runs, one tie alone drives the Shapiro-Wilk p to 0.
+    s = summarise([43.33, 43.33, 33.33])
+    assert s.shapiro_p == pytest.approx(stats.shapiro([43.33, 43.33, 33.33]).pvalue)
+    assert "1 tied value(s) among 3 runs" in s.caveat
