@@ -62,7 +62,7 @@ def summarise(values) -> Summary:
         p, why = math.nan, "Shapiro-Wilk is undefined when every run has the same value"
     else:
         p = float(stats.shapiro(a).pvalue)
-        ties = a.size - np.unique(a).size
+        ties = a.size - np.unique(np.round(a, 9)).size  # the same score summed in another order ties too
         if ties:
             # Scores are discrete at small scales; with 3 runs, one tie alone gives p = 0.
             why = f"{ties} tied value(s) among {a.size} runs: the Shapiro-Wilk p ({p:.3g}) is unreliable"

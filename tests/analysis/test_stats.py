@@ -88,3 +88,4 @@ def test_ties_are_flagged():
     s = summarise([43.33, 43.33, 33.33])
     assert s.shapiro_p == pytest.approx(stats.shapiro([43.33, 43.33, 33.33]).pvalue)
     assert "1 tied value(s) among 3 runs" in s.caveat
+    assert summarise([0.1 * 3, 0.3, 0.5]).caveat  # equal up to float rounding
