@@ -245,10 +245,12 @@ def start_tracking(run: Run, state: Checkpoint, resuming: bool, sweep: str | Non
             if g not in logged:
                 tracker.log_metrics(metrics, step=g)
     where = f" (MLflow run {state.run_id} at {tracker.uri})" if tracker is not None else ""
+    what = (
+        f"resuming at generation {state.generation} with its checkpoint settings" if resuming else "starting"
+    )
     _print(
         f"neatm.train: {config.experiment} x {config.method}, seed {config.seed}, scale {config.scale}, "
-        f"{'resuming at generation ' + str(state.generation) if resuming else 'starting'}{where}; "
-        f"output in {run.output_dir}"
+        f"{what}{where}; output in {run.output_dir}"
     )
 
 
