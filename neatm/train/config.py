@@ -49,19 +49,16 @@ class ReplayConfig:
     #: Control steps rendered; None means the whole episode (task.max_steps at most).
     steps: int | None = None
     #: One frame every this many control steps: 10 is one frame per simulated second (10 Hz control,
-    #: s. 4.1.6), which keeps a 10,000-step episode to 1,000 frames.
+    #: s. 4.1.6), which keeps a 10,000-step episode to 1,000 frames (played at 10 per second).
     every: int = 10
-    #: Frames per second of the GIF.
-    fps: int = 10
     #: Pixels per metre: 15 draws the 20 m arena in about 300 x 300 pixels.
     scale: float = 15.0
 
     def __post_init__(self) -> None:
         if self.steps is not None and self.steps < 1:
             raise ValueError(f"replay.steps must be >= 1 or null, got {self.steps}")
-        for name in ("every", "fps"):
-            if getattr(self, name) < 1:
-                raise ValueError(f"replay.{name} must be >= 1, got {getattr(self, name)}")
+        if self.every < 1:
+            raise ValueError(f"replay.every must be >= 1, got {self.every}")
         if not self.scale > 0:
             raise ValueError(f"replay.scale must be > 0, got {self.scale}")
 
