@@ -12,10 +12,11 @@ from pathlib import Path
 
 import psutil
 import pytest
-from _evaluate_helpers import always_die, die_once, fail, square
 
 from neatm.evaluate.dispatch import Dispatcher, UnitError, WorkerError
 from neatm.evaluate.processes import ProcessGroup
+
+from ._evaluate_helpers import always_die, die_once, fail, square
 
 #: What make_evaluator preloads: workers fork from a server that has torch imported already.
 PRELOAD = ["neatm.evaluate.rollout"]

@@ -10,12 +10,13 @@ import time
 
 import numpy as np
 import pytest
-from conftest import RUNS, SIM, TASK, forward_genome
 from omegaconf import OmegaConf
 
 from neatm.evaluate import EvaluatorConfig, make_evaluator, scenario_seeds
 from neatm.sim import KHEPERA, TaskConfig, WorldBatch
 from neatm.sim.physics import World
+
+from .evaluate_scene import RUNS, SIM, TASK, forward_genome
 
 
 def _evaluate(genomes, backend="serial", workers=0, generation=0, seed=7, **config):

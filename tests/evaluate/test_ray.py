@@ -5,9 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from conftest import RUNS, SIM, TASK
 
 from neatm.evaluate import EvaluatorConfig, make_evaluator
+
+from .evaluate_scene import RUNS, SIM, TASK
 
 pytestmark = pytest.mark.ray
 ray = pytest.importorskip("ray")
@@ -40,10 +41,10 @@ def test_ray_actors_give_the_same_fitness_as_serial(local_ray, genomes):
 
 @pytest.mark.slow  # replacement actors start slowly (10-40 s on a loaded 2-core machine)
 def test_dead_actor_is_replaced_and_its_unit_rerun(local_ray, tmp_path):
-    from _evaluate_helpers import die_once
-
     from neatm.evaluate.dispatch import Dispatcher
     from neatm.evaluate.ray_backend import RayGroup
+
+    from ._evaluate_helpers import die_once
 
     dispatcher = Dispatcher(RayGroup(die_once), 2, 2)
     units = [(str(tmp_path / "marker"), i) for i in range(4)]

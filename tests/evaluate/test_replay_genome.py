@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-from conftest import SIM, TASK
-
 from neatm import replay
 from neatm.evaluate import EvaluatorConfig, make_evaluator, scenario_seeds
 from neatm.evaluate.rollout import genome_commands
 from neatm.morph import SENSOR_CODEC, morphology_of
 from neatm.neat.serialization import save_genome
+
+from .evaluate_scene import SIM, TASK
 
 
 def test_replay_of_a_genome_is_the_scored_episode(genomes):

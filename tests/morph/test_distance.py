@@ -1,7 +1,6 @@
 import math
 
 import pytest
-from morph_helpers import genome_with
 
 from neatm.morph.config import MorphConfig
 from neatm.morph.distance import SensorDistance, sensor_differences
@@ -9,6 +8,8 @@ from neatm.neat.config import NEATConfig
 from neatm.neat.genome import LinkGene, NodeGene, NodeType
 from neatm.neat.speciation import neat_distance
 from neatm.sim.morphology import Morphology, Sensor, SensorType
+
+from .morph_helpers import genome_with
 
 IR, US = SensorType.IR, SensorType.ULTRASONIC
 

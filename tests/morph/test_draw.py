@@ -1,13 +1,14 @@
 import math
 
 import pytest
-from morph_helpers import genome_with
 from PIL import Image
 
 from neatm.morph.draw import draw_individual
 from neatm.neat.genome import LinkGene, NodeGene, NodeType
 from neatm.sim.config import SimConfig
 from neatm.sim.morphology import KHEPERA
+
+from .morph_helpers import genome_with
 
 
 def test_figure_18_is_written_as_png_with_both_panels(tmp_path):

@@ -1,7 +1,6 @@
 import json
 
 import pytest
-from morph_helpers import genome_with
 
 from neatm.morph.genes import SENSOR_CODEC, morphology_of, save_morphology, with_morphology
 from neatm.sim.morphology import (
@@ -13,6 +12,8 @@ from neatm.sim.morphology import (
     SensorType,
     get_morphology,
 )
+
+from .morph_helpers import genome_with
 
 
 def test_input_nodes_carry_the_morphology_in_column_order():

@@ -2,7 +2,6 @@ import math
 
 import numpy as np
 import pytest
-from morph_helpers import context, genome_with
 
 from neatm.morph.config import MorphConfig, MutationKind, PositionMutation
 from neatm.morph.genes import morphology_of
@@ -16,6 +15,8 @@ from neatm.morph.operators import (
 from neatm.neat.config import WeightMutationSpec, WeightMutator
 from neatm.neat.genome import NodeType
 from neatm.sim.morphology import KHEPERA, MINIMAL, Morphology, Sensor, SensorType
+
+from .morph_helpers import context, genome_with
 
 
 def binomial_ok(count: int, n: int, p: float, z: float = 4.5) -> bool:

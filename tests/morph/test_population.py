@@ -3,7 +3,6 @@ from collections import Counter
 
 import numpy as np
 import pytest
-from morph_helpers import context, genome_with
 
 from neatm.morph import (
     AddSensor,
@@ -22,6 +21,8 @@ from neatm.neat.crossover import Crossover
 from neatm.neat.operators import AddLink, AddNode, RemoveLink, WeightMutation
 from neatm.neat.population import Population
 from neatm.sim.morphology import KHEPERA, MINIMAL, Morphology, MorphologyError, Sensor, SensorType
+
+from .morph_helpers import context, genome_with
 
 TABLE_10 = {
     Crossover: 0.40,

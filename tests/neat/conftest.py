@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from neat_helpers import Ids
 
 from neatm.neat import InnovationTable, NEATConfig, ReproductionContext
+
+from .neat_helpers import Ids
 
 
 @pytest.fixture

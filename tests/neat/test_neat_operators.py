@@ -5,7 +5,6 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from neat_helpers import assert_valid
 
 from neatm.neat import (
     AddLink,
@@ -20,6 +19,7 @@ from neatm.neat import (
     NodeType,
     PerturbWeight,
     RemoveLink,
+    ReproductionContext,
     ResetWeight,
     SelectFixed,
     SelectProportion,
@@ -27,6 +27,8 @@ from neatm.neat import (
     WeightMutationSpec,
     minimal_genome,
 )
+
+from .neat_helpers import Ids, assert_valid
 
 
 def connected(n_in=3, n_out=2, innovations=None, weight=0.5):
@@ -215,10 +217,6 @@ def test_any_operator_sequence_keeps_genomes_valid(seed, steps):
     a, _ = connected(3, 2, innovations=table)
     b = a.copy(2)
     ops = {"w": WeightMutation.from_config(cfg), "n": AddNode(), "l": AddLink(), "r": RemoveLink()}
-    from neat_helpers import Ids
-
-    from neatm.neat import ReproductionContext
-
     ctx = ReproductionContext(rng, table, cfg, 1, Ids())
     for step in steps:
         if step == "x":

@@ -5,7 +5,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from neat_helpers import assert_valid
 
 from neatm.neat import (
     Genome,
@@ -18,6 +17,8 @@ from neatm.neat import (
     minimal_genome,
 )
 from neatm.neat.xor import xor_score
+
+from .neat_helpers import assert_valid
 
 CFG = NEATConfig(population_size=40, p_add_node=0.05, p_add_link=0.1, p_remove_link=0.02)
 

@@ -2,11 +2,12 @@
 
 import numpy as np
 import pytest
-from neat_helpers import Ids
 
 from neatm.neat import Genome, InnovationTable, LinkGene, NEATConfig, NodeGene, NodeType, ReproductionContext
 from neatm.neat.reproduction import Reproduction
 from neatm.neat.speciation import Species
+
+from .neat_helpers import Ids
 
 
 def genome(gid, fitness):

@@ -4,9 +4,10 @@ import math
 
 import numpy as np
 import pytest
-from _sim_scenes import drive, scene
 
 from neatm.sim import SimConfig
+
+from ._sim_scenes import drive, scene
 
 FAR = [18.0, 18.0, 0.0]  # a task needs a resource: one out of the way
 PUSH_ONLY = SimConfig(guidance=False)

@@ -4,11 +4,12 @@ import math
 
 import numpy as np
 import pytest
-from _sim_scenes import scene
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from neatm.sim import Morphology, Sensor, SensorType, SimConfig
+
+from ._sim_scenes import scene
 
 SIM = SimConfig()
 US = Morphology((Sensor(SensorType.ULTRASONIC, 0.0),), name="us")

@@ -4,10 +4,11 @@ import math
 
 import numpy as np
 import pytest
-from _sim_scenes import drive, scene
 
 from neatm.sim import COLLECTED, KHEPERA, PUSHED_OUT, UNCOLLECTED, SimConfig, WorldBatch, task_for
 from neatm.sim.physics import PlacementError, place
+
+from ._sim_scenes import drive, scene
 
 PUSH_ONLY = SimConfig(guidance=False)
 FAR = [18.0, 18.0, 0.0]
