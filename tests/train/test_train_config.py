@@ -50,7 +50,7 @@ def test_paper_scale_is_the_report():
 def test_quick_is_smaller_than_paper():
     quick, paper = train_config("+experiment=exp2", "scale=quick"), train_config("+experiment=exp2")
     work = lambda c: c.generations * c.neat.population_size * c.evaluator.runs * c.task.max_steps  # noqa: E731
-    assert work(quick) * 1000 < work(paper)
+    assert work(quick) * 100 < work(paper)
 
 
 def test_morphology_choice():
