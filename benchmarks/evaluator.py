@@ -26,8 +26,8 @@ from pathlib import Path
 
 import numpy as np
 import psutil
-import pymunk
 from activation import evolved_genome  # the sibling benchmark's genomes of evolved size
+from naive_sensing import isolate_robots, pymunk_observe
 
 from neatm.evaluate import EvaluatorConfig, make_evaluator, scenario_seeds
 from neatm.evaluate.rollout import TIMING_KEYS, single_threaded
@@ -64,68 +64,9 @@ def population(n: int, seed: int) -> list:
     return genomes
 
 
-def pymunk_cone(space, apex, axis: float, half: float, reach: float, own: pymunk.ShapeFilter) -> float:
-    """Distance to the nearest point of any shape inside one cone, by pymunk queries (inf: nothing).
-
-    The same rule as the compiled kernel (neatm/sim/sensors.py): for a convex shape, the nearest point in
-    the cone is the shape's own nearest point if that lies in the cone, else a first hit along one of the
-    cone's two edge rays. Candidates come from a shape query with a kite that covers the cone.
-    """
-    ax, ay = apex
-    tip = reach / math.cos(half)  # the edges' tangents to the arc meet on the axis at this distance
-    kite = [(ax, ay)] + [
-        (ax + d * math.cos(axis + a), ay + d * math.sin(axis + a))
-        for d, a in ((reach, -half), (tip, 0.0), (reach, half))
-    ]
-    query = pymunk.Poly(None, kite)
-    query.filter = own
-    query.update(pymunk.Transform.identity())
-    edges = [(ax + reach * math.cos(axis + a), ay + reach * math.sin(axis + a)) for a in (-half, half)]
-    dx, dy, cos_half = math.cos(axis), math.sin(axis), math.cos(half)
-    nearest = math.inf
-    for info in space.shape_query(query):
-        shape = info.shape
-        point = shape.point_query(apex)
-        if point.distance <= 0.0:
-            return 0.0  # the apex is inside the shape
-        vx, vy = point.point.x - ax, point.point.y - ay
-        if vx * dx + vy * dy >= cos_half * math.hypot(vx, vy) - 1e-12:
-            nearest = min(nearest, point.distance)
-            continue
-        for end in edges:
-            hit = shape.segment_query(apex, end, 0.0)
-            if hit is not None:
-                nearest = min(nearest, hit.alpha * reach)
-    return nearest
-
-
-def pymunk_observe(batch: WorldBatch, morphology: Morphology, sim: SimConfig) -> np.ndarray:
-    """The naive sensing of a one-world batch: each cone read by pymunk queries, robot by robot."""
-    world = batch.worlds[0]
-    robots = batch.robots[0]
-    obs = np.zeros((batch.n_robots, morphology.n_inputs), dtype=np.float32)
-    rim = sim.robot_radius
-    for r in range(batch.n_robots):
-        x, y, heading = robots[r, :3]
-        obs[r, 0] = 1.0 if y <= sim.target_depth else 0.0
-        own = pymunk.ShapeFilter(group=r + 1)  # each robot's shape is in its own group (see naive_run)
-        for s, sensor in enumerate(morphology.sensors, start=1):
-            ir = sensor.type is SensorType.IR
-            reach = sim.ir_range if ir else sim.ultrasonic_range
-            half = (sim.ir_fov if ir else sim.ultrasonic_fov) / 2
-            blind = 0.0 if ir else sim.ultrasonic_blind
-            a = heading + sensor.bearing
-            apex = (x + rim * math.cos(a), y + rim * math.sin(a))
-            nearest = pymunk_cone(world.space, apex, a + sensor.orientation, half, reach, own)
-            obs[r, s] = 0.0 if nearest >= reach else 1.0 - max(nearest, blind) / reach
-    return obs
-
-
 def naive_world(genome, seed: int, task: TaskConfig, sim: SimConfig) -> WorldBatch:
     batch = WorldBatch([morphology_of(genome)], [seed], task, sim)
-    for r, body in enumerate(batch.worlds[0].robots):
-        for shape in body.shapes:
-            shape.filter = pymunk.ShapeFilter(group=r + 1)  # a query from robot r skips its own body
+    isolate_robots(batch.worlds[0])
     return batch
 
 
@@ -133,7 +74,7 @@ def naive_run(genome, seed: int, task: TaskConfig, sim: SimConfig) -> int:
     """One episode, one world, one network: returns the control steps it took."""
     batch, morphology = naive_world(genome, seed, task, sim), morphology_of(genome)
     while not batch.done.all():
-        outputs, _ = activate(genome, pymunk_observe(batch, morphology, sim))
+        outputs, _ = activate(genome, pymunk_observe(batch.worlds[0].space, batch.robots[0], morphology, sim))
         batch.act((2.0 * outputs - 1.0)[None])
         batch.step()
     return int(batch.steps[0])
@@ -145,7 +86,8 @@ def naive_sensing_error(genome, seed: int, task: TaskConfig, sim: SimConfig, ste
     rng = np.random.default_rng(seed)
     error = 0.0
     for _ in range(steps):
-        error = max(error, float(np.abs(pymunk_observe(batch, morphology, sim) - batch.observe()[0]).max()))
+        naive = pymunk_observe(batch.worlds[0].space, batch.robots[0], morphology, sim)
+        error = max(error, float(np.abs(naive - batch.observe()[0]).max()))
         batch.act(rng.uniform(-1.0, 1.0, (1, task.n_robots, 2)))
         batch.step()
     return error

@@ -6,13 +6,14 @@ per second of
   (b) bare:  fresh copies of the same worlds replaying (a)'s control-body motion: per step only the bulk
       state read and velocity write that driving needs, and the pymunk steps (also shown: nothing
       driven, the robots standing);
-  (c) naive: one world at a time, state read one attribute at a time, each sensor cone approximated by
-      a fan of pymunk segment queries, control velocities set one robot at a time.
+  (c) naive: one world at a time, state read one attribute at a time, each sensor cone read by pymunk
+      queries with the kernel's exact rule (``benchmarks/naive_sensing.py``: the same readings, so the
+      same work), control velocities set one robot at a time.
 Rates are per second of this process's CPU time (``time.process_time``), so that other jobs on a shared
 machine do not distort them; (a) and (b) alternate over rounds and the medians are compared. The last
 line: ``sim: full_vs_bare=X full_vs_naive=Y generation_core_minutes=Z`` with Z the projected time of one
 report-scale generation (500 episodes of 10,000 control steps) on one core, from (a).
-Usage: python benchmarks/sim.py [--worlds 64] [--steps 200] [--rounds 3] [--rays 5]
+Usage: python benchmarks/sim.py [--worlds 64] [--steps 200] [--rounds 3]
 """
 
 from __future__ import annotations
@@ -23,10 +24,9 @@ import statistics
 import time
 
 import numpy as np
-import pymunk
+from naive_sensing import isolate_robots, pymunk_observe
 
 from neatm.sim import KHEPERA, SimConfig, WorldBatch, task_for
-from neatm.sim.sensors import sensor_model
 
 EPISODES_PER_GENERATION = 500  # 100 genomes x 5 runs (tables 6 and 12)
 STEPS_PER_EPISODE = 10_000  # table 12
@@ -74,37 +74,17 @@ def bare(n_worlds: int, sim: SimConfig, motion) -> float:
     return n_worlds * steps / (time.process_time() - start)
 
 
-def naive(n_worlds: int, steps: int, sim: SimConfig, rng: np.random.Generator, rays: int) -> float:
+def naive(n_worlds: int, steps: int, sim: SimConfig, rng: np.random.Generator) -> float:
     batch = make_batch(n_worlds, sim)
-    for world in batch.worlds:  # a robot's rays must not see its own body
-        for i, body in enumerate(world.robots):
-            for shape in body.shapes:
-                shape.filter = pymunk.ShapeFilter(group=i + 1)
-    sensors = [sensor_model(s, sim) for s in KHEPERA.sensors]
-    fan = np.linspace(-0.5, 0.5, rays) if rays > 1 else np.zeros(1)
+    for world in batch.worlds:
+        isolate_robots(world)
     dt, substeps, period = 1.0 / sim.physics_hz, sim.substeps, 1.0 / sim.control_hz
-    rad = sim.robot_radius
     start = time.process_time()
     for world in batch.worlds:
         space = world.space
         for _ in range(steps):
-            readings = []
-            for i, body in enumerate(world.robots):
-                x, y = body.position
-                h = body.angle
-                robot_filter = pymunk.ShapeFilter(group=i + 1)
-                row = [1.0 if y <= sim.target_depth else 0.0]
-                for bearing, orientation, reach, fov, blind in sensors:
-                    ax, ay = x + rad * math.cos(h + bearing), y + rad * math.sin(h + bearing)
-                    nearest = reach
-                    for f in fan:
-                        phi = h + bearing + orientation + f * fov
-                        end = (ax + reach * math.cos(phi), ay + reach * math.sin(phi))
-                        hit = space.segment_query_first((ax, ay), end, 0.0, robot_filter)
-                        if hit is not None:
-                            nearest = min(nearest, hit.alpha * reach)
-                    row.append(1.0 - max(nearest, blind) / reach if nearest < reach else 0.0)
-                readings.append(row)
+            poses = [(b.position.x, b.position.y, b.angle) for b in world.robots]  # one attribute at a time
+            pymunk_observe(space, poses, KHEPERA, sim)
             commands = rng.uniform(-1, 1, (len(world.robots), 2))
             for body, control, (left, right) in zip(world.robots, world.controls, commands, strict=True):
                 speed = sim.max_speed * (left + right) / 2
@@ -127,10 +107,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--worlds", type=int, default=64)
     parser.add_argument("--steps", type=int, default=200, help="control steps per timed round")
     parser.add_argument("--rounds", type=int, default=3, help="alternating full/bare rounds (median)")
-    parser.add_argument("--rays", type=int, default=5, help="segment queries per cone in the naive loop")
     args = parser.parse_args(argv)
-    if min(args.worlds, args.steps, args.rounds, args.rays) < 1:
-        parser.error("--worlds, --steps, --rounds and --rays must be positive")
+    if min(args.worlds, args.steps, args.rounds) < 1:
+        parser.error("--worlds, --steps and --rounds must be positive")
     sim = SimConfig()
     rng = np.random.default_rng(0)
     full_rates, bare_rates, standing_rates, phases = [], [], [], []
@@ -140,7 +119,7 @@ def main(argv: list[str] | None = None) -> None:
         phases.append(phase)
         bare_rates.append(bare(args.worlds, sim, motion))
         standing_rates.append(bare(args.worlds, sim, None))
-    naive_rate = naive(args.worlds, max(5, args.steps // 5), sim, rng, args.rays)
+    naive_rate = naive(args.worlds, max(5, args.steps // 5), sim, rng)
     f, b = statistics.median(full_rates), statistics.median(bare_rates)
     phase = {k: statistics.median(p[k] for p in phases) for k in phases[0]}
     print(f"worlds={args.worlds} steps={args.steps} rounds={args.rounds} (exp2, khepera, random commands)")
@@ -149,8 +128,7 @@ def main(argv: list[str] | None = None) -> None:
     print(f"(b) bare : {b:9.0f} world-steps/s  ({1e6 / b:.0f} us per world-step)")
     standing = statistics.median(standing_rates)
     print(f"    bare, robots standing: {standing:.0f} world-steps/s (full_vs_standing={f / standing:.3f})")
-    rays = f"{args.rays} rays per cone"
-    print(f"(c) naive: {naive_rate:9.0f} world-steps/s  ({1e6 / naive_rate:.0f} us per world-step, {rays})")
+    print(f"(c) naive: {naive_rate:9.0f} world-steps/s  ({1e6 / naive_rate:.0f} us per world-step)")
     minutes = EPISODES_PER_GENERATION * STEPS_PER_EPISODE / f / 60
     ratios = f"full_vs_bare={f / b:.3f} full_vs_naive={f / naive_rate:.1f}"
     print(f"sim: {ratios} generation_core_minutes={minutes:.1f}")
