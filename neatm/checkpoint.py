@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from neatm.neat.serialization import write_json
+from neatm.jsonio import write_json
 
 FORMAT = "neatm.checkpoint"
 VERSION = 1

@@ -11,8 +11,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from neatm.jsonio import write_json
 from neatm.neat.genome import Genome, NodeGene, NodeType
-from neatm.neat.serialization import write_json
 from neatm.sim.morphology import Morphology, MorphologyError, Sensor
 
 _SENSOR_KEYS = {"type", "bearing", "orientation"}

@@ -17,6 +17,8 @@ from typing import Any
 
 import numpy as np
 
+from neatm.jsonio import write_json
+
 from .config import NEATConfig
 from .context import Operator, ReproductionContext
 from .genome import Genome, LinkGene, NodeGene, NodeType
@@ -32,7 +34,6 @@ from .serialization import (
     genome_to_dict,
     read_json,
     require,
-    write_json,
 )
 from .speciation import Distance, Speciation, Species, neat_distance
 

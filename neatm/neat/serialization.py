@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 from typing import Any, Protocol
+
+from neatm.jsonio import write_json
 
 from .genome import Genome, LinkGene, NodeGene, NodeType
 
@@ -111,20 +111,6 @@ def save_genome(genome: Genome, path: str | Path, payload_codec: PayloadCodec | 
 def load_genome(path: str | Path, payload_codec: PayloadCodec | None = None) -> Genome:
     data = read_json(path, GENOME_FORMAT)
     return genome_from_dict(require(data, "genome"), payload_codec)
-
-
-def write_json(path: str | Path, data: dict[str, Any]) -> None:
-    """Atomic: a temp file in the same folder, then os.replace."""
-    path = Path(path)
-    text = json.dumps(data, allow_nan=False)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def read_json(path: str | Path, fmt: str) -> dict[str, Any]:

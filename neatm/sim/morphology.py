@@ -15,6 +15,8 @@ from enum import StrEnum
 from pathlib import Path
 from typing import Any
 
+from neatm.jsonio import write_json
+
 FORMAT = "neatm.morphology"
 VERSION = 1
 
@@ -102,7 +104,7 @@ class Morphology:
         return cls(tuple(parsed), name=str(data.get("name", "")))
 
     def save(self, path: str | Path) -> None:
-        Path(path).write_text(json.dumps(self.to_dict(), indent=2) + "\n")
+        write_json(path, self.to_dict(), indent=2)
 
     @classmethod
     def load(cls, path: str | Path) -> Morphology:

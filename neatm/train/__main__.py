@@ -5,6 +5,7 @@ Hydra composes conf/ (typed by ``TrainConfig``); ``-m`` runs sweeps (see sweeps/
 
 from __future__ import annotations
 
+import signal
 import sys
 from pathlib import Path
 
@@ -21,6 +22,12 @@ from .loop import train
 EXPERIMENTS = ("exp1", "exp2", "exp3")
 
 
+def _terminate(signum, frame) -> None:
+    # A scheduler's SIGTERM (SLURM cancel or preemption, `kill`) stops the run like Ctrl-C: the workers
+    # are stopped and the MLflow run is marked KILLED instead of staying RUNNING; resume goes on from it.
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
 def check_choices(choices: dict, resume: str | None) -> None:
     """A new run must name its experiment (a resume takes it from the checkpoint)."""
     if resume is None and choices.get("experiment") is None:
@@ -30,6 +37,7 @@ def check_choices(choices: dict, resume: str | None) -> None:
 @hydra.main(version_base="1.3", config_path="../../conf", config_name="config")
 def main(cfg: DictConfig) -> float:
     hydra_cfg = HydraConfig.get()
+    signal.signal(signal.SIGTERM, _terminate)
     try:
         check_choices(hydra_cfg.runtime.choices, cfg.get("resume"))
         config = to_train_config(cfg)

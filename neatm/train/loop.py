@@ -122,7 +122,7 @@ class Run:
         name = f"{self.config.experiment}-{self.config.method}-s{self.config.seed}"
         save_morphology(best, folder / "morphology.json", name=name)
         title = f"generation {generation}, genome {best.id}, fitness {best.fitness:.2f}"
-        draw_individual(best, folder / "individual.png", title=title)
+        draw_individual(best, folder / "individual.png", sim=self.config.sim, title=title)
         if self.tracker is not None:
             for name in ("genome.json", "morphology.json", "individual.png"):
                 self.tracker.log_artifact(folder / name, "best")

@@ -157,3 +157,19 @@ def test_a_new_run_must_name_its_experiment():
     with pytest.raises(ConfigError, match=r"choose an experiment: \+experiment="):
         check_choices(cfg.hydra.runtime.choices, cfg.resume)
     check_choices(cfg.hydra.runtime.choices, "some/checkpoint.json")  # a resume knows its experiment
+
+
+def test_sigterm_stops_the_run_and_marks_it_killed(tmp_path):
+    run = _cli(*RUN, "hydra.run.dir=term", cwd=tmp_path)
+    checkpoint = tmp_path / "term" / "checkpoint.json"
+    deadline = time.monotonic() + 300
+    while _generation_done(checkpoint) < 1:
+        assert run.poll() is None, run.communicate()[0]
+        assert time.monotonic() < deadline, "the run made no progress"
+        time.sleep(0.05)
+    run.send_signal(signal.SIGTERM)
+    run.communicate(timeout=120)
+    assert run.returncode != 0
+    run_id = json.loads(checkpoint.read_text())["run_id"]
+    # A scheduler's SIGTERM must not leave the run RUNNING for ever in the store.
+    assert MlflowClient(f"sqlite:///{tmp_path}/mlflow.db").get_run(run_id).info.status == "KILLED"
