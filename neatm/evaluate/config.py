@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from neatm.checks import check_number
+
 #: serial: in this process (tests, debugging); processes: persistent local worker processes; ray: Ray
 #: actors, locally or on a cluster (the optional `ray` extra). Plain strings so Hydra overrides read well.
 BACKENDS = ("serial", "processes", "ray")
@@ -47,8 +49,6 @@ class EvaluatorConfig:
             ("max_retries", 0),
             ("activation_cycles", 1),
         ):
-            value = getattr(self, name)
-            if not isinstance(value, int) or isinstance(value, bool) or value < low:
-                raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+            check_number(name, getattr(self, name), low=low, integer=True)
         if self.start_method not in START_METHODS:
             raise ValueError(f"start_method must be one of {START_METHODS}, got {self.start_method!r}")

@@ -7,10 +7,10 @@ sub-operators of table 11, the add-sensor settings and the equation-4 constants.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from enum import StrEnum
 
+from neatm.checks import check_number
 from neatm.neat.config import WeightMutationSpec, WeightMutator
 from neatm.sim.morphology import SensorType
 
@@ -36,14 +36,11 @@ class PositionMutation:
 
     def __post_init__(self) -> None:
         self.kind = MutationKind(self.kind)
-        if not (self.probability >= 0 and math.isfinite(self.probability)):
-            raise ValueError(f"position_mutations.probability must be >= 0, got {self.probability}")
+        check_number("position_mutations.probability", self.probability, low=0)
         if self.n_sensors not in (1, 2):
             raise ValueError(f"position_mutations.n_sensors must be 1 or 2 (table 11), got {self.n_sensors}")
         for name in ("sigma_bearing", "sigma_orientation"):
-            value = getattr(self, name)
-            if not (value >= 0 and math.isfinite(value)):
-                raise ValueError(f"position_mutations.{name} must be >= 0, got {value}")
+            check_number(f"position_mutations.{name}", getattr(self, name), low=0)
         if self.kind == MutationKind.perturb and self.sigma_bearing == 0 and self.sigma_orientation == 0:
             raise ValueError(
                 "position_mutations: a perturbation needs sigma_bearing or sigma_orientation > 0"
@@ -65,8 +62,7 @@ class OperatorProbabilities:
     def __post_init__(self) -> None:
         values = self.as_dict()
         for name, p in values.items():
-            if not (p >= 0 and math.isfinite(p)):
-                raise ValueError(f"operators.{name} must be a finite probability >= 0, got {p}")
+            check_number(f"operators.{name}", p, low=0)
         if sum(values.values()) <= 0:
             raise ValueError("operators: at least one operator probability must be > 0")
 
@@ -152,8 +148,7 @@ class MorphConfig:
             if unknown:
                 raise ValueError(f"{name}: unknown sensor types {sorted(unknown)}; known: {sorted(known)}")
         for t, p in self.new_sensor_types.items():
-            if not (p >= 0 and math.isfinite(p)):
-                raise ValueError(f"new_sensor_types[{t!r}] must be a probability >= 0, got {p}")
+            check_number(f"new_sensor_types[{t!r}]", p, low=0)
         if sum(self.new_sensor_types.values()) <= 0:
             raise ValueError("new_sensor_types: at least one sensor type needs a probability > 0")
         self.new_sensor_weights = {
@@ -166,13 +161,9 @@ class MorphConfig:
                 raise ValueError(
                     f"new_sensor_weights[{t!r}]: a sensor type that can be added needs a weight mutation"
                 )
-        if not 0 < self.new_sensor_connection_density <= 1:
-            raise ValueError(
-                f"new_sensor_connection_density must be in (0, 1], got {self.new_sensor_connection_density}"
-            )
-        if self.max_sensors < 1:
-            raise ValueError(f"max_sensors must be >= 1 (the bottom sensor), got {self.max_sensors}")
+        check_number(
+            "new_sensor_connection_density", self.new_sensor_connection_density, low=0, high=1, low_open=True
+        )
+        check_number("max_sensors", self.max_sensors, low=1, integer=True)  # the bottom sensor counts
         for name in ("c4", "c5"):
-            value = getattr(self, name)
-            if not (value >= 0 and math.isfinite(value)):
-                raise ValueError(f"{name} must be >= 0, got {value}")
+            check_number(name, getattr(self, name), low=0)

@@ -9,10 +9,11 @@ operator per offspring model expresses them).
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
 from enum import Enum, StrEnum
 from typing import Any, Optional  # OmegaConf reads Optional[...], not X | None
+
+from neatm.checks import check_number
 
 
 class WeightMutator(StrEnum):
@@ -42,10 +43,10 @@ class WeightMutationSpec:
 
     def __post_init__(self) -> None:
         self.mutator = WeightMutator(self.mutator)
-        _check(self.probability >= 0, "weight_mutations.probability", self.probability, ">= 0")
-        _check(self.sigma >= 0, "weight_mutations.sigma", self.sigma, ">= 0")
-        _check(self.links >= 0, "weight_mutations.links", self.links, ">= 0")
-        _check(0 <= self.proportion <= 1, "weight_mutations.proportion", self.proportion, "in [0, 1]")
+        check_number("weight_mutations.probability", self.probability, low=0)
+        check_number("weight_mutations.sigma", self.sigma, low=0)
+        check_number("weight_mutations.links", self.links, low=0, integer=True)
+        check_number("weight_mutations.proportion", self.proportion, low=0, high=1)
         if self.links == 0 and self.proportion <= 0:
             raise ValueError("weight_mutations: links == 0 needs a proportion in (0, 1]")
         if self.mutator == WeightMutator.perturb and self.sigma <= 0:
@@ -117,7 +118,7 @@ class NEATConfig:
         self.weight_mutations = [
             w if isinstance(w, WeightMutationSpec) else WeightMutationSpec(**w) for w in self.weight_mutations
         ]
-        _check(self.population_size >= 2, "population_size", self.population_size, ">= 2")
+        check_number("NEATConfig.population_size", self.population_size, low=2, integer=True)
         for name in (
             "survival_rate",
             "elite_rate",
@@ -127,26 +128,26 @@ class NEATConfig:
             "interspecies_mate_rate",
             "stagnation_penalty",
         ):
-            _check(0 <= getattr(self, name) <= 1, name, getattr(self, name), "in [0, 1]")
+            check_number(f"NEATConfig.{name}", getattr(self, name), low=0, high=1)
         for name in ("c1", "c2", "c3", "threshold_step"):
-            _check(getattr(self, name) >= 0, name, getattr(self, name), ">= 0")
-        _check(self.compat_threshold > 0, "compat_threshold", self.compat_threshold, "> 0")
-        _check(self.weight_range > 0, "weight_range", self.weight_range, "> 0")
+            check_number(f"NEATConfig.{name}", getattr(self, name), low=0)
+        check_number("NEATConfig.compat_threshold", self.compat_threshold, low=0, low_open=True)
+        check_number("NEATConfig.weight_range", self.weight_range, low=0, low_open=True)
         if self.initial_weight_range is not None:
-            _check(self.initial_weight_range > 0, "initial_weight_range", self.initial_weight_range, "> 0")
+            check_number("NEATConfig.initial_weight_range", self.initial_weight_range, low=0, low_open=True)
         probs = ("p_crossover", "p_weights", "p_add_node", "p_add_link", "p_remove_link")
         for name in probs:
-            _check(getattr(self, name) >= 0, name, getattr(self, name), ">= 0")
+            check_number(f"NEATConfig.{name}", getattr(self, name), low=0)
         if sum(getattr(self, n) for n in probs) <= 0:
             raise ValueError(f"the operator probabilities {probs} must not all be 0")
         if self.p_weights > 0 and sum(w.probability for w in self.weight_mutations) <= 0:
             raise ValueError("weight_mutations: p_weights > 0 needs a sub-operator with probability > 0")
         for name in ("activation_cycles", "max_tries", "elite_min_species_size", "min_species"):
-            _check(getattr(self, name) >= 1, name, getattr(self, name), ">= 1")
+            check_number(f"NEATConfig.{name}", getattr(self, name), low=1, integer=True)
         for name in ("min_links_remove", "stagnation_generations", "crossover_redraws", "elite_max"):
-            _check(getattr(self, name) >= 0, name, getattr(self, name), ">= 0")
-        _check(self.max_species >= self.min_species, "max_species", self.max_species, ">= min_species")
-        _check(self.sigmoid_slope > 0, "sigmoid_slope", self.sigmoid_slope, "> 0")
+            check_number(f"NEATConfig.{name}", getattr(self, name), low=0, integer=True)
+        check_number("NEATConfig.max_species", self.max_species, low=self.min_species, integer=True)
+        check_number("NEATConfig.sigmoid_slope", self.sigmoid_slope, low=0, low_open=True)
 
     @property
     def init_weight_range(self) -> float:
@@ -222,8 +223,3 @@ def _plain(value: Any) -> Any:
     if isinstance(value, list):
         return [_plain(v) for v in value]
     return value
-
-
-def _check(ok: bool, name: str, value: Any, what: str) -> None:
-    if not ok or (isinstance(value, float) and math.isnan(value)):
-        raise ValueError(f"NEATConfig.{name} must be {what}, got {value!r}")

@@ -10,12 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-
-def _check(name: str, value: float, low: float, high: float = math.inf, *, low_open: bool = True) -> None:
-    ok = (value > low if low_open else value >= low) and value <= high
-    if not (isinstance(value, (int, float)) and not isinstance(value, bool) and ok):
-        bracket = "(" if low_open else "["
-        raise ValueError(f"{name} must be in {bracket}{low}, {high}], got {value!r}")
+from neatm.checks import check_number
 
 
 @dataclass
@@ -107,22 +102,21 @@ class SimConfig:
             "guidance_gain",
             "collision_slop",
         ):
-            _check(name, getattr(self, name), 0.0)
-        _check("target_depth", self.target_depth, 0.0, self.arena_size / 2)
-        _check("contact_friction", self.contact_friction, 0.0, low_open=False)
-        _check("physics_hz", self.physics_hz, 0.0)
+            check_number(name, getattr(self, name), low=0.0, low_open=True)
+        check_number("target_depth", self.target_depth, low=0.0, high=self.arena_size / 2, low_open=True)
+        check_number("contact_friction", self.contact_friction, low=0.0)
+        check_number("physics_hz", self.physics_hz, low=0.0, low_open=True)
         ratio = self.physics_hz / self.control_hz
         if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
             raise ValueError(
                 f"physics_hz ({self.physics_hz}) must be a whole multiple of control_hz ({self.control_hz})"
             )
-        if not isinstance(self.solver_iterations, int) or self.solver_iterations < 1:
-            raise ValueError(f"solver_iterations must be a positive int, got {self.solver_iterations!r}")
+        check_number("solver_iterations", self.solver_iterations, low=1, integer=True)
         # Table 4: field of view in (0, pi].
-        _check("ir_fov", self.ir_fov, 0.0, math.pi)
-        _check("ultrasonic_fov", self.ultrasonic_fov, 0.0, math.pi)
-        _check("ultrasonic_blind", self.ultrasonic_blind, 0.0, self.ultrasonic_range, low_open=False)
-        _check("pickup_alignment", self.pickup_alignment, 0.0, math.pi / 4)
+        check_number("ir_fov", self.ir_fov, low=0.0, high=math.pi, low_open=True)
+        check_number("ultrasonic_fov", self.ultrasonic_fov, low=0.0, high=math.pi, low_open=True)
+        check_number("ultrasonic_blind", self.ultrasonic_blind, low=0.0, high=self.ultrasonic_range)
+        check_number("pickup_alignment", self.pickup_alignment, low=0.0, high=math.pi / 4, low_open=True)
 
     @property
     def substeps(self) -> int:
@@ -176,18 +170,16 @@ class TaskConfig:
     time_weight: float = 20.0
 
     def __post_init__(self) -> None:
-        for name in ("n_small", "n_medium", "n_large", "n_robots", "max_steps"):
-            value = getattr(self, name)
-            if not isinstance(value, int) or isinstance(value, bool) or value < 0:
-                raise ValueError(f"{name} must be a non-negative int, got {value!r}")
-        if self.n_robots < 1 or self.max_steps < 1:
-            raise ValueError("n_robots and max_steps must be at least 1")
+        for name in ("n_small", "n_medium", "n_large"):
+            check_number(name, getattr(self, name), low=0, integer=True)
+        for name in ("n_robots", "max_steps"):
+            check_number(name, getattr(self, name), low=1, integer=True)
         if self.n_resources < 1:
             raise ValueError("a task needs at least one resource (n_small + n_medium + n_large >= 1)")
         for name in ("small_value", "medium_value", "large_value"):
-            _check(name, getattr(self, name), 0.0)
+            check_number(name, getattr(self, name), low=0.0, low_open=True)
         for name in ("value_weight", "time_weight"):
-            _check(name, getattr(self, name), 0.0, low_open=False)
+            check_number(name, getattr(self, name), low=0.0)
 
     @property
     def n_resources(self) -> int:

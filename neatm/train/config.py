@@ -6,7 +6,6 @@ message, and every part's ``__post_init__`` range checks run in ``to_train_confi
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -14,6 +13,7 @@ from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
+from neatm.checks import check_number
 from neatm.evaluate.config import EvaluatorConfig
 from neatm.morph.config import MorphConfig
 from neatm.neat.config import NEATConfig
@@ -55,12 +55,10 @@ class ReplayConfig:
     scale: float = 15.0
 
     def __post_init__(self) -> None:
-        if self.steps is not None and self.steps < 1:
-            raise ValueError(f"replay.steps must be >= 1 or null, got {self.steps}")
-        if self.every < 1:
-            raise ValueError(f"replay.every must be >= 1, got {self.every}")
-        if not self.scale > 0:
-            raise ValueError(f"replay.scale must be > 0, got {self.scale}")
+        if self.steps is not None:
+            check_number("replay.steps", self.steps, low=1, integer=True)
+        check_number("replay.every", self.every, low=1, integer=True)
+        check_number("replay.scale", self.scale, low=0, low_open=True)
 
 
 @dataclass
@@ -89,12 +87,10 @@ class TrainConfig:
     def __post_init__(self) -> None:
         if self.method not in METHODS:
             raise ValueError(f"method must be one of {METHODS}, got {self.method!r}")
-        if self.seed < 0:
-            raise ValueError(f"seed must be >= 0, got {self.seed}")
-        if self.generations < 1:
-            raise ValueError(f"generations must be >= 1, got {self.generations}")
-        if self.stop_fitness is not None and not math.isfinite(self.stop_fitness):
-            raise ValueError(f"stop_fitness must be a finite number or null, got {self.stop_fitness}")
+        check_number("seed", self.seed, low=0, integer=True)
+        check_number("generations", self.generations, low=1, integer=True)
+        if self.stop_fitness is not None:
+            check_number("stop_fitness", self.stop_fitness)
 
     @property
     def experiment(self) -> str:

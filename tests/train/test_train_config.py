@@ -69,7 +69,7 @@ def test_morphology_choice():
         ("neat.survival_rate=1.5", "survival_rate must be in [0, 1]"),
         ("morph.max_sensors=0", "max_sensors must be >= 1"),
         ("morph.new_sensor_connection_density=2", "new_sensor_connection_density must be in (0, 1]"),
-        ("evaluator.runs=0", "runs must be an integer >= 1"),
+        ("evaluator.runs=0", "runs must be >= 1"),
         ("evaluator.backend=gpu", "backend must be one of"),
         ("task.max_steps=0", "max_steps"),
         ("generations=0", "generations must be >= 1"),
