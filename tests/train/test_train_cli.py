@@ -58,14 +58,19 @@ def _generation_done(checkpoint: Path) -> int:
         return 0
 
 
+def _wait_for_generations(process: subprocess.Popen, checkpoint: Path, n: int) -> None:
+    """Until the run's checkpoint records ``n`` generations done (the run still going)."""
+    deadline = time.monotonic() + 300
+    while _generation_done(checkpoint) < n:
+        assert process.poll() is None, process.communicate()[0]
+        assert time.monotonic() < deadline, "the run made no progress"
+        time.sleep(0.05)
+
+
 def test_killed_run_resumes_from_its_mlflow_run_id(tmp_path, uninterrupted):
     first = _cli(*RUN, "hydra.run.dir=first", cwd=tmp_path)
     checkpoint = tmp_path / "first" / "checkpoint.json"
-    deadline = time.monotonic() + 300
-    while _generation_done(checkpoint) < 2:
-        assert first.poll() is None, first.communicate()[0]
-        assert time.monotonic() < deadline, "the run made no progress"
-        time.sleep(0.05)
+    _wait_for_generations(first, checkpoint, 2)
     first.send_signal(signal.SIGKILL)
     first.communicate()
     assert first.returncode == -signal.SIGKILL
@@ -162,11 +167,7 @@ def test_a_new_run_must_name_its_experiment():
 def test_sigterm_stops_the_run_and_marks_it_killed(tmp_path):
     run = _cli(*RUN, "hydra.run.dir=term", cwd=tmp_path)
     checkpoint = tmp_path / "term" / "checkpoint.json"
-    deadline = time.monotonic() + 300
-    while _generation_done(checkpoint) < 1:
-        assert run.poll() is None, run.communicate()[0]
-        assert time.monotonic() < deadline, "the run made no progress"
-        time.sleep(0.05)
+    _wait_for_generations(run, checkpoint, 1)
     run.send_signal(signal.SIGTERM)
     run.communicate(timeout=120)
     assert run.returncode != 0
