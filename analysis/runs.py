@@ -41,7 +41,8 @@ class Notes:
     lines: list[str] = field(default_factory=list)
 
     def add(self, line: str) -> None:
-        self.lines.append(line)
+        if line not in self.lines:  # the same caveat found by two tables is said once
+            self.lines.append(line)
 
     def markdown(self) -> str:
         body = "\n".join(f"- {line}" for line in self.lines) if self.lines else "- none"

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
+from analysis.runs import Notes
 from analysis.stats import summarise, t_tests
 
 
@@ -89,3 +90,10 @@ def test_ties_are_flagged():
     assert s.shapiro_p == pytest.approx(stats.shapiro([43.33, 43.33, 33.33]).pvalue)
     assert "1 tied value(s) among 3 runs" in s.caveat
     assert summarise([0.1 * 3, 0.3, 0.5]).caveat  # equal up to float rounding
+
+
+def test_a_note_found_twice_is_said_once():
+    notes = Notes()
+    for line in ("exp1/neat (khepera): a tie", "exp1: only one group", "exp1/neat (khepera): a tie"):
+        notes.add(line)
+    assert notes.lines == ["exp1/neat (khepera): a tie", "exp1: only one group"]
