@@ -10,13 +10,12 @@ number), so none is stored.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from neatm.jsonio import write_json
+from neatm.jsonio import check_header, read_json, write_json
 
 FORMAT = "neatm.checkpoint"
 VERSION = 1
@@ -73,12 +72,7 @@ class Checkpoint:
 
     @classmethod
     def from_dict(cls, data: Any, source: str = "checkpoint") -> Checkpoint:
-        if not isinstance(data, dict):
-            raise CheckpointError(f"{source}: expected a JSON object, got {type(data).__name__}")
-        if data.get("format") != FORMAT:
-            raise CheckpointError(f"{source}: not a neatm checkpoint (format {data.get('format')!r})")
-        if data.get("version") != VERSION:
-            raise CheckpointError(f"{source}: unsupported checkpoint version {data.get('version')!r}")
+        check_header(data, FORMAT, VERSION, source, CheckpointError)
         expected = {
             "generation": int,
             "config": dict,
@@ -114,10 +108,4 @@ class Checkpoint:
         path = Path(path)
         if path.is_dir():
             path = path / FILENAME
-        try:
-            data = json.loads(path.read_text())
-        except FileNotFoundError:
-            raise CheckpointError(f"checkpoint {path} does not exist") from None
-        except (json.JSONDecodeError, UnicodeDecodeError) as e:
-            raise CheckpointError(f"{path}: not valid JSON, the file may be truncated ({e})") from None
-        return cls.from_dict(data, source=str(path))
+        return cls.from_dict(read_json(path, CheckpointError), source=str(path))

@@ -28,3 +28,35 @@ def write_json(path: str | Path, data: Any, indent: int | None = None) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def read_json(path: str | Path, error: type[Exception]) -> Any:
+    """The parsed content of a JSON file; ``error`` with a clear message if missing, truncated or binary."""
+    path = Path(path)
+    try:
+        return json.loads(path.read_text())
+    except FileNotFoundError:
+        raise error(f"{path} does not exist") from None
+    except json.JSONDecodeError as e:
+        raise error(f"{path}: not valid JSON, the file may be truncated ({e})") from None
+    except UnicodeDecodeError:
+        raise error(f"{path}: not valid JSON (binary content)") from None
+
+
+def check_header(data: Any, fmt: str, version: int, source: str, error: type[Exception]) -> dict[str, Any]:
+    """``data`` itself if it is a JSON object of format ``fmt`` (e.g. "neatm.checkpoint") and ``version``."""
+    kind = fmt.removeprefix("neatm.")
+    if not isinstance(data, dict):
+        raise error(f"{source}: not a neatm {kind} file (a JSON {type(data).__name__}, not an object)")
+    if data.get("format") != fmt:
+        raise error(f"{source}: not a neatm {kind} file (format {data.get('format')!r})")
+    if data.get("version") != version:
+        raise error(
+            f"{source}: unsupported {kind} version {data.get('version')!r} (this neatm reads {version})"
+        )
+    return data
+
+
+def read_versioned(path: str | Path, fmt: str, version: int, error: type[Exception]) -> dict[str, Any]:
+    """Read a neatm file and check its format and version (see ``check_header``)."""
+    return check_header(read_json(path, error), fmt, version, str(path), error)

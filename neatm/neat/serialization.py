@@ -6,12 +6,11 @@ the caller provides; the core never looks inside them. NaN scores are written as
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 from typing import Any, Protocol
 
-from neatm.jsonio import write_json
+from neatm.jsonio import read_versioned, write_json
 
 from .genome import Genome, LinkGene, NodeGene, NodeType
 
@@ -115,20 +114,7 @@ def load_genome(path: str | Path, payload_codec: PayloadCodec | None = None) -> 
 
 def read_json(path: str | Path, fmt: str) -> dict[str, Any]:
     """Read a versioned file and check its format and version."""
-    try:
-        data = json.loads(Path(path).read_text())
-    except json.JSONDecodeError as exc:
-        raise PopulationFileError(f"{path}: not a {fmt} file (truncated or not JSON: {exc})") from None
-    except UnicodeDecodeError:
-        raise PopulationFileError(f"{path}: not a {fmt} file (binary content)") from None
-    if not isinstance(data, dict) or data.get("format") != fmt:
-        found = data.get("format") if isinstance(data, dict) else type(data).__name__
-        raise PopulationFileError(f"{path}: not a {fmt} file (format {found!r})")
-    if data.get("version") != VERSION:
-        raise PopulationFileError(
-            f"{path}: {fmt} version {data.get('version')!r} is not supported ({VERSION})"
-        )
-    return data
+    return read_versioned(path, fmt, VERSION, PopulationFileError)
 
 
 def require(data: dict[str, Any], key: str) -> Any:

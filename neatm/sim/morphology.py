@@ -8,14 +8,13 @@ left), orientation off the radial direction in [-pi/2, pi/2].
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
 from typing import Any
 
-from neatm.jsonio import write_json
+from neatm.jsonio import check_header, read_json, write_json
 
 FORMAT = "neatm.morphology"
 VERSION = 1
@@ -82,12 +81,7 @@ class Morphology:
 
     @classmethod
     def from_dict(cls, data: Any, source: str = "morphology") -> Morphology:
-        if not isinstance(data, dict):
-            raise MorphologyError(f"{source}: expected a JSON object, got {type(data).__name__}")
-        if data.get("format") != FORMAT:
-            raise MorphologyError(f"{source}: not a neatm morphology (format {data.get('format')!r})")
-        if data.get("version") != VERSION:
-            raise MorphologyError(f"{source}: unsupported morphology version {data.get('version')!r}")
+        check_header(data, FORMAT, VERSION, source, MorphologyError)
         sensors = data.get("sensors")
         if not isinstance(sensors, list):
             raise MorphologyError(f"{source}: 'sensors' must be a list")
@@ -108,14 +102,7 @@ class Morphology:
 
     @classmethod
     def load(cls, path: str | Path) -> Morphology:
-        path = Path(path)
-        try:
-            data = json.loads(path.read_text())
-        except FileNotFoundError:
-            raise MorphologyError(f"morphology file {path} does not exist") from None
-        except (json.JSONDecodeError, UnicodeDecodeError) as e:
-            raise MorphologyError(f"{path}: not valid JSON ({e})") from None
-        return cls.from_dict(data, source=str(path))
+        return cls.from_dict(read_json(path, MorphologyError), source=str(path))
 
 
 def _deg(d: float) -> float:

@@ -126,7 +126,7 @@ def test_bad_files_give_clear_errors(tmp_path):
     with pytest.raises(PopulationFileError, match="truncated"):
         Population.load(tmp_path / "cut.json")
     (tmp_path / "other.json").write_text(json.dumps({"format": "neatm.morphology", "version": 1}))
-    with pytest.raises(PopulationFileError, match="not a neatm.population file"):
+    with pytest.raises(PopulationFileError, match="not a neatm population file"):
         Population.load(tmp_path / "other.json")
     data = json.loads(text)
     data["version"] = 99
