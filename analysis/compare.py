@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import re
 import sys
 from dataclasses import dataclass
@@ -38,7 +37,7 @@ from analysis.runs import (
     experiment_id,
     fetch_morphology,
     load_runs,
-    tracking_uri,
+    open_store,
 )
 from analysis.tables import (
     PVALUE_COLUMNS,
@@ -179,8 +178,7 @@ def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, Query]:
 
 def main(argv: list[str] | None = None) -> int:
     args, query = parse_args(argv)
-    os.environ.setdefault("MLFLOW_ENABLE_ARTIFACTS_PROGRESS_BAR", "false")  # keep the report readable
-    client = MlflowClient(tracking_uri=tracking_uri(args.tracking_uri))
+    client = open_store(args.tracking_uri)
     try:
         result = analyse(client, query, args.out, log=not args.no_log)
     except AnalysisError as e:

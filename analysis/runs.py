@@ -7,6 +7,7 @@ left out with a note saying why, so a partly finished study is summarised rather
 from __future__ import annotations
 
 import argparse
+import os
 import tempfile
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -85,6 +86,13 @@ class RunRecord:
 def tracking_uri(explicit: str | None) -> str:
     """--tracking-uri, else MLFLOW_TRACKING_URI, else the default sqlite store: the trainer's rule."""
     return configured_uri(TrackingConfig(uri=explicit))
+
+
+def open_store(explicit: str | None) -> MlflowClient:
+    """The client both commands read with (artifact downloads without progress bars, to keep the
+    report readable)."""
+    os.environ.setdefault("MLFLOW_ENABLE_ARTIFACTS_PROGRESS_BAR", "false")
+    return MlflowClient(tracking_uri=tracking_uri(explicit))
 
 
 @dataclass(frozen=True)

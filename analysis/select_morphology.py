@@ -9,7 +9,6 @@ invalid, the next best run's is taken, and the output says so.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -24,7 +23,7 @@ from analysis.runs import (
     add_query_arguments,
     fetch_morphology,
     load_runs,
-    tracking_uri,
+    open_store,
 )
 from neatm.sim.morphology import Morphology
 
@@ -81,8 +80,7 @@ def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, Query]:
 
 def main(argv: list[str] | None = None) -> int:
     args, query = parse_args(argv)
-    os.environ.setdefault("MLFLOW_ENABLE_ARTIFACTS_PROGRESS_BAR", "false")  # keep the report readable
-    client = MlflowClient(tracking_uri=tracking_uri(args.tracking_uri))
+    client = open_store(args.tracking_uri)
     try:
         sel = select(client, args.case, query, args.name)
     except AnalysisError as e:
