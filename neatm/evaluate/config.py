@@ -28,8 +28,6 @@ class EvaluatorConfig:
     chunk_genomes: int = 5
     #: Times a unit of work may kill its worker before the generation fails (documented default).
     max_retries: int = 2
-    #: Network activation: Encog's fixed synchronous cycles per control step (encog-neat-semantics.md: 4).
-    activation_cycles: int = 4
     #: Carry the network state between control steps (Encog resets it at every call: off).
     stateful: bool = False
     #: Show a progress bar with an ETA per generation (only when stderr is a terminal).
@@ -47,7 +45,6 @@ class EvaluatorConfig:
             ("runs", 1),
             ("chunk_genomes", 1),
             ("max_retries", 0),
-            ("activation_cycles", 1),
         ):
             check_number(name, getattr(self, name), low=low, integer=True)
         if self.start_method not in START_METHODS:

@@ -19,6 +19,8 @@ from contextlib import closing
 import numpy as np
 from tqdm import tqdm
 
+from neatm.checks import check_number
+from neatm.neat.activation import STEEPENED_SLOPE
 from neatm.neat.genome import Genome
 from neatm.sim import SimConfig, TaskConfig
 
@@ -47,9 +49,14 @@ class BatchedEvaluator:
         sim: SimConfig,
         seed: int,
         dispatcher: Dispatcher | None = None,
+        cycles: int = 4,
+        slope: float = STEEPENED_SLOPE,
     ) -> None:
         scenario_seeds(seed, 0, config.runs)  # validates the seed before any worker starts
+        check_number("cycles", cycles, low=1, integer=True)
+        check_number("slope", slope, low=0, low_open=True)
         self.config, self.task, self.sim, self.seed = config, task, sim, seed
+        self.cycles, self.slope = cycles, slope
         self._dispatcher = dispatcher
         self._closed = False
         if dispatcher is not None:
@@ -74,7 +81,8 @@ class BatchedEvaluator:
                 seeds,
                 self.task,
                 self.sim,
-                self.config.activation_cycles,
+                self.cycles,
+                self.slope,
                 self.config.stateful,
             )
             for i in range(0, len(genomes), size)
@@ -138,10 +146,21 @@ class BatchedEvaluator:
         self.close()
 
 
-def make_evaluator(config: EvaluatorConfig, task: TaskConfig, sim: SimConfig, seed: int) -> BatchedEvaluator:
-    """The evaluator ``config`` asks for; call ``close()`` (or use it as a context manager) when done."""
+def make_evaluator(
+    config: EvaluatorConfig,
+    task: TaskConfig,
+    sim: SimConfig,
+    seed: int,
+    cycles: int = 4,
+    slope: float = STEEPENED_SLOPE,
+) -> BatchedEvaluator:
+    """The evaluator ``config`` asks for; call ``close()`` (or use it as a context manager) when done.
+
+    ``cycles`` and ``slope`` are the networks' activation: a run passes its NEAT config's
+    ``activation_cycles`` and ``sigmoid_slope``, which the NEAT operators read too, so the two never differ.
+    """
     if config.backend == "serial":
-        return BatchedEvaluator(config, task, sim, seed)
+        return BatchedEvaluator(config, task, sim, seed, cycles=cycles, slope=slope)
     if config.backend == "processes":
         group = ProcessGroup(run_unit, config.start_method, preload=["neatm.evaluate.rollout"])
         workers = config.workers or usable_cores()
@@ -150,4 +169,5 @@ def make_evaluator(config: EvaluatorConfig, task: TaskConfig, sim: SimConfig, se
 
         group = RayGroup(run_unit, config.ray_address)
         workers = config.workers or group.cluster_cores()
-    return BatchedEvaluator(config, task, sim, seed, Dispatcher(group, workers, config.max_retries))
+    dispatcher = Dispatcher(group, workers, config.max_retries)
+    return BatchedEvaluator(config, task, sim, seed, dispatcher, cycles=cycles, slope=slope)

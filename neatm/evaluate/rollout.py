@@ -20,6 +20,7 @@ import numpy as np
 import torch
 
 from neatm.morph import morphology_of
+from neatm.neat.activation import STEEPENED_SLOPE
 from neatm.neat.genome import Genome
 from neatm.nn import BatchedNetwork, compile_genomes
 from neatm.sim import SimConfig, TaskConfig, WorldBatch
@@ -39,6 +40,7 @@ class Unit:
     task: TaskConfig
     sim: SimConfig
     cycles: int = 4
+    slope: float = STEEPENED_SLOPE
     stateful: bool = False
 
 
@@ -70,10 +72,10 @@ def network_commands(network: BatchedNetwork, observations: np.ndarray) -> np.nd
 
 
 def genome_commands(
-    genome: Genome, cycles: int = 4, stateful: bool = False
+    genome: Genome, cycles: int = 4, slope: float = STEEPENED_SLOPE, stateful: bool = False
 ) -> Callable[[np.ndarray], np.ndarray]:
     """A replay command source: one genome's network driving every robot, as the evaluator drives it."""
-    network = compile_genomes([genome], cycles=cycles, stateful=stateful)
+    network = compile_genomes([genome], cycles=cycles, slope=slope, stateful=stateful)
     return functools.partial(network_commands, network)
 
 
@@ -103,7 +105,7 @@ def run_unit(unit: Unit) -> UnitResult:
         start = time.perf_counter()
         runs, n_genomes = len(unit.seeds), len(unit.genomes)
         morphologies = [morphology_of(genome) for genome in unit.genomes]
-        network = compile_genomes(unit.genomes, cycles=unit.cycles, stateful=unit.stateful)
+        network = compile_genomes(unit.genomes, cycles=unit.cycles, slope=unit.slope, stateful=unit.stateful)
         worlds = WorldBatch(
             [m for m in morphologies for _ in range(runs)], unit.seeds * n_genomes, unit.task, unit.sim
         )

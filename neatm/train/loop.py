@@ -166,7 +166,14 @@ def train(
         tracker = MlflowTracker(config.tracking)
     run = Run(config, output_dir, tracker)
 
-    evaluator = make_evaluator(config.evaluator, config.task, config.sim, config.seed)
+    evaluator = make_evaluator(
+        config.evaluator,
+        config.task,
+        config.sim,
+        config.seed,
+        cycles=config.neat.activation_cycles,
+        slope=config.neat.sigmoid_slope,
+    )
     status = "FAILED"
     try:
         start_tracking(run, state, resumed is not None, sweep)

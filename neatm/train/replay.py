@@ -1,6 +1,6 @@
 """The replay GIF a run stores: the final best genome in one of the last generation's scenarios.
 
-The episode is ``python -m neatm.replay``'s, driven by ``genome_commands`` with the evaluator's network
+The episode is ``python -m neatm.replay``'s, driven by ``genome_commands`` with the run's network
 settings and the generation's scenario seed, so the picture shows what was scored.
 """
 
@@ -21,7 +21,9 @@ def write_replay(genome: Genome, config: TrainConfig, generation: int, path: str
     """Render ``genome`` in the first scenario of ``generation`` to an animated GIF at ``path``."""
     seed = scenario_seeds(config.seed, generation, config.evaluator.runs)[0]
     evaluator, shown = config.evaluator, config.replay
-    commands = genome_commands(genome, evaluator.activation_cycles, evaluator.stateful)
+    commands = genome_commands(
+        genome, config.neat.activation_cycles, config.neat.sigmoid_slope, evaluator.stateful
+    )
     snapshots, _ = replay.run_episode(
         morphology_of(genome), seed, commands, config.task, config.sim, shown.steps, shown.every
     )

@@ -168,3 +168,20 @@ def test_bad_input_is_refused_before_any_work(genomes):
         evaluator.evaluate(genomes, 0)
     with pytest.raises(ValueError, match="seed"):
         make_evaluator(config, TASK, SIM, -3)
+
+
+def test_networks_are_activated_with_the_settings_given_to_make_evaluator():
+    # A run passes its NEAT config's activation_cycles and sigmoid_slope, the values its operators use.
+    config = EvaluatorConfig(backend="serial", runs=RUNS, progress=False)
+    with make_evaluator(config, TASK, SIM, 7, cycles=2, slope=1.5) as evaluator:
+        unit = evaluator.units([forward_genome()], 0)[0]
+        assert (unit.cycles, unit.slope) == (2, 1.5)
+    # A flat sigmoid turns the forward genome's full throttle into no motion, so nothing is collected.
+    with make_evaluator(config, TASK, SIM, 7, slope=1e-9) as evaluator:
+        still = evaluator.evaluate([forward_genome()], 0)
+    moving = _evaluate([forward_genome()])
+    assert all(e.value_collected == 0 for e in still.episodes[0])
+    assert moving.fitness[0] > still.fitness[0]
+    for bad in ({"cycles": 0}, {"slope": 0.0}):
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            make_evaluator(config, TASK, SIM, 7, **bad)
