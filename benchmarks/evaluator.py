@@ -29,7 +29,7 @@ import psutil
 from activation import evolved_genome  # the sibling benchmark's genomes of evolved size
 from naive_sensing import isolate_robots, pymunk_observe
 
-from neatm.evaluate import EvaluatorConfig, make_evaluator, scenario_seeds
+from neatm.evaluate import EvaluatorConfig, GenomeDecoder, make_evaluator, scenario_seeds
 from neatm.evaluate.rollout import TIMING_KEYS, single_threaded
 from neatm.morph import morphology_of, with_morphology
 from neatm.neat import InnovationTable, NEATConfig, ReproductionContext
@@ -107,7 +107,7 @@ def timed_generation(config: EvaluatorConfig, genomes, task, sim, seed: int):
     Returns the result, its wall time, this process's CPU time (all of it, for the serial backend), each
     worker's CPU time and peak memory.
     """
-    with make_evaluator(config, task, sim, seed) as evaluator:
+    with make_evaluator(config, task, sim, seed, GenomeDecoder.for_run(NEATConfig(), config)) as evaluator:
         evaluator.evaluate(genomes[: 2 * config.chunk_genomes], 0)
         workers = [psutil.Process(pid) for pid in evaluator.worker_pids()]
         before = [sum(w.cpu_times()[:2]) for w in workers]

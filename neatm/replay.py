@@ -19,8 +19,10 @@ from pathlib import Path
 
 import numpy as np
 
+from neatm.evaluate import EvaluatorConfig, GenomeDecoder
 from neatm.evaluate.rollout import genome_commands
-from neatm.morph import SENSOR_CODEC, morphology_of
+from neatm.morph import SENSOR_CODEC
+from neatm.neat.config import NEATConfig
 from neatm.neat.serialization import load_genome
 from neatm.sim import Morphology, SimConfig, TaskConfig, WorldBatch, get_morphology, task_for
 from neatm.sim.render import render_frame, save_gif, save_png
@@ -153,7 +155,9 @@ def main(argv: list[str] | None = None) -> None:
         task = task_for(args.experiment)
         if args.genome:
             genome = load_genome(args.genome, SENSOR_CODEC)
-            morphology, source = morphology_of(genome), genome_commands(genome)
+            # Decoded as a run with the default configs decodes it.
+            decoder = GenomeDecoder.for_run(NEATConfig(), EvaluatorConfig())
+            morphology, source = genome_commands(genome, decoder)
         else:
             morphology = get_morphology(args.morphology)
             source = command_source(args.commands, args.seed, morphology)

@@ -1,4 +1,5 @@
-"""What an evaluator returns, and the interface every backend (serial, processes, Ray) implements."""
+"""What an evaluator returns (its episodes are the world's ``EpisodeResult``), and the interface every
+backend (serial, processes, Ray) implements."""
 
 from __future__ import annotations
 
@@ -8,22 +9,7 @@ from typing import Protocol
 import numpy as np
 
 from neatm.neat.genome import Genome
-
-
-@dataclass(frozen=True)
-class EpisodeResult:
-    """One (genome, run) episode."""
-
-    fitness: float
-    value_collected: float
-    value_total: float
-    steps: int
-    #: For each resource collected at the end of the episode: robots attached when it was collected.
-    collected_by: tuple[int, ...] = ()
-    #: Value of the collected resources that were moved by 2 or more robots.
-    value_cooperative: float = 0.0
-    #: Why the episode was ended early (e.g. non-finite physics), None when it ran normally.
-    failure: str | None = None
+from neatm.sim import EpisodeResult
 
 
 @dataclass

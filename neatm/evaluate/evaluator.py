@@ -19,13 +19,12 @@ from contextlib import closing
 import numpy as np
 from tqdm import tqdm
 
-from neatm.checks import check_number
-from neatm.neat.activation import STEEPENED_SLOPE
 from neatm.neat.genome import Genome
-from neatm.sim import SimConfig, TaskConfig
+from neatm.sim import EpisodeResult, SimConfig, TaskConfig
 
-from .base import EpisodeResult, GenerationResult
+from .base import GenerationResult
 from .config import EvaluatorConfig
+from .decoder import GenomeDecoder
 from .dispatch import Dispatcher
 from .processes import ProcessGroup
 from .rollout import TIMING_KEYS, Unit, UnitResult, run_unit
@@ -40,7 +39,8 @@ def usable_cores() -> int:
 
 
 class BatchedEvaluator:
-    """Scores genomes in batched worlds; ``dispatcher`` None runs every unit in this process."""
+    """Scores genomes in batched worlds, decoded by ``decoder``; ``dispatcher`` None runs every unit in
+    this process."""
 
     def __init__(
         self,
@@ -48,15 +48,11 @@ class BatchedEvaluator:
         task: TaskConfig,
         sim: SimConfig,
         seed: int,
+        decoder: GenomeDecoder,
         dispatcher: Dispatcher | None = None,
-        cycles: int = 4,
-        slope: float = STEEPENED_SLOPE,
     ) -> None:
         scenario_seeds(seed, 0, config.runs)  # validates the seed before any worker starts
-        check_number("cycles", cycles, low=1, integer=True)
-        check_number("slope", slope, low=0, low_open=True)
-        self.config, self.task, self.sim, self.seed = config, task, sim, seed
-        self.cycles, self.slope = cycles, slope
+        self.config, self.task, self.sim, self.seed, self.decoder = config, task, sim, seed, decoder
         self._dispatcher = dispatcher
         self._closed = False
         if dispatcher is not None:
@@ -76,15 +72,7 @@ class BatchedEvaluator:
         seeds = scenario_seeds(self.seed, generation, self.config.runs)
         size = self.config.chunk_genomes
         return [
-            Unit(
-                list(genomes[i : i + size]),
-                seeds,
-                self.task,
-                self.sim,
-                self.cycles,
-                self.slope,
-                self.config.stateful,
-            )
+            Unit(list(genomes[i : i + size]), seeds, self.task, self.sim, self.decoder)
             for i in range(0, len(genomes), size)
         ]
 
@@ -151,16 +139,15 @@ def make_evaluator(
     task: TaskConfig,
     sim: SimConfig,
     seed: int,
-    cycles: int = 4,
-    slope: float = STEEPENED_SLOPE,
+    decoder: GenomeDecoder,
 ) -> BatchedEvaluator:
     """The evaluator ``config`` asks for; call ``close()`` (or use it as a context manager) when done.
 
-    ``cycles`` and ``slope`` are the networks' activation: a run passes its NEAT config's
-    ``activation_cycles`` and ``sigmoid_slope``, which the NEAT operators read too, so the two never differ.
+    ``decoder`` turns genomes into networks and robots: a run builds it with ``GenomeDecoder.for_run``
+    from the configs its NEAT operators read too, so evaluation and evolution never disagree.
     """
     if config.backend == "serial":
-        return BatchedEvaluator(config, task, sim, seed, cycles=cycles, slope=slope)
+        return BatchedEvaluator(config, task, sim, seed, decoder)
     if config.backend == "processes":
         group = ProcessGroup(run_unit, config.start_method, preload=["neatm.evaluate.rollout"])
         workers = config.workers or usable_cores()
@@ -170,4 +157,4 @@ def make_evaluator(
         group = RayGroup(run_unit, config.ray_address)
         workers = config.workers or group.cluster_cores()
     dispatcher = Dispatcher(group, workers, config.max_retries)
-    return BatchedEvaluator(config, task, sim, seed, dispatcher, cycles=cycles, slope=slope)
+    return BatchedEvaluator(config, task, sim, seed, decoder, dispatcher)

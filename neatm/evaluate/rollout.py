@@ -1,10 +1,10 @@
 """One unit of evaluation work: a few genomes, each in all the generation's scenarios, in one WorldBatch.
 
-The genomes' networks are compiled once; world w = (genome w // runs, run w % runs) carries that
-genome's morphology and its 20 robots are driven by copies of its network, so the agents of genome g
-are its runs x robots. Each step: sense -> activate -> act (the pickup heuristic overrides attached
-robots) -> physics, until every world is done. A unit's result depends on its contents alone, never on
-where it runs: it always runs on one thread.
+The unit's decoder turns its genomes into one compiled network and their robots; world w = (genome
+w // runs, run w % runs) carries that genome's morphology and its 20 robots are driven by copies of its
+network, so the agents of genome g are its runs x robots. Each step: sense -> activate -> act (the pickup
+heuristic overrides attached robots) -> physics, until every world is done. A unit's result depends on
+its contents alone, never on where it runs: it always runs on one thread.
 """
 
 from __future__ import annotations
@@ -19,13 +19,11 @@ import numba
 import numpy as np
 import torch
 
-from neatm.morph import morphology_of
-from neatm.neat.activation import STEEPENED_SLOPE
 from neatm.neat.genome import Genome
-from neatm.nn import BatchedNetwork, compile_genomes
-from neatm.sim import SimConfig, TaskConfig, WorldBatch
+from neatm.nn import BatchedNetwork
+from neatm.sim import EpisodeResult, Morphology, SimConfig, TaskConfig, WorldBatch
 
-from .base import EpisodeResult
+from .decoder import GenomeDecoder
 
 #: The parts of a unit's time: physics (pymunk stepping), sensing (the sensor kernel) and control (drive
 #: law, pickup heuristic, bookkeeping) as the WorldBatch measures them, activation (the networks), other
@@ -39,9 +37,7 @@ class Unit:
     seeds: list[int]  # one scenario per run, the same for every genome (common random numbers)
     task: TaskConfig
     sim: SimConfig
-    cycles: int = 4
-    slope: float = STEEPENED_SLOPE
-    stateful: bool = False
+    decoder: GenomeDecoder
 
 
 @dataclass
@@ -72,11 +68,12 @@ def network_commands(network: BatchedNetwork, observations: np.ndarray) -> np.nd
 
 
 def genome_commands(
-    genome: Genome, cycles: int = 4, slope: float = STEEPENED_SLOPE, stateful: bool = False
-) -> Callable[[np.ndarray], np.ndarray]:
-    """A replay command source: one genome's network driving every robot, as the evaluator drives it."""
-    network = compile_genomes([genome], cycles=cycles, slope=slope, stateful=stateful)
-    return functools.partial(network_commands, network)
+    genome: Genome, decoder: GenomeDecoder
+) -> tuple[Morphology, Callable[[np.ndarray], np.ndarray]]:
+    """A replay's robot and command source: one genome decoded and driving every robot as the evaluator
+    decodes and drives it."""
+    network, (morphology,) = decoder.decode([genome])
+    return morphology, functools.partial(network_commands, network)
 
 
 def drive(worlds: WorldBatch, network: BatchedNetwork, on_step: Callable[[], None] | None = None) -> float:
@@ -104,8 +101,7 @@ def run_unit(unit: Unit) -> UnitResult:
     with single_threaded():
         start = time.perf_counter()
         runs, n_genomes = len(unit.seeds), len(unit.genomes)
-        morphologies = [morphology_of(genome) for genome in unit.genomes]
-        network = compile_genomes(unit.genomes, cycles=unit.cycles, slope=unit.slope, stateful=unit.stateful)
+        network, morphologies = unit.decoder.decode(unit.genomes)
         worlds = WorldBatch(
             [m for m in morphologies for _ in range(runs)], unit.seeds * n_genomes, unit.task, unit.sim
         )

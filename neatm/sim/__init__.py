@@ -1,12 +1,14 @@
 """The collective foraging world: physics, sensors, pickup heuristic, fitness, morphologies."""
 
 from .config import EXPERIMENTS, SimConfig, TaskConfig, task_for
+from .episode import EpisodeResult
 from .morphology import KHEPERA, MINIMAL, Morphology, MorphologyError, Sensor, SensorType, get_morphology
 from .world import COLLECTED, PUSHED_OUT, UNCOLLECTED, Snapshot, WorldBatch
 
 __all__ = [
     "COLLECTED",
     "EXPERIMENTS",
+    "EpisodeResult",
     "KHEPERA",
     "MINIMAL",
     "PUSHED_OUT",

@@ -13,18 +13,15 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .config import SimConfig, TaskConfig
 from .drive import drive_law
+from .episode import EpisodeResult
 from .morphology import Morphology
 from .physics import STATE_COLUMNS, World, place
 from .sensors import CONE_COLUMNS, cone_table, pickups, sense, sensor_model
-
-if TYPE_CHECKING:
-    from neatm.evaluate.base import EpisodeResult
 
 #: The target area lies along the wall y = 0: the guidance heuristic steers attached robots this way.
 TARGET_HEADING = -math.pi / 2
@@ -207,9 +204,6 @@ class WorldBatch:
 
     def results(self) -> list[EpisodeResult]:
         """One EpisodeResult per world (when ``done`` is all true; earlier, the state so far)."""
-        # Imported here: neatm.evaluate's package imports neatm.sim; a module-level import is circular.
-        from neatm.evaluate.base import EpisodeResult
-
         out = []
         for w in range(self.n_worlds):
             collected = self.status[w] == COLLECTED

@@ -10,8 +10,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from neatm.evaluate.base import EpisodeResult, GenerationResult
+from neatm.evaluate.base import GenerationResult
 from neatm.neat.genome import Genome
+from neatm.sim import EpisodeResult
 
 #: The per-generation metric names, in the order a progress line shows the first few.
 GENERATION_METRICS = (

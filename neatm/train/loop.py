@@ -21,7 +21,7 @@ import numpy as np
 import yaml
 
 from neatm.checkpoint import FILENAME, Checkpoint, CheckpointError
-from neatm.evaluate import make_evaluator
+from neatm.evaluate import GenomeDecoder, make_evaluator
 from neatm.morph.draw import draw_individual
 from neatm.morph.genes import SENSOR_CODEC, save_morphology
 from neatm.morph.population import make_population, population_hooks
@@ -107,10 +107,12 @@ def _print(line: str) -> None:
 
 
 class Run:
-    """Where one run writes (its folder, checkpoint and tracker), and what it writes for a new best."""
+    """Where one run writes (its folder, checkpoint and tracker), how it decodes genomes, and what it
+    writes for a new best."""
 
     def __init__(self, config: TrainConfig, output_dir: Path, tracker: MlflowTracker | None):
         self.config, self.output_dir, self.tracker = config, output_dir, tracker
+        self.decoder = GenomeDecoder.for_run(config.neat, config.evaluator)
         self.checkpoint_path = output_dir / FILENAME
 
     def write_best(self, population: Population, generation: int) -> None:
@@ -166,14 +168,7 @@ def train(
         tracker = MlflowTracker(config.tracking)
     run = Run(config, output_dir, tracker)
 
-    evaluator = make_evaluator(
-        config.evaluator,
-        config.task,
-        config.sim,
-        config.seed,
-        cycles=config.neat.activation_cycles,
-        slope=config.neat.sigmoid_slope,
-    )
+    evaluator = make_evaluator(config.evaluator, config.task, config.sim, config.seed, run.decoder)
     status = "FAILED"
     try:
         start_tracking(run, state, resumed is not None, sweep)
@@ -275,7 +270,7 @@ def finish(run: Run, population: Population, state: Checkpoint) -> None:
     if config.replay.enabled:
         # The last generation's scenarios: the final best scored there, or kept its earlier score.
         gif = write_replay(
-            population.best, config, max(state.generation - 1, 0), run.output_dir / "replay.gif"
+            population.best, config, run.decoder, max(state.generation - 1, 0), run.output_dir / "replay.gif"
         )
         if tracker is not None:
             tracker.log_artifact(gif)

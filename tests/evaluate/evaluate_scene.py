@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+from neatm.evaluate import EvaluatorConfig, GenomeDecoder
 from neatm.morph import seed_genome
+from neatm.neat.config import NEATConfig
 from neatm.neat.genome import Genome, LinkGene
 from neatm.sim import KHEPERA, SimConfig, TaskConfig
 
@@ -10,6 +12,8 @@ from neatm.sim import KHEPERA, SimConfig, TaskConfig
 SIM = SimConfig(arena_size=4.0, target_depth=1.5)
 TASK = TaskConfig(name="test", n_small=3, n_medium=2, n_large=0, n_robots=8, max_steps=80)
 RUNS = 3
+#: Genomes decoded as a run with the default configs decodes them.
+DECODER = GenomeDecoder.for_run(NEATConfig(), EvaluatorConfig())
 
 
 def forward_genome(genome_id: int = 0) -> Genome:

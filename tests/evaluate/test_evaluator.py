@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
+import pickle
 import signal
 import threading
 import time
@@ -12,16 +14,17 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
-from neatm.evaluate import EvaluatorConfig, make_evaluator, scenario_seeds
-from neatm.sim import KHEPERA, TaskConfig, WorldBatch
+from neatm.evaluate import EvaluatorConfig, GenomeDecoder, make_evaluator, scenario_seeds
+from neatm.neat import NEATConfig, Population
+from neatm.sim import KHEPERA, MINIMAL, TaskConfig, WorldBatch
 from neatm.sim.physics import World
 
-from .evaluate_scene import RUNS, SIM, TASK, forward_genome
+from .evaluate_scene import DECODER, RUNS, SIM, TASK, forward_genome
 
 
-def _evaluate(genomes, backend="serial", workers=0, generation=0, seed=7, **config):
+def _evaluate(genomes, backend="serial", workers=0, generation=0, seed=7, decoder=DECODER, **config):
     config = EvaluatorConfig(backend=backend, workers=workers, runs=RUNS, progress=False, **config)
-    with make_evaluator(config, TASK, SIM, seed) as evaluator:
+    with make_evaluator(config, TASK, SIM, seed, decoder) as evaluator:
         return evaluator.evaluate(genomes, generation)
 
 
@@ -87,7 +90,7 @@ def test_common_random_numbers_identical_networks_get_identical_fitness(genomes)
 
 def test_killed_worker_mid_generation_gives_the_same_fitness(genomes, serial):
     config = EvaluatorConfig(backend="processes", workers=2, runs=RUNS, chunk_genomes=1, progress=False)
-    with make_evaluator(config, TASK, SIM, 7) as evaluator:
+    with make_evaluator(config, TASK, SIM, 7, DECODER) as evaluator:
         dispatcher = evaluator.dispatcher
         killed = []
 
@@ -115,7 +118,7 @@ def test_scripted_team_cooperation_figures():
     # Only medium resources: one robot cannot move one (table 2), so every collection is cooperative.
     task = TaskConfig(name="medium", n_small=0, n_medium=3, n_large=0, n_robots=12, max_steps=150)
     config = EvaluatorConfig(backend="serial", runs=4, progress=False)
-    with make_evaluator(config, task, SIM, 1) as evaluator:
+    with make_evaluator(config, task, SIM, 1, DECODER) as evaluator:
         (episodes,) = evaluator.evaluate([forward_genome()], 0).episodes
     # The same scenarios driven directly with the commands the network gives: full throttle.
     command = 2 * np.float32(1 / (1 + math.exp(-4.924273))) - 1
@@ -154,7 +157,7 @@ def test_non_finite_physics_ends_that_episode_with_a_recorded_failure(monkeypatc
 
 def test_bad_input_is_refused_before_any_work(genomes):
     config = EvaluatorConfig(backend="serial", progress=False)
-    evaluator = make_evaluator(config, TASK, SIM, 0)
+    evaluator = make_evaluator(config, TASK, SIM, 0, DECODER)
     with pytest.raises(ValueError, match="at least one genome"):
         evaluator.evaluate([], 0)
     with pytest.raises(ValueError, match="generation"):
@@ -167,21 +170,39 @@ def test_bad_input_is_refused_before_any_work(genomes):
     with pytest.raises(RuntimeError, match="closed"):
         evaluator.evaluate(genomes, 0)
     with pytest.raises(ValueError, match="seed"):
-        make_evaluator(config, TASK, SIM, -3)
+        make_evaluator(config, TASK, SIM, -3, DECODER)
 
 
-def test_networks_are_activated_with_the_settings_given_to_make_evaluator():
-    # A run passes its NEAT config's activation_cycles and sigmoid_slope, the values its operators use.
-    config = EvaluatorConfig(backend="serial", runs=RUNS, progress=False)
-    with make_evaluator(config, TASK, SIM, 7, cycles=2, slope=1.5) as evaluator:
+def test_networks_and_robots_come_from_the_decoder_given_to_make_evaluator():
+    # A run builds its decoder from its NEAT config's activation_cycles and sigmoid_slope, the values its
+    # operators use, and its evaluator config's stateful switch.
+    config = EvaluatorConfig(backend="serial", runs=RUNS, progress=False, stateful=True)
+    decoder = GenomeDecoder.for_run(NEATConfig(activation_cycles=2, sigmoid_slope=1.5), config)
+    assert (decoder.cycles, decoder.slope, decoder.stateful, decoder.morphology) == (2, 1.5, True, None)
+    with make_evaluator(config, TASK, SIM, 7, decoder) as evaluator:
         unit = evaluator.units([forward_genome()], 0)[0]
-        assert (unit.cycles, unit.slope) == (2, 1.5)
+        assert pickle.loads(pickle.dumps(unit)).decoder == decoder  # travels to workers with each unit
     # A flat sigmoid turns the forward genome's full throttle into no motion, so nothing is collected.
-    with make_evaluator(config, TASK, SIM, 7, slope=1e-9) as evaluator:
+    flat = dataclasses.replace(DECODER, slope=1e-9)
+    with make_evaluator(config, TASK, SIM, 7, flat) as evaluator:
         still = evaluator.evaluate([forward_genome()], 0)
     moving = _evaluate([forward_genome()])
     assert all(e.value_collected == 0 for e in still.episodes[0])
     assert moving.fitness[0] > still.fitness[0]
     for bad in ({"cycles": 0}, {"slope": 0.0}):
         with pytest.raises(ValueError, match=next(iter(bad))):
-            make_evaluator(config, TASK, SIM, 7, **bad)
+            dataclasses.replace(DECODER, **bad)
+
+
+def test_a_decoder_with_a_fixed_morphology_gives_sensorless_genomes_that_robot():
+    plain = Population(NEATConfig(), n_inputs=KHEPERA.n_inputs, n_outputs=2, seed=0).ask()[:2]
+    fixed = dataclasses.replace(DECODER, morphology=KHEPERA)
+    network, morphologies = fixed.decode(plain)
+    assert morphologies == [KHEPERA, KHEPERA] and network.n_genomes == 2
+    with pytest.raises(ValueError, match="carries no sensor gene"):
+        DECODER.decode(plain)  # without the fixed morphology a genome must carry its sensors
+    with pytest.raises(ValueError, match="inputs but morphology"):
+        dataclasses.replace(DECODER, morphology=MINIMAL).decode(plain)
+    # A genome carrying Khepera's sensors scores the same either way.
+    genome = forward_genome()
+    assert _evaluate([genome]).episodes == _evaluate([genome], decoder=fixed).episodes

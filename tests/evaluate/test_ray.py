@@ -8,7 +8,7 @@ import pytest
 
 from neatm.evaluate import EvaluatorConfig, make_evaluator
 
-from .evaluate_scene import RUNS, SIM, TASK
+from .evaluate_scene import DECODER, RUNS, SIM, TASK
 
 pytestmark = pytest.mark.ray
 ray = pytest.importorskip("ray")
@@ -27,7 +27,7 @@ def test_ray_actors_give_the_same_fitness_as_serial(local_ray, genomes):
     def run(backend):
         # workers=0: one actor per CPU of the cluster (the local Ray has 2).
         config = EvaluatorConfig(backend=backend, workers=0, runs=RUNS, chunk_genomes=2, progress=False)
-        with make_evaluator(config, TASK, SIM, 7) as evaluator:
+        with make_evaluator(config, TASK, SIM, 7, DECODER) as evaluator:
             result = evaluator.evaluate(genomes, 3)
             actors = len(evaluator.dispatcher.workers) if evaluator.dispatcher else 0
         return result, actors

@@ -8,16 +8,18 @@ from neatm.evaluate.rollout import genome_commands
 from neatm.morph import SENSOR_CODEC, morphology_of
 from neatm.neat.serialization import save_genome
 
-from .evaluate_scene import SIM, TASK
+from .evaluate_scene import DECODER, SIM, TASK
 
 
 def test_replay_of_a_genome_is_the_scored_episode(genomes):
     genome = genomes[4]
     config = EvaluatorConfig(backend="serial", runs=2, progress=False)
-    with make_evaluator(config, TASK, SIM, 11) as evaluator:
+    with make_evaluator(config, TASK, SIM, 11, DECODER) as evaluator:
         scored = evaluator.evaluate([genome], 5).episodes[0]
     for seed, episode in zip(scenario_seeds(11, 5, 2), scored, strict=True):
-        _, batch = replay.run_episode(morphology_of(genome), seed, genome_commands(genome), TASK, SIM)
+        morphology, commands = genome_commands(genome, DECODER)
+        assert morphology == morphology_of(genome)
+        _, batch = replay.run_episode(morphology, seed, commands, TASK, SIM)
         assert batch.results() == [episode]
 
 

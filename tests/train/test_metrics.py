@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from neatm.evaluate.base import EpisodeResult, GenerationResult
+from neatm.evaluate.base import GenerationResult
 from neatm.neat.genome import Genome, LinkGene, NodeGene, NodeType
+from neatm.sim import EpisodeResult
 from neatm.track import GENERATION_METRICS, episode_summary, generation_metrics
 
 
