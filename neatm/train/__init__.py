@@ -1,11 +1,13 @@
 """Training runs: the Hydra entry point (``python -m neatm.train``), its config schema and the loop."""
 
 from .config import ConfigError, TrainConfig, register, to_container, to_train_config
-from .loop import TrainResult, run_tags, train
+from .loop import TrainResult, train
+from .recorders import Recorder, run_tags
 
 __all__ = [
     "ConfigError",
     "TrainConfig",
+    "Recorder",
     "TrainResult",
     "register",
     "run_tags",

@@ -7,7 +7,7 @@ import json
 import pytest
 from mlflow.tracking import MlflowClient
 
-from neatm.train import train
+from neatm.train import Recorder, train
 
 from .helpers import RUN, train_config, without_timing
 
@@ -16,18 +16,21 @@ class Interrupt(KeyboardInterrupt):
     """Stands for Ctrl-C after a generation is recorded."""
 
 
-def _stop_after(generation: int):
-    def hook(g: int) -> None:
-        if g == generation:
-            raise Interrupt
+class StopAfter(Recorder):
+    """Interrupts the run once ``generation`` is recorded by every recorder of the run."""
 
-    return hook
+    def __init__(self, generation: int) -> None:
+        self.stop = generation
+
+    def generation(self, run, record) -> None:
+        if record.generation == self.stop:
+            raise Interrupt
 
 
 def test_interrupted_and_resumed_equals_uninterrupted(in_tmp, uninterrupted):
     uri = f"sqlite:///{in_tmp}/mlflow.db"
     with pytest.raises(Interrupt):
-        train(train_config(*RUN, f"tracking.uri={uri}"), in_tmp / "first", on_generation=_stop_after(0))
+        train(train_config(*RUN, f"tracking.uri={uri}"), in_tmp / "first", extra_recorders=[StopAfter(0)])
     first = json.loads((in_tmp / "first" / "checkpoint.json").read_text())
     assert first["generation"] == 1
     client = MlflowClient(uri)
