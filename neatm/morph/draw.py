@@ -3,8 +3,9 @@
 Left: the network, inputs (bias first, then the bottom sensor and each positioned sensor, labelled with
 type and bearing) on the left, outputs on the right, hidden nodes between them by their distance from the
 inputs; every link carries its weight, disabled links are dashed. Right: the robot body from above,
-heading up, each sensor's conical field drawn from its place on the rim, IR fields red and ultrasonic
-fields blue. Fields longer than ``max_drawn_range`` are cut there so the body stays visible.
+heading up, each sensor's field (a cone, or the original's triangle, as the SimConfig says) drawn from
+its place on the rim, IR fields red and ultrasonic fields blue. Fields longer than
+``max_drawn_range`` are cut there so the body stays visible.
 """
 
 from __future__ import annotations
@@ -13,11 +14,12 @@ import math
 from pathlib import Path
 
 from matplotlib.figure import Figure
-from matplotlib.patches import Circle, FancyArrowPatch, Wedge
+from matplotlib.patches import Circle, FancyArrowPatch, Polygon, Wedge
 
 from neatm.neat.genome import Genome, NodeType
 from neatm.sim.config import SimConfig
 from neatm.sim.morphology import Morphology, SensorType
+from neatm.sim.sensors import field_outline
 
 from .genes import morphology_of
 
@@ -150,17 +152,13 @@ def draw_morphology(
         centre = (robot_radius * math.cos(rim), robot_radius * math.sin(rim))
         heading = math.degrees(rim + s.orientation)
         half = math.degrees(fov) / 2
-        ax.add_patch(
-            Wedge(
-                centre,
-                min(sensor_range, max_drawn_range),
-                heading - half,
-                heading + half,
-                fc=FIELD_COLOURS[s.type],
-                alpha=0.3,
-                ec=FIELD_COLOURS[s.type],
-            )
-        )
+        style = {"fc": FIELD_COLOURS[s.type], "alpha": 0.3, "ec": FIELD_COLOURS[s.type]}
+        reach = min(sensor_range, max_drawn_range)
+        outline = field_outline(s.bearing, s.orientation, reach, fov, sim)
+        if outline is not None:  # the robot's frame has its heading along x; drawn up, so turned 90 deg
+            ax.add_patch(Polygon([(-v, u) for u, v in outline], closed=True, **style))
+        else:
+            ax.add_patch(Wedge(centre, reach, heading - half, heading + half, **style))
         ax.plot(*centre, "o", color=FIELD_COLOURS[s.type], ms=4, zorder=4)
     ax.add_patch(Circle((0, 0), robot_radius, fc="0.9", ec="black", zorder=3))
     ax.annotate(

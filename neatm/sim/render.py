@@ -2,7 +2,8 @@
 
 Uncollected resources are yellow, collected ones cyan, collected then pushed out magenta; robots are
 green circles with a black heading mark (darker green while the pickup heuristic holds a resource);
-sensor fields are translucent grey; the target area is a pale band along its wall.
+sensor fields are translucent grey cones or triangles, as the SimConfig's ``sensor_field``; the
+target area is a pale band along its wall.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from pathlib import Path
 from PIL import Image, ImageDraw
 
 from .config import SimConfig
-from .sensors import sensor_model
+from .sensors import field_outline, sensor_model
 from .world import COLLECTED, PUSHED_OUT, Snapshot
 
 BACKGROUND = (255, 255, 255)
@@ -49,8 +50,15 @@ def render_frame(
         fields = ImageDraw.Draw(overlay)
         models = [sensor_model(s, sim) for s in snapshot.morphology.sensors]
         r = sim.robot_radius
+        outlines = [field_outline(*model[:4], sim) for model in models]
         for x, y, h in snapshot.robots:
-            for bearing, orientation, reach, fov, _ in models:
+            c, s = math.cos(h), math.sin(h)
+            for (bearing, orientation, reach, fov, *_), outline in zip(models, outlines, strict=True):
+                if outline is not None:
+                    fields.polygon(
+                        [px(x + c * u - s * v, y + s * u + c * v) for u, v in outline], fill=SENSOR_FIELD
+                    )
+                    continue
                 ax, ay = x + r * math.cos(h + bearing), y + r * math.sin(h + bearing)
                 axis = math.degrees(h + bearing + orientation)
                 cx, cy = px(ax, ay)

@@ -1,12 +1,15 @@
-"""Compiled geometry over all robots of all worlds: exact cone sensors and the pickup field.
+"""Compiled geometry over all robots of all worlds: the sensors and the pickup field.
 
-A sensor is a cone with its apex on the robot's rim (table 4: bearing, orientation, range, field of view).
-It reads the nearest point of any object (other robots, resources, walls) inside the cone. For a convex
-object and a convex cone (field of view <= pi) that point is either the object's own nearest point to
-the apex, when it lies in the cone, or the first hit along one of the cone's two edge rays; so the reading
-is exact, with no sampled rays. The reading is ``1 - d / range`` (1 touching, 0 at or beyond range or
-nothing seen); a sensor with a blind distance reports anything nearer as if at that distance (the
-ultrasonic sensor detects objects below 20 cm but cannot tell their distance, section 4.1.4).
+A positioned sensor has a field with its apex on the robot's rim (table 4: bearing, orientation, range,
+field of view): a cone (a sector of radius range) or the original's triangle (``SimConfig.sensor_field``).
+It sees other robots, resources and walls; an object is in the field when it overlaps it, and the sensor
+reads the response curve (``SimConfig.ir_response``, ``ultrasonic_response``) at the nearest object's
+distance. That distance is exact by default: for a convex object and a convex field (field of view <= pi)
+the nearest point of the object inside the field is the object's own nearest point to the apex when that
+lies in the field, else the first hit along one of the field's two edge rays, else (triangle) its nearest
+point on the far edge; no sampled rays. ``SimConfig.resource_sensing``, ``robot_sensing`` and
+``wall_sensing`` switch each kind of object to the original's rule instead (facts sheet section (c)).
+Column 0 is the bottom sensor (``SimConfig.bottom_offset``, ``bottom_response``).
 """
 
 from __future__ import annotations
@@ -16,10 +19,35 @@ import math
 import numpy as np
 from numba import njit
 
-from .config import SimConfig
+from .config import BottomResponse, FieldShape, Response, Sensing, SimConfig
 from .morphology import Sensor, SensorType
 
 _EPS = 1e-12
+#: The original's IR curve (facts sheet (c)): min(GAIN x Gamma(SHAPE, SCALE) pdf at the distance in mm, 1).
+GAMMA_SHAPE, GAMMA_SCALE_MM, GAMMA_GAIN = 2.5, 2.0, 6.64
+_GAMMA_FACTOR = GAMMA_GAIN / (math.gamma(GAMMA_SHAPE) * GAMMA_SCALE_MM**GAMMA_SHAPE)
+#: The original's test for a wall square to (or along) a sensor's axis, metres (its Utils.EPSILON).
+_WALL_EPS = 1e-6
+_RESPONSE_CODE = {Response.LINEAR: 0.0, Response.SPAN: 1.0, Response.GAMMA: 2.0}
+
+
+@njit(cache=True)
+def gamma_curve(d):
+    """The original's IR reading at distance ``d`` metres: 0 at contact, 1.0 at 3 mm, ~0 beyond 15 mm."""
+    mm = d * 1000.0
+    if mm <= 0.0:
+        return 0.0
+    return min(_GAMMA_FACTOR * mm ** (GAMMA_SHAPE - 1.0) * math.exp(-mm / GAMMA_SCALE_MM), 1.0)
+
+
+@njit(cache=True, inline="always")
+def _response(code, d, rng, blind):
+    """A sensor's reading of nearest distance ``d`` (see config.Response for the codes)."""
+    if code == 0.0:
+        return 1.0 - max(d, blind) / rng
+    if code == 1.0:
+        return 1.0 if d <= blind else 1.0 - (d - blind) / (rng - blind)
+    return gamma_curve(d)
 
 
 @njit(cache=True, inline="always")
@@ -29,8 +57,19 @@ def _in_cone(vx, vy, dx, dy, cos_half):
 
 
 @njit(cache=True, inline="always")
-def _ray_circle(ax, ay, ex, ey, cx, cy, rad):
-    """Distance along the ray (a, e) to the circle (c, rad), inf if missed; a lies outside the circle."""
+def _far_hit(lo, hi, far, wide):
+    """Distance from the apex to the nearest point of the lateral interval [lo, hi] of the triangle's far
+    edge (at axial distance ``far``, lateral extent +-``wide``), inf if they do not meet."""
+    lo, hi = max(lo, -wide), min(hi, wide)
+    if lo > hi:
+        return np.inf
+    t = 0.0 if lo <= 0.0 <= hi else min(abs(lo), abs(hi))
+    return math.sqrt(far * far + t * t)
+
+
+@njit(cache=True, inline="always")
+def _ray_circle(ax, ay, ex, ey, cx, cy, rad, length):
+    """Distance along the ray (a, e) to the circle (c, rad) within ``length``, inf if missed; a is outside."""
     vx, vy = cx - ax, cy - ay
     tp = vx * ex + vy * ey
     if tp <= 0.0:
@@ -38,40 +77,58 @@ def _ray_circle(ax, ay, ex, ey, cx, cy, rad):
     disc = rad * rad - (vx * vx + vy * vy - tp * tp)
     if disc < 0.0:
         return np.inf
-    return tp - math.sqrt(disc)
+    t = tp - math.sqrt(disc)
+    return t if t <= length else np.inf
 
 
 @njit(cache=True, inline="always")
-def _circle(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, cx, cy, rad, best):
+def _circle(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, cx, cy, rad, best):
+    """Nearest point of a circle inside the field (a cone when ``far`` is inf, else the triangle)."""
     vx, vy = cx - ax, cy - ay
     dist = math.sqrt(vx * vx + vy * vy)
     if dist - rad >= best:
         return best
     if dist <= rad:
         return 0.0
-    if _in_cone(vx, vy, dx, dy, cos_half):
+    if _in_cone(vx, vy, dx, dy, cos_half) and (dist - rad) * (vx * dx + vy * dy) <= far * dist:
         return dist - rad
-    return min(best, _ray_circle(ax, ay, e1x, e1y, cx, cy, rad), _ray_circle(ax, ay, e2x, e2y, cx, cy, rad))
+    best = min(
+        best, _ray_circle(ax, ay, e1x, e1y, cx, cy, rad, rng), _ray_circle(ax, ay, e2x, e2y, cx, cy, rad, rng)
+    )
+    if far < np.inf:
+        off = vx * dx + vy * dy - far
+        if abs(off) <= rad:
+            lateral, q = -vx * dy + vy * dx, math.sqrt(rad * rad - off * off)
+            best = min(best, _far_hit(lateral - q, lateral + q, far, wide))
+    return best
 
 
 @njit(cache=True, inline="always")
-def _ray_box(px, py, ex, ey, half):
-    """Distance along the ray (p, e) to the box [-half, half]^2 (slab test, local frame), inf if missed."""
-    t_in, t_out = 0.0, np.inf
+def _line_box(px, py, ex, ey, half):
+    """Parameter interval (lo, hi) of the line p + t e inside the box [-half, half]^2 (empty: lo > hi)."""
+    lo, hi = -np.inf, np.inf
     for p, e in ((px, ex), (py, ey)):
         if abs(e) < _EPS:
             if abs(p) > half:
-                return np.inf
+                return np.inf, -np.inf
             continue
         t1, t2 = (-half - p) / e, (half - p) / e
-        t_in = max(t_in, min(t1, t2))
-        t_out = min(t_out, max(t1, t2))
-    return t_in if t_in <= t_out else np.inf
+        lo = max(lo, min(t1, t2))
+        hi = min(hi, max(t1, t2))
+    return lo, hi
 
 
 @njit(cache=True, inline="always")
-def _square(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, cx, cy, c, s, half, best):
-    """Nearest point of a square (centre c, angle with cosine c and sine s, half side) in the cone."""
+def _ray_box(px, py, ex, ey, half, length):
+    """Distance along the ray (p, e) to the box [-half, half]^2 within ``length`` (0 from inside), or inf."""
+    lo, hi = _line_box(px, py, ex, ey, half)
+    lo = max(lo, 0.0)
+    return lo if lo <= hi and lo <= length else np.inf
+
+
+@njit(cache=True, inline="always")
+def _square(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, cx, cy, c, s, half, best):
+    """Nearest point of a square (centre c, angle with cosine c and sine s, half side) in the field."""
     # The apex in the square's frame, where the square is the box [-half, half]^2.
     rx, ry = ax - cx, ay - cy
     px, py = c * rx + s * ry, -s * rx + c * ry
@@ -81,67 +138,185 @@ def _square(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, cx, cy, c, s, half, be
         return 0.0  # the apex is inside
     if dist >= best:
         return best
-    if _in_cone(c * qx - s * qy, s * qx + c * qy, dx, dy, cos_half):
+    wx, wy = c * qx - s * qy, s * qx + c * qy
+    if _in_cone(wx, wy, dx, dy, cos_half) and wx * dx + wy * dy <= far:
         return dist
-    t1 = _ray_box(px, py, c * e1x + s * e1y, -s * e1x + c * e1y, half)
-    t2 = _ray_box(px, py, c * e2x + s * e2y, -s * e2x + c * e2y, half)
-    return min(best, t1, t2)
-
-
-@njit(cache=True, inline="always")
-def _walls(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, size, best):
-    """The arena's outside as four half-planes {p : n . p >= c}."""
-    for k in range(4):
-        if k == 0:
-            nx, ny, c = -1.0, 0.0, 0.0
-        elif k == 1:
-            nx, ny, c = 1.0, 0.0, size
-        elif k == 2:
-            nx, ny, c = 0.0, -1.0, 0.0
-        else:
-            nx, ny, c = 0.0, 1.0, size
-        gap = c - (nx * ax + ny * ay)
-        if gap <= 0.0:
-            return 0.0
-        if gap >= best:
-            continue
-        if nx * dx + ny * dy >= cos_half:
-            best = gap
-            continue
-        for ex, ey in ((e1x, e1y), (e2x, e2y)):
-            along = nx * ex + ny * ey
-            if along > _EPS:
-                best = min(best, gap / along)
+    t1 = _ray_box(px, py, c * e1x + s * e1y, -s * e1x + c * e1y, half, rng)
+    t2 = _ray_box(px, py, c * e2x + s * e2y, -s * e2x + c * e2y, half, rng)
+    best = min(best, t1, t2)
+    if far < np.inf:
+        # The far edge's centre and direction (the field's left) in the square's frame.
+        fx, fy = px + far * (c * dx + s * dy), py + far * (-s * dx + c * dy)
+        lo, hi = _line_box(fx, fy, c * -dy + s * dx, -s * -dy + c * dx, half)
+        best = min(best, _far_hit(lo, hi, far, wide))
     return best
 
 
-def sensor_model(sensor: Sensor, sim: SimConfig) -> tuple[float, float, float, float, float]:
-    """(bearing, orientation, range, field of view, blind distance) of a sensor under a SimConfig."""
+@njit(cache=True, inline="always")
+def _rays_square(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, cx, cy, c, s, half):
+    """The original's reading of a square: the axis ray (length rng), else the left then the right edge
+    ray (length rng / cos_half), the distance being the hit fraction x rng; 0 from inside; else inf."""
+    rx, ry = ax - cx, ay - cy
+    px, py = c * rx + s * ry, -s * rx + c * ry
+    t = _ray_box(px, py, c * dx + s * dy, -s * dx + c * dy, half, rng)
+    if t < np.inf:
+        return t
+    reach = rng / cos_half
+    for ex, ey in ((e1x, e1y), (e2x, e2y)):
+        t = _ray_box(px, py, c * ex + s * ey, -s * ex + c * ey, half, reach)
+        if t < np.inf:
+            return t * cos_half
+    return np.inf
+
+
+@njit(cache=True, inline="always")
+def _circle_original(ax, ay, dx, dy, tan_half, cx, cy, rad):
+    """The original's reading of a circle: |centre| - rad between the edge lines (tested vertically at
+    the centre's axial distance), else the far crossing of the edge line it straddles; inf if outside."""
+    vx, vy = cx - ax, cy - ay
+    u, w = vx * dx + vy * dy, -vx * dy + vy * dx  # the centre in the sensor's frame (axis, left)
+    edge = tan_half * u
+    if edge < w - rad or -edge > w + rad:
+        return np.inf
+    if -edge <= w <= edge:
+        return math.sqrt(u * u + w * w) - rad
+    slope = -tan_half if w < -edge else tan_half  # the crossed edge line: lateral = slope x axial
+    b, k = u + slope * w, 1.0 + slope * slope
+    x = (b + math.sqrt(max(b * b - k * (u * u + w * w - rad * rad), 0.0))) / k
+    return x * math.sqrt(k)
+
+
+@njit(cache=True, inline="always")
+def _wall_original(ax, ay, dx, dy, tan_half, k, size):
+    """The original's line arithmetic for wall k (see SimConfig.wall_sensing), in the sensor's frame (x
+    along the axis, y to the left); the apex is (ax, ay) in the world."""
+    p1x, p1y = _WALL_NORMALS[k, 3] * size, _WALL_NORMALS[k, 4] * size
+    p2x, p2y = _WALL_NORMALS[k, 5] * size, _WALL_NORMALS[k, 6] * size
+    x1, y1 = (p1x - ax) * dx + (p1y - ay) * dy, -(p1x - ax) * dy + (p1y - ay) * dx
+    x2, y2 = (p2x - ax) * dx + (p2y - ay) * dy, -(p2x - ax) * dy + (p2y - ay) * dx
+    ddx, ddy = x2 - x1, y2 - y1
+    g = tan_half
+    if abs(ddy) < _WALL_EPS:  # along the axis: the point level with the left edge, or the near end
+        near_x, near_y = (x1, y1) if x1 <= x2 else (x2, y2)
+        return math.hypot(max(near_y / g, near_x), near_y)
+    if y2 < y1:
+        x1, y1, x2, y2 = x2, y2, x1, y1
+    if abs(ddx) < _WALL_EPS:  # square to the axis: the nearest point between the edge lines
+        lo, hi = max(-g * x1, y1), min(g * x1, y2)
+        if lo > 0.0:
+            return math.hypot(x1, lo)
+        if hi < 0.0:
+            return math.hypot(x1, hi)
+        return x1
+    m = ddy / ddx
+    c = y1 - m * x1
+    # The wall's points at lateral -g and +g (these are not on the edge lines), or its ends.
+    if y1 <= -g:
+        x1, y1 = (-g - c) / m, -g
+    if y2 >= g:
+        x2, y2 = (g - c) / m, g
+    # A "perpendicular foot" from the sensor's world position, set in the sensor's frame.
+    denominator = ay + ax / m - c
+    numerator = m + 1.0 / m
+    foot = numerator / denominator if denominator != 0.0 else math.copysign(np.inf, numerator)
+    if foot > x2:
+        return math.hypot(x2, y2)
+    if foot < x1:
+        return math.hypot(x1, y1)
+    return math.hypot(foot, m * foot + c)
+
+
+@njit(cache=True, inline="always")
+def _wall(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, k, size, best):
+    """Nearest point in the field of the arena's outside beyond wall k, a half-plane {p : n . p >= c}."""
+    nx, ny, c = _WALL_NORMALS[k, 0], _WALL_NORMALS[k, 1], _WALL_NORMALS[k, 2] * size
+    gap = c - (nx * ax + ny * ay)
+    if gap <= 0.0:
+        return 0.0
+    if gap >= best:
+        return best
+    facing = nx * dx + ny * dy
+    if facing >= cos_half and gap * facing <= far:
+        return gap
+    for ex, ey in ((e1x, e1y), (e2x, e2y)):
+        along = nx * ex + ny * ey
+        if along > _EPS and gap / along <= rng:
+            best = min(best, gap / along)
+    if far < np.inf:
+        # Lateral positions t of the far edge's points f + t left beyond the wall: t (n . left) >= gap'.
+        across, beyond = -nx * dy + ny * dx, gap - far * facing
+        if abs(across) < _EPS:
+            if beyond <= 0.0:
+                best = min(best, far)
+        elif across > 0.0:
+            best = min(best, _far_hit(beyond / across, np.inf, far, wide))
+        else:
+            best = min(best, _far_hit(-np.inf, beyond / across, far, wide))
+    return best
+
+
+#: The four walls: outward normal (x, y), offset / arena size, and the wall's two ends / arena size.
+_WALL_NORMALS = np.array(
+    [
+        [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+        [1.0, 0.0, 1.0, 1.0, 0.0, 1.0, 1.0],
+        [0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+        [0.0, 1.0, 1.0, 0.0, 1.0, 1.0, 1.0],
+    ]
+)
+
+
+def sensor_model(sensor: Sensor, sim: SimConfig) -> tuple[float, float, float, float, float, Response]:
+    """(bearing, orientation, range, field of view, blind distance, response) of a sensor in a SimConfig."""
     if sensor.type is SensorType.IR:
-        return sensor.bearing, sensor.orientation, sim.ir_range, sim.ir_fov, 0.0
-    return sensor.bearing, sensor.orientation, sim.ultrasonic_range, sim.ultrasonic_fov, sim.ultrasonic_blind
+        return sensor.bearing, sensor.orientation, sim.ir_range, sim.ir_fov, 0.0, sim.ir_response
+    return (
+        sensor.bearing, sensor.orientation, sim.ultrasonic_range, sim.ultrasonic_fov, sim.ultrasonic_blind,
+        sim.ultrasonic_response,
+    )  # fmt: skip
+
+
+def field_outline(bearing, orientation, reach, fov, sim: SimConfig) -> list[tuple[float, float]] | None:
+    """The triangle's corners (apex, left, right) in the robot's frame, or None for a cone: for drawing."""
+    if sim.sensor_field is not FieldShape.TRIANGLE:
+        return None
+    r, axis, half = sim.robot_radius, bearing + orientation, fov / 2
+    ax, ay = r * math.cos(bearing), r * math.sin(bearing)
+    return [(ax, ay)] + [
+        (ax + reach * math.cos(axis + a), ay + reach * math.sin(axis + a)) for a in (half, -half)
+    ]
 
 
 #: Columns of a cone table row: rim direction, axis, the two edge rays (unit vectors in the robot's frame),
-#: cos(half field of view), range, blind distance.
-CONE_COLUMNS = 11
+#: cos(half field of view), range, blind distance, response code, tan(half field of view).
+CONE_COLUMNS = 13
 
 
 def cone_table(sensors) -> np.ndarray:
-    """(S, CONE_COLUMNS) rows for sensors given as (bearing, orientation, range, fov, blind) tuples.
+    """(S, CONE_COLUMNS) rows for sensors given as sensor_model tuples.
 
-    Precomputed so that the kernel turns each cone into the world frame with one rotation per robot
-    instead of trigonometry per cone.
+    Precomputed so that the kernel turns each field into the world frame with one rotation per robot
+    instead of trigonometry per field.
     """
     table = np.zeros((len(sensors), CONE_COLUMNS))
-    for i, (bearing, orientation, reach, fov, blind) in enumerate(sensors):
+    for i, (bearing, orientation, reach, fov, blind, response) in enumerate(sensors):
         axis, half = bearing + orientation, fov / 2
         table[i] = (
             math.cos(bearing), math.sin(bearing), math.cos(axis), math.sin(axis),
             math.cos(axis + half), math.sin(axis + half), math.cos(axis - half), math.sin(axis - half),
-            math.cos(half), reach, blind,
+            math.cos(half), reach, blind, _RESPONSE_CODE[response], math.tan(half),
         )  # fmt: skip
     return table
+
+
+def sense_options(sim: SimConfig) -> tuple:
+    """The kernel's arguments after ``cones`` that come from the SimConfig, in order."""
+    return (
+        sim.robot_radius, sim.arena_size, sim.target_depth, sim.sensor_field is FieldShape.TRIANGLE,
+        sim.resource_sensing is Sensing.ORIGINAL, sim.robot_sensing is Sensing.ORIGINAL,
+        sim.wall_sensing is Sensing.ORIGINAL, sim.bottom_offset, sim.bottom_response is BottomResponse.GAMMA,
+        sim.bottom_radius, sim.bottom_height,
+    )  # fmt: skip
 
 
 @njit(cache=True)
@@ -154,14 +329,23 @@ def sense(
     radius,
     arena,
     target_depth,
+    triangle,  # fields are the original's triangles, else cones
+    ray_resources,  # resources read by the original's three rays, else exactly
+    original_robots,  # robots read by the original's circle rule, else exactly
+    original_walls,  # walls read by the original's line rule, else exactly
+    bottom_offset,
+    bottom_gamma,  # the bottom sensor reads the Gamma curve, else a step
+    bottom_radius,
+    bottom_height,
     active,  # (W,) bool
     out,  # (W, R, >= 1 + S) float32
 ):
-    """Fill ``out`` with every active world's observations: column 0 the bottom sensor, then the cones."""
+    """Fill ``out`` with every active world's observations: column 0 the bottom sensor, then the fields."""
     n_worlds, n_robots = robots.shape[0], robots.shape[1]
     n_res = squares.shape[1]
+    exact = not (ray_resources or original_robots or original_walls)
     # This robot's neighbours (other robots, then resources as index n_robots + m), sorted by a lower
-    # bound on their distance from any point of its rim: a cone stops at the first one beyond its best.
+    # bound on their distance from any point of its rim: a field stops at the first one beyond its bound.
     near = np.empty(n_robots + n_res, dtype=np.int64)
     near_bound = np.empty(n_robots + n_res)
     cos_res, sin_res = np.empty(n_res), np.empty(n_res)
@@ -177,7 +361,17 @@ def sense(
         for r in range(n_robots):
             x, y, h = robots[w, r, 0], robots[w, r, 1], robots[w, r, 2]
             ch, sh = math.cos(h), math.sin(h)
-            out[w, r, 0] = 1.0 if y <= target_depth else 0.0
+            px, py = x + bottom_offset * ch, y + bottom_offset * sh
+            if not bottom_gamma:
+                out[w, r, 0] = 1.0 if py <= target_depth else 0.0
+            else:
+                gx, gy = max(-px, px - arena, 0.0), max(-py, py - target_depth, 0.0)
+                if gx == 0.0 and gy == 0.0:
+                    out[w, r, 0] = gamma_curve(bottom_height)
+                elif gx * gx + gy * gy <= bottom_radius * bottom_radius:
+                    out[w, r, 0] = gamma_curve((gx if gx > 0.0 else gy) + bottom_height)
+                else:
+                    out[w, r, 0] = 0.0
             n_near = 0
             for k in range(n_robots + n_res):
                 if k < n_robots:
@@ -208,12 +402,27 @@ def sense(
                 e1x, e1y = ch * lx - sh * ly, sh * lx + ch * ly
                 lx, ly = cones[w, s, 6], cones[w, s, 7]
                 e2x, e2y = ch * lx - sh * ly, sh * lx + ch * ly
-                cos_half, rng, blind = cones[w, s, 8], cones[w, s, 9], cones[w, s, 10]
+                cos_half, rng, blind, code, tan_half = (
+                    cones[w, s, 8], cones[w, s, 9], cones[w, s, 10], cones[w, s, 11], cones[w, s, 12],
+                )  # fmt: skip
+                far = rng * cos_half if triangle else np.inf
+                wide = rng * tan_half * cos_half if triangle else 0.0
+                # An object is in the field when its exact distance is below ``bound``: the range, or, when
+                # every object is read exactly, the nearest distance so far (the reading is the minimum).
+                bound = rng * (1.0 + 1e-12)
+                nearest = np.inf
+                for k in range(4):
+                    d = _wall(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, k, arena, bound)
+                    if d < bound:
+                        if original_walls:
+                            d = _wall_original(ax, ay, dx, dy, tan_half, k, arena)
+                        elif exact:
+                            bound = d
+                        nearest = min(nearest, d)
                 # Inward normals of the two edge lines: an object wholly outside either is not seen.
                 n1x, n1y, n2x, n2y = e1y, -e1x, -e2y, e2x
-                best = _walls(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, arena, rng)
                 for i in range(n_near):
-                    if near_bound[i] >= best:
+                    if near_bound[i] >= bound:
                         break
                     k = near[i]
                     if k < n_robots:
@@ -223,22 +432,50 @@ def sense(
                         cx, cy, size = squares[w, m, 0], squares[w, m, 1], bounds[m]
                     vx, vy = cx - ax, cy - ay
                     if (
-                        vx * dx + vy * dy - size >= best
+                        vx * dx + vy * dy - size >= bound
                         or vx * n1x + vy * n1y < -size
                         or vx * n2x + vy * n2y < -size
                     ):
                         continue
                     if k < n_robots:
-                        best = _circle(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, cx, cy, radius, best)
+                        d = _circle(
+                            ax,
+                            ay,
+                            dx,
+                            dy,
+                            cos_half,
+                            e1x,
+                            e1y,
+                            e2x,
+                            e2y,
+                            rng,
+                            far,
+                            wide,
+                            cx,
+                            cy,
+                            radius,
+                            bound,
+                        )
+                        if d >= bound:
+                            continue
+                        if original_robots:
+                            d = _circle_original(ax, ay, dx, dy, tan_half, cx, cy, radius)
                     else:
-                        best = _square(
-                            ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y,
-                            cx, cy, cos_res[m], sin_res[m], half_sides[m], best,
+                        d = _square(
+                            ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide,
+                            cx, cy, cos_res[m], sin_res[m], half_sides[m], bound,
                         )  # fmt: skip
-                if best < rng:
-                    out[w, r, 1 + s] = 1.0 - max(best, blind) / rng
-                else:
-                    out[w, r, 1 + s] = 0.0
+                        if d >= bound:
+                            continue
+                        if ray_resources:
+                            d = _rays_square(
+                                ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng,
+                                cx, cy, cos_res[m], sin_res[m], half_sides[m],
+                            )  # fmt: skip
+                    nearest = min(nearest, d)
+                    if exact:
+                        bound = d
+                out[w, r, 1 + s] = _response(code, nearest, rng, blind) if nearest < np.inf else 0.0
             for s in range(1 + n_sensors[w], out.shape[2]):
                 out[w, r, s] = 0.0
 

@@ -21,7 +21,7 @@ from .drive import drive_law
 from .episode import EpisodeResult
 from .morphology import Morphology
 from .physics import STATE_COLUMNS, World, place
-from .sensors import CONE_COLUMNS, cone_table, pickups, sense, sensor_model
+from .sensors import CONE_COLUMNS, cone_table, pickups, sense, sense_options, sensor_model
 
 #: The target area lies along the wall y = 0: the guidance heuristic steers attached robots this way.
 TARGET_HEADING = -math.pi / 2
@@ -116,6 +116,7 @@ class WorldBatch:
             if m.sensors:
                 self._cones[w, : len(m.sensors)] = cone_table([sensor_model(s, sim) for s in m.sensors])
 
+        self._sense_options = sense_options(sim)
         self._state = np.zeros((n_worlds, n_robots + n_res, 6))  # x, y, angle, vx, vy, spin
         self._raw = np.zeros_like(self._state)  # the same in pymunk's record order
         for w, world in enumerate(self.worlds):
@@ -158,8 +159,8 @@ class WorldBatch:
         t = time.perf_counter()
         resources = self.resources
         sense(
-            self.robots, resources, self._half_sides, self._cones, self._n_sensors,
-            self.sim.robot_radius, self.sim.arena_size, self.sim.target_depth, ~self._done, self._obs,
+            self.robots, resources, self._half_sides, self._cones, self._n_sensors, *self._sense_options,
+            ~self._done, self._obs,
         )  # fmt: skip
         self.timings["sensing"] += time.perf_counter() - t
         return self._obs.copy()
