@@ -1,52 +1,175 @@
-"""Naive sensing for the benchmarks' baselines: every cone read by pymunk queries, robot by robot.
+"""Naive sensing for the benchmarks' baselines and the kernel's tests: every field read robot by robot.
 
-Exact, like the compiled kernel (``neatm/sim/sensors.py``), so that a baseline built on it does the same
-work as the batched code: ``benchmarks/evaluator.py`` checks that the readings agree.
+Geometry by pymunk queries on the world's own shapes, curves by scipy, nothing shared with the compiled
+kernel (``neatm/sim/sensors.py``) but the original's wall arithmetic (which is its own definition): a
+baseline built on it does the same work as the batched code, and ``tests/sim/test_sensor_reference.py``
+checks that the readings agree under every SimConfig sensor switch.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 import pymunk
+from scipy.stats import gamma
 
 from neatm.sim import Morphology, SensorType, SimConfig
+from neatm.sim.config import BottomResponse, FieldShape, Response, Sensing
+from neatm.sim.sensors import _wall_original
+
+_FAR = 1e3  # "infinite" lines for segment queries, metres
 
 
-def pymunk_cone(space, apex, axis: float, half: float, reach: float, own: pymunk.ShapeFilter) -> float:
-    """Distance to the nearest point of any shape inside one cone, by pymunk queries (inf: nothing).
+def _first_hit(shape, start, end) -> float:
+    """Distance from ``start`` to the first point of ``shape`` on the segment to ``end`` (0 from inside)."""
+    if shape.point_query(start).distance <= 0.0:
+        return 0.0
+    hit = shape.segment_query(start, end, 0.0)
+    return math.inf if hit is None else hit.alpha * math.dist(start, end)
 
-    The same rule as the compiled kernel (neatm/sim/sensors.py): for a convex shape, the nearest point in
-    the cone is the shape's own nearest point if that lies in the cone, else a first hit along one of the
-    cone's two edge rays. Candidates come from a shape query with a kite that covers the cone.
+
+def exact_distance(shape, apex, axis: float, half: float, reach: float, triangle: bool) -> float:
+    """Distance from the apex to the nearest point of ``shape`` inside the field (inf: none).
+
+    For a convex shape that point is the shape's own nearest point when that lies in the field, else
+    the first hit along one of the edges from the apex, else (triangle) its nearest point on the far edge.
     """
     ax, ay = apex
-    tip = reach / math.cos(half)  # the edges' tangents to the arc meet on the axis at this distance
-    kite = [(ax, ay)] + [
-        (ax + d * math.cos(axis + a), ay + d * math.sin(axis + a))
-        for d, a in ((reach, -half), (tip, 0.0), (reach, half))
-    ]
-    query = pymunk.Poly(None, kite)
+    point = shape.point_query(apex)
+    if point.distance <= 0.0:
+        return 0.0
+    vx, vy = point.point.x - ax, point.point.y - ay
+    along = vx * math.cos(axis) + vy * math.sin(axis)
+    far = reach * math.cos(half) if triangle else math.inf
+    if along >= math.cos(half) * math.hypot(vx, vy) - 1e-12 and along <= far:
+        return point.distance if point.distance < reach else math.inf
+    ends = [(ax + reach * math.cos(axis + a), ay + reach * math.sin(axis + a)) for a in (half, -half)]
+    best = min(_first_hit(shape, apex, end) for end in ends)
+    if triangle:
+        centre = (ax + far * math.cos(axis), ay + far * math.sin(axis))
+        wide = reach * math.sin(half)
+        for end in ends:  # each half of the far edge, from its middle out
+            t = _first_hit(shape, centre, end)
+            if t <= wide + 1e-12:
+                best = min(best, math.hypot(far, t))
+    return best if best <= reach * (1 + 1e-9) else math.inf
+
+
+def ray_distance(shape, apex, axis: float, half: float, reach: float) -> float:
+    """The original's reading of a resource: the axis ray, else the left then the right edge ray to
+    reach x (1, +-tan(half)) in the sensor's frame, the distance being the hit fraction x reach."""
+    ax, ay = apex
+    t = _first_hit(shape, apex, (ax + reach * math.cos(axis), ay + reach * math.sin(axis)))
+    if t < math.inf:
+        return t
+    for side in (1.0, -1.0):
+        end = (ax + reach * math.cos(axis + side * half) / math.cos(half),
+               ay + reach * math.sin(axis + side * half) / math.cos(half))  # fmt: skip
+        t = _first_hit(shape, apex, end)
+        if t < math.inf:
+            return t * math.cos(half)
+    return math.inf
+
+
+def circle_original(shape: pymunk.Circle, apex, axis: float, half: float) -> float:
+    """The original's reading of a robot: |centre| - r with the centre between the edge lines (tested
+    across the axis at the centre's axial distance); else where the edge line it straddles leaves it."""
+    cx, cy = shape.body.position
+    vx, vy = cx - apex[0], cy - apex[1]
+    u = vx * math.cos(axis) + vy * math.sin(axis)
+    w = -vx * math.sin(axis) + vy * math.cos(axis)
+    edge, rad = math.tan(half) * u, shape.radius
+    if edge < w - rad or -edge > w + rad:
+        return math.inf
+    if -edge <= w <= edge:
+        return math.hypot(u, w) - rad
+    side = -1.0 if w < -edge else 1.0
+    direction = (math.cos(axis + side * half), math.sin(axis + side * half))
+    # Along the whole edge line from far out toward the apex: its first hit is the far crossing.
+    start = (apex[0] + _FAR * direction[0], apex[1] + _FAR * direction[1])
+    end = (apex[0] - _FAR * direction[0], apex[1] - _FAR * direction[1])
+    hit = shape.segment_query(start, end, 0.0)
+    return math.dist(hit.point, apex)
+
+
+_SIDE_INDEX: dict = {}
+
+
+@functools.cache
+def _sides(size: float) -> pymunk.Space:
+    """A space holding only the arena's four sides, numbered as the kernel numbers them."""
+    space = pymunk.Space()
+    ends = [((0, 0), (0, size)), ((size, 0), (size, size)), ((0, 0), (size, 0)), ((0, size), (size, size))]
+    for k, (a, b) in enumerate(ends):
+        side = pymunk.Segment(space.static_body, a, b, 0.0)
+        space.add(side)
+        _SIDE_INDEX[side] = k
+    return space
+
+
+def field_reading(space, apex, axis: float, half: float, reach: float, own, sim: SimConfig) -> float:
+    """The distance a field reports (inf: nothing), by pymunk queries, under ``sim``'s sensor switches."""
+    ax, ay = apex
+    triangle = sim.sensor_field is FieldShape.triangle
+    if triangle:
+        outline = [(ax, ay)] + [
+            (ax + reach * math.cos(axis + a), ay + reach * math.sin(axis + a)) for a in (half, -half)
+        ]
+    else:  # a kite that covers the cone: the edges' tangents to the arc meet on the axis
+        tip = reach / math.cos(half)
+        outline = [(ax, ay)] + [
+            (ax + d * math.cos(axis + a), ay + d * math.sin(axis + a))
+            for d, a in ((reach, -half), (tip, 0.0), (reach, half))
+        ]
+    query = pymunk.Poly(None, outline)
     query.filter = own
     query.update(pymunk.Transform.identity())
-    edges = [(ax + reach * math.cos(axis + a), ay + reach * math.sin(axis + a)) for a in (-half, half)]
-    dx, dy, cos_half = math.cos(axis), math.sin(axis), math.cos(half)
     nearest = math.inf
+    original_walls = sim.wall_sensing is Sensing.original
+    if original_walls:  # the original's walls are the arena's sides as thin segments, not thick ones
+        sides = _sides(sim.arena_size)
+        for info in sides.shape_query(query):
+            if exact_distance(info.shape, apex, axis, half, reach, triangle) == math.inf:
+                continue  # in the cone's kite only
+            k = _SIDE_INDEX[info.shape]
+            d = _wall_original(ax, ay, math.cos(axis), math.sin(axis), math.tan(half), k, sim.arena_size)
+            nearest = min(nearest, d)
     for info in space.shape_query(query):
         shape = info.shape
-        point = shape.point_query(apex)
-        if point.distance <= 0.0:
-            return 0.0  # the apex is inside the shape
-        vx, vy = point.point.x - ax, point.point.y - ay
-        if vx * dx + vy * dy >= cos_half * math.hypot(vx, vy) - 1e-12:
-            nearest = min(nearest, point.distance)
+        if original_walls and isinstance(shape, pymunk.Segment):
             continue
-        for end in edges:
-            hit = shape.segment_query(apex, end, 0.0)
-            if hit is not None:
-                nearest = min(nearest, hit.alpha * reach)
+        d = exact_distance(shape, apex, axis, half, reach, triangle)
+        if d == math.inf:
+            continue
+        if isinstance(shape, pymunk.Poly) and sim.resource_sensing is Sensing.original:
+            d = ray_distance(shape, apex, axis, half, reach)
+        elif isinstance(shape, pymunk.Circle) and sim.robot_sensing is Sensing.original:
+            d = circle_original(shape, apex, axis, half)
+        nearest = min(nearest, d)
     return nearest
+
+
+def response(kind: Response, d: float, reach: float, blind: float) -> float:
+    """A reading of distance ``d`` (inf: nothing seen, 0)."""
+    if d == math.inf:
+        return 0.0
+    if kind is Response.linear:
+        return 1.0 - max(d, blind) / reach
+    if kind is Response.span:
+        return 1.0 if d <= blind else 1.0 - (d - blind) / (reach - blind)
+    return min(6.64 * gamma.pdf(d * 1000.0, 2.5, scale=2.0), 1.0)
+
+
+def bottom_reading(x: float, y: float, heading: float, sim: SimConfig) -> float:
+    px, py = x + sim.bottom_offset * math.cos(heading), y + sim.bottom_offset * math.sin(heading)
+    if sim.bottom_response is BottomResponse.step:
+        return 1.0 if py <= sim.target_depth else 0.0
+    gx, gy = max(-px, px - sim.arena_size, 0.0), max(-py, py - sim.target_depth, 0.0)
+    if math.hypot(gx, gy) > sim.bottom_radius:
+        return 0.0
+    return response(Response.gamma, (gx if gx > 0 else gy) + sim.bottom_height, 1.0, 0.0)
 
 
 def isolate_robots(world) -> None:
@@ -57,7 +180,7 @@ def isolate_robots(world) -> None:
 
 
 def pymunk_observe(space, poses, morphology: Morphology, sim: SimConfig) -> np.ndarray:
-    """One world's observations, each cone read by pymunk queries robot by robot.
+    """One world's observations, each field read by pymunk queries robot by robot.
 
     ``poses`` holds each robot's (x, y, heading) in its first three columns; the robots' shapes must
     have been put in their own groups by ``isolate_robots``.
@@ -66,15 +189,16 @@ def pymunk_observe(space, poses, morphology: Morphology, sim: SimConfig) -> np.n
     rim = sim.robot_radius
     for r in range(len(poses)):
         x, y, heading = poses[r][:3]
-        obs[r, 0] = 1.0 if y <= sim.target_depth else 0.0
+        obs[r, 0] = bottom_reading(x, y, heading, sim)
         own = pymunk.ShapeFilter(group=r + 1)
         for s, sensor in enumerate(morphology.sensors, start=1):
             ir = sensor.type is SensorType.IR
             reach = sim.ir_range if ir else sim.ultrasonic_range
             half = (sim.ir_fov if ir else sim.ultrasonic_fov) / 2
             blind = 0.0 if ir else sim.ultrasonic_blind
+            kind = sim.ir_response if ir else sim.ultrasonic_response
             a = heading + sensor.bearing
             apex = (x + rim * math.cos(a), y + rim * math.sin(a))
-            nearest = pymunk_cone(space, apex, a + sensor.orientation, half, reach, own)
-            obs[r, s] = 0.0 if nearest >= reach else 1.0 - max(nearest, blind) / reach
+            nearest = field_reading(space, apex, a + sensor.orientation, half, reach, own, sim)
+            obs[r, s] = response(kind, nearest, reach, blind)
     return obs

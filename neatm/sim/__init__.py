@@ -2,7 +2,16 @@
 
 from .config import EXPERIMENTS, SimConfig, TaskConfig, task_for
 from .episode import EpisodeResult
-from .morphology import KHEPERA, MINIMAL, Morphology, MorphologyError, Sensor, SensorType, get_morphology
+from .morphology import (
+    KHEPERA,
+    KHEPERA_ORIGINAL,
+    MINIMAL,
+    Morphology,
+    MorphologyError,
+    Sensor,
+    SensorType,
+    get_morphology,
+)
 from .world import COLLECTED, PUSHED_OUT, UNCOLLECTED, Snapshot, WorldBatch
 
 __all__ = [
@@ -10,6 +19,7 @@ __all__ = [
     "EXPERIMENTS",
     "EpisodeResult",
     "KHEPERA",
+    "KHEPERA_ORIGINAL",
     "MINIMAL",
     "PUSHED_OUT",
     "UNCOLLECTED",

@@ -14,33 +14,34 @@ from enum import StrEnum
 from neatm.checks import check_number
 
 
+# Enum members are lower-case: OmegaConf reads enums by name, so YAML says `triangle`.
 class Response(StrEnum):
     """A positioned sensor's reading of the nearest distance d (see SimConfig.ir_response)."""
 
-    LINEAR = "linear"  # 1 - max(d, blind) / range
-    SPAN = "span"  # 1 at or inside the blind distance, else 1 - (d - blind) / (range - blind)
-    GAMMA = "gamma"  # min(6.64 x Gamma(2.5, 2) pdf at d in mm, 1)
+    linear = "linear"  # 1 - max(d, blind) / range
+    span = "span"  # 1 at or inside the blind distance, else 1 - (d - blind) / (range - blind)
+    gamma = "gamma"  # min(6.64 x Gamma(2.5, 2) pdf at d in mm, 1)
 
 
 class FieldShape(StrEnum):
     """A positioned sensor's field (see SimConfig.sensor_field)."""
 
-    CONE = "cone"
-    TRIANGLE = "triangle"
+    cone = "cone"
+    triangle = "triangle"
 
 
 class Sensing(StrEnum):
     """How an object in a field is measured: its exact nearest point, or the original's rule."""
 
-    EXACT = "exact"
-    ORIGINAL = "original"
+    exact = "exact"
+    original = "original"
 
 
 class BottomResponse(StrEnum):
     """The bottom sensor's reading (see SimConfig.bottom_response)."""
 
-    STEP = "step"
-    GAMMA = "gamma"
+    step = "step"
+    gamma = "gamma"
 
 
 @dataclass
@@ -86,16 +87,16 @@ class SimConfig:
 
     # ---- Sensors (section 4.1.4, table 4; facts sheet section (c)). Today's values are the defaults; the
     # presets conf/world/report.yaml and conf/world/original.yaml set the original's.
-    #: IR range, m. The report quotes 30 cm as the TCRT5000's upper bound (today's default). The original
-    #: used 0.2 m (its curve reads ~0 beyond 2 cm anyway); both presets: 0.2. Facts sheet (c), "IR proximity".
+    #: IR range, m. The report quotes 30 cm as the TCRT5000's upper bound (today's default). The original used
+    #: 0.2 m (its curve reads ~0 beyond 2 cm anyway); both presets: 0.2. Facts sheet (c), "IR proximity".
     ir_range: float = 0.30
     #: IR field of view, rad. Not in the report: today 60 degrees. The original's 0.2 rad (11.5 degrees, "a
     #: guess" in its code) is not a bug: both presets use it. Facts sheet (c), "IR proximity".
     ir_fov: float = math.radians(60.0)
-    #: IR response to the nearest distance d (metres). LINEAR (today): 1 - d / ir_range. GAMMA (the
-    #: original, both presets): min(6.64 x Gamma(shape 2.5, scale 2) pdf at d in mm, 1): 0 at contact, 0.54
-    #: at 1 mm, 1.0 at 3 mm, 0.19 at 10 mm, ~0 beyond 15 mm. Facts sheet (c), "IR proximity".
-    ir_response: Response = Response.LINEAR
+    #: IR response to the nearest distance d (metres). ``linear`` (today): 1 - d / ir_range. ``gamma`` (the
+    #: original, both presets): min(6.64 x Gamma(shape 2.5, scale 2) pdf at d in mm, 1): 0 at contact, 0.54 at
+    #: 1 mm, 1.0 at 3 mm, 0.19 at 10 mm, ~0 beyond 15 mm. Facts sheet (c), "IR proximity".
+    ir_response: Response = Response.linear
     #: Ultrasonic range, m: 4 m in the report (Khepera III manual), today and the original.
     ultrasonic_range: float = 4.0
     #: Ultrasonic field of view, rad. Not in the report: today 55 degrees; the original 1.22 rad (70 degrees),
@@ -103,48 +104,51 @@ class SimConfig:
     ultrasonic_fov: float = math.radians(55.0)
     #: Below this distance the ultrasonic sensor sees an object but not its distance (section 4.1.4: 20 cm).
     ultrasonic_blind: float = 0.20
-    #: Ultrasonic response. LINEAR (today): 1 - max(d, blind) / range, 0.95 inside the blind distance.
-    #: SPAN (the original, both presets): 1.0 inside it, 1 - (d - blind) / (range - blind) beyond.
-    #: Facts sheet (c), "Ultrasonic".
-    ultrasonic_response: Response = Response.LINEAR
-    #: Shape of every positioned sensor's field. CONE (today; the original's code from 2014-12-06, after the
-    #: report; the report preset): a sector of radius range. TRIANGLE (the original at the report's commit):
-    #: apex on the rim at the bearing, axis at bearing + orientation, far corners at range x (cos, +-sin)(fov
-    #: / 2), so its reach along the axis is range x cos(fov / 2) (3.28 m for the ultrasonic). Which objects
-    #: are in the field follows this shape under either reading rule. Facts sheet (c), "Field geometry".
-    sensor_field: FieldShape = FieldShape.CONE
-    #: How a resource (square) in the field is measured. EXACT (today, report preset): its nearest point in
-    #: the field. ORIGINAL: three rays from the apex, the axis (length range) and, only if that misses, the
-    #: left then the right edge (to range x (1, +-tan(fov / 2)) in the sensor's frame); the distance is the
-    #: hit fraction x range, so an edge hit reads cos(fov / 2) nearer than it is (0.82 x for the
-    #: ultrasonic); a square in the field that no ray hits is not seen, unless the apex is inside it.
-    #: Facts sheet (c), "Distance computation".
-    resource_sensing: Sensing = Sensing.EXACT
-    #: How another robot (circle) in the field is measured. EXACT: its nearest point in the field.
-    #: ORIGINAL: |centre| - r when the centre is between the edge lines; otherwise the point where the edge
-    #: line it crosses leaves the circle (the far one of the two crossings), which overstates the distance
-    #: by up to the chord. A circle counts as "between" by a vertical test at the centre's axial distance.
-    #: Facts sheet (c), "Distance computation".
-    robot_sensing: Sensing = Sensing.EXACT
-    #: How a wall in the field is measured. EXACT: its nearest point in the field. ORIGINAL: the original's
-    #: line arithmetic: a wall square to the axis (or along it) gives the distance to its nearest point in the
-    #: wedge; any other wall gives the distance to the wall's point at lateral offset +-tan(fov / 2) metres
-    #: in the sensor's frame (or a wall end), picked by a perpendicular-foot test that mixes the sensor's
-    #: world position into its own frame, so it can read metres off (e.g. 0.82 m for a wall 0.35 m ahead
-    #: at a 0.1 rad slant, a negative ultrasonic reading beyond 4 m). Facts sheet (c), "Distance computation"
-    #: ("walls have their own line maths"; AgentSensor.senseEdgeFixture at the report's commit).
-    wall_sensing: Sensing = Sensing.EXACT
-    #: Bottom sensor: how far ahead of the robot's centre it looks at the floor, m. Today 0 (the centre);
-    #: the original (both presets) 0.95 r = 0.1425 m. Facts sheet (c), "Bottom sensor".
+    #: Ultrasonic response. ``linear`` (today): 1 - max(d, blind) / range, 0.95 inside the blind distance.
+    #: ``span`` (the original, both presets): 1.0 inside it, 1 - (d - blind) / (range - blind) beyond. Facts
+    #: sheet (c), "Ultrasonic".
+    ultrasonic_response: Response = Response.linear
+    #: Shape of every positioned sensor's field. ``cone`` (today; the original's code from 2014-12-06, after
+    #: the report; the report preset): a sector of radius range. ``triangle`` (the original at the report's
+    #: commit): apex on the rim at the bearing, axis at bearing + orientation, far corners at range x (cos,
+    #: +-sin)(fov / 2), so its reach along the axis is range x cos(fov / 2) (3.28 m for the ultrasonic). Which
+    #: objects are in the field follows this shape under either reading rule. Facts sheet (c), "Field
+    #: geometry".
+    sensor_field: FieldShape = FieldShape.cone
+    #: How a resource (square) in the field is measured. ``exact`` (today, report preset): its nearest point
+    #: in the field. ``original``: three rays from the apex, the axis (length range) and, only if that misses,
+    #: the left then the right edge (to range x (1, +-tan(fov / 2)) in the sensor's frame); the distance is
+    #: the hit fraction x range, so an edge hit reads cos(fov / 2) nearer than it is (0.82 x for the
+    #: ultrasonic); a square in the field that no ray hits is not seen, unless the apex is inside it. Facts
+    #: sheet (c), "Distance computation".
+    resource_sensing: Sensing = Sensing.exact
+    #: How another robot (circle) in the field is measured. ``exact``: its nearest point in the field.
+    #: ``original``: |centre| - r when the centre is between the edge lines; otherwise the point where the
+    #: edge line it crosses leaves the circle (the far one of the two crossings), which overstates the
+    #: distance by up to the chord. A circle counts as "between" by a vertical test at the centre's axial
+    #: distance. Facts sheet (c), "Distance computation".
+    robot_sensing: Sensing = Sensing.exact
+    #: How a wall in the field is measured. ``exact``: its nearest point in the field. ``original``: the
+    #: original's line arithmetic: a wall square to the axis (or along it) gives the distance to its nearest
+    #: point in the wedge; any other wall gives the distance to the wall's point at lateral offset +-tan(fov /
+    #: 2) metres in the sensor's frame (or a wall end), picked by a perpendicular-foot test that mixes the
+    #: sensor's world position into its own frame, so it can read metres off (e.g. 0.82 m for a wall 0.35 m
+    #: ahead at a 0.1 rad slant, a negative ultrasonic reading beyond 4 m). Facts sheet (c), "Distance
+    #: computation" ("walls have their own line maths"; AgentSensor.senseEdgeFixture at the report's commit).
+    wall_sensing: Sensing = Sensing.exact
+    #: Bottom sensor: how far ahead of the robot's centre it looks at the floor, m. Today 0 (the centre); the
+    #: original (both presets) 0.95 r = 0.1425 m. Facts sheet (c), "Bottom sensor".
     bottom_offset: float = 0.0
-    #: Bottom sensor response. STEP (today): 1 if its point is over the target area, else 0. GAMMA (the
-    #: original, both presets): the IR's Gamma curve at (distance from its point to the area + bottom_height),
-    #: 1.0 over the area, 0.43 at 5 mm and 0.08 at 10 mm outside, 0 beyond bottom_radius. Facts sheet (c).
-    bottom_response: BottomResponse = BottomResponse.STEP
-    #: GAMMA only: radius of the bottom sensor's circular field, m (0.05 in the original): no reading beyond.
+    #: Bottom sensor response. ``step`` (today): 1 if its point is over the target area, else 0. ``gamma``
+    #: (the original, both presets): the IR's Gamma curve at (distance from its point to the area +
+    #: bottom_height), 1.0 over the area, 0.43 at 5 mm and 0.08 at 10 mm outside, 0 beyond bottom_radius.
+    #: Facts sheet (c).
+    bottom_response: BottomResponse = BottomResponse.step
+    #: ``gamma`` only: radius of the bottom sensor's circular field, m (0.05 in the original): no reading
+    #: beyond.
     bottom_radius: float = 0.05
-    #: GAMMA only: the sensor's height above the floor, m (0.0025 in the original: the curve peaks over the
-    #: area).
+    #: ``gamma`` only: the sensor's height above the floor, m (0.0025 in the original: the curve peaks over
+    #: the area).
     bottom_height: float = 0.0025
 
     #: Section 4.1.5's guidance heuristic on or off (off: robots only push, e.g. for calibration).
@@ -204,12 +208,12 @@ class SimConfig:
         # Table 4: field of view in (0, pi].
         check_number("ir_fov", self.ir_fov, low=0.0, high=math.pi, low_open=True)
         check_number("ultrasonic_fov", self.ultrasonic_fov, low=0.0, high=math.pi, low_open=True)
-        # SPAN divides by range - blind.
-        span = self.ultrasonic_response is Response.SPAN
+        # ``span`` divides by range - blind.
+        span = self.ultrasonic_response is Response.span
         check_number(
             "ultrasonic_blind", self.ultrasonic_blind, low=0.0, high=self.ultrasonic_range, high_open=span
         )
-        if self.sensor_field is FieldShape.TRIANGLE:  # the far corners need tan(fov / 2) finite
+        if self.sensor_field is FieldShape.triangle:  # the far corners need tan(fov / 2) finite
             check_number("ir_fov", self.ir_fov, high=math.pi, high_open=True)
             check_number("ultrasonic_fov", self.ultrasonic_fov, high=math.pi, high_open=True)
         check_number("bottom_offset", self.bottom_offset, low=0.0, high=self.robot_radius)

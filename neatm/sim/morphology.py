@@ -123,6 +123,15 @@ KHEPERA = Morphology(
     name="khepera",
 )
 
+#: The Khepera morphology the original code ran (facts sheet (c), "Khepera morphology": its
+#: KheperaIIIMorphology at the report's commit): IR at +-40 degrees, ultrasonic at 0 and +-90, all facing
+#: outward, plus the bottom sensor: 6 inputs in the order [bottom, IR +40, IR -40, US 0, US +90, US -90].
+#: The 180-degree IR that the report lists was never switched on in any commit.
+KHEPERA_ORIGINAL = Morphology(
+    tuple(s for s in KHEPERA.sensors if s.bearing != math.pi),
+    name="khepera-original",
+)
+
 #: NEAT-M's starting morphology. The report says only "identical and minimal" (section 3.2); neatm's
 #: documented choice: the bottom sensor plus one IR and one ultrasonic sensor facing forward.
 MINIMAL = Morphology(
@@ -130,11 +139,11 @@ MINIMAL = Morphology(
     name="minimal",
 )
 
-NAMED = {m.name: m for m in (KHEPERA, MINIMAL)}
+NAMED = {m.name: m for m in (KHEPERA, KHEPERA_ORIGINAL, MINIMAL)}
 
 
 def get_morphology(name_or_path: str | Path) -> Morphology:
-    """A named morphology (``khepera``, ``minimal``) or one loaded from a JSON file."""
+    """A named morphology (``khepera``, ``khepera-original``, ``minimal``) or one loaded from a JSON file."""
     if isinstance(name_or_path, str) and name_or_path in NAMED:
         return NAMED[name_or_path]
     path = Path(name_or_path)

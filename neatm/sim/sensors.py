@@ -28,7 +28,7 @@ GAMMA_SHAPE, GAMMA_SCALE_MM, GAMMA_GAIN = 2.5, 2.0, 6.64
 _GAMMA_FACTOR = GAMMA_GAIN / (math.gamma(GAMMA_SHAPE) * GAMMA_SCALE_MM**GAMMA_SHAPE)
 #: The original's test for a wall square to (or along) a sensor's axis, metres (its Utils.EPSILON).
 _WALL_EPS = 1e-6
-_RESPONSE_CODE = {Response.LINEAR: 0.0, Response.SPAN: 1.0, Response.GAMMA: 2.0}
+_RESPONSE_CODE = {Response.linear: 0.0, Response.span: 1.0, Response.gamma: 2.0}
 
 
 @njit(cache=True)
@@ -183,7 +183,7 @@ def _circle_original(ax, ay, dx, dy, tan_half, cx, cy, rad):
     slope = -tan_half if w < -edge else tan_half  # the crossed edge line: lateral = slope x axial
     b, k = u + slope * w, 1.0 + slope * slope
     x = (b + math.sqrt(max(b * b - k * (u * u + w * w - rad * rad), 0.0))) / k
-    return x * math.sqrt(k)
+    return abs(x) * math.sqrt(k)
 
 
 @njit(cache=True, inline="always")
@@ -255,6 +255,36 @@ def _wall(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, k, size,
     return best
 
 
+@njit(cache=True, inline="always")
+def _wall_in_field(ax, ay, dx, dy, n1x, n1y, n2x, n2y, rng, far, k, size):
+    """Whether wall k, the segment along the arena's side (not the half-plane beyond it), meets the field:
+    the segment clipped to the edge lines' inner sides (and the triangle's far edge) comes within range."""
+    p1x, p1y = _WALL_NORMALS[k, 3] * size - ax, _WALL_NORMALS[k, 4] * size - ay
+    ex, ey = _WALL_NORMALS[k, 5] * size - ax - p1x, _WALL_NORMALS[k, 6] * size - ay - p1y
+    lo, hi = 0.0, 1.0  # the segment's points p1 + t e, relative to the apex
+    for i in range(3):
+        if i == 0:
+            nx, ny, offset = n1x, n1y, 0.0
+        elif i == 1:
+            nx, ny, offset = n2x, n2y, 0.0
+        elif far < np.inf:
+            nx, ny, offset = -dx, -dy, -far
+        else:
+            break
+        start, rate = nx * p1x + ny * p1y - offset, nx * ex + ny * ey  # inside: start + t rate >= 0
+        if abs(rate) < _EPS:
+            if start < 0.0:
+                return False
+        elif rate > 0.0:
+            lo = max(lo, -start / rate)
+        else:
+            hi = min(hi, -start / rate)
+    if lo > hi:
+        return False
+    t = min(max(-(p1x * ex + p1y * ey) / (ex * ex + ey * ey), lo), hi)
+    return math.hypot(p1x + t * ex, p1y + t * ey) <= rng
+
+
 #: The four walls: outward normal (x, y), offset / arena size, and the wall's two ends / arena size.
 _WALL_NORMALS = np.array(
     [
@@ -278,7 +308,7 @@ def sensor_model(sensor: Sensor, sim: SimConfig) -> tuple[float, float, float, f
 
 def field_outline(bearing, orientation, reach, fov, sim: SimConfig) -> list[tuple[float, float]] | None:
     """The triangle's corners (apex, left, right) in the robot's frame, or None for a cone: for drawing."""
-    if sim.sensor_field is not FieldShape.TRIANGLE:
+    if sim.sensor_field is not FieldShape.triangle:
         return None
     r, axis, half = sim.robot_radius, bearing + orientation, fov / 2
     ax, ay = r * math.cos(bearing), r * math.sin(bearing)
@@ -312,9 +342,9 @@ def cone_table(sensors) -> np.ndarray:
 def sense_options(sim: SimConfig) -> tuple:
     """The kernel's arguments after ``cones`` that come from the SimConfig, in order."""
     return (
-        sim.robot_radius, sim.arena_size, sim.target_depth, sim.sensor_field is FieldShape.TRIANGLE,
-        sim.resource_sensing is Sensing.ORIGINAL, sim.robot_sensing is Sensing.ORIGINAL,
-        sim.wall_sensing is Sensing.ORIGINAL, sim.bottom_offset, sim.bottom_response is BottomResponse.GAMMA,
+        sim.robot_radius, sim.arena_size, sim.target_depth, sim.sensor_field is FieldShape.triangle,
+        sim.resource_sensing is Sensing.original, sim.robot_sensing is Sensing.original,
+        sim.wall_sensing is Sensing.original, sim.bottom_offset, sim.bottom_response is BottomResponse.gamma,
         sim.bottom_radius, sim.bottom_height,
     )  # fmt: skip
 
@@ -411,16 +441,18 @@ def sense(
                 # every object is read exactly, the nearest distance so far (the reading is the minimum).
                 bound = rng * (1.0 + 1e-12)
                 nearest = np.inf
-                for k in range(4):
-                    d = _wall(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, k, arena, bound)
-                    if d < bound:
-                        if original_walls:
-                            d = _wall_original(ax, ay, dx, dy, tan_half, k, arena)
-                        elif exact:
-                            bound = d
-                        nearest = min(nearest, d)
                 # Inward normals of the two edge lines: an object wholly outside either is not seen.
                 n1x, n1y, n2x, n2y = e1y, -e1x, -e2y, e2x
+                for k in range(4):
+                    if original_walls:
+                        if _wall_in_field(ax, ay, dx, dy, n1x, n1y, n2x, n2y, rng, far, k, arena):
+                            nearest = min(nearest, _wall_original(ax, ay, dx, dy, tan_half, k, arena))
+                        continue
+                    d = _wall(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, k, arena, bound)
+                    if d < bound:
+                        nearest = min(nearest, d)
+                        if exact:
+                            bound = d
                 for i in range(n_near):
                     if near_bound[i] >= bound:
                         break

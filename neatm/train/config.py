@@ -30,16 +30,19 @@ class ConfigError(ValueError):
 
 @dataclass
 class MorphologyChoice:
-    #: ``khepera``, ``minimal`` or the path of a morphology JSON file. The fixed morphology of ``neat``,
-    #: the starting one of ``neatm`` (conf/method/neatm.yaml passes it to ``morph.start_morphology``).
-    #: Mandatory (conf/morphology/*.yaml set it), so ``morphology=file`` without a path is refused.
+    #: ``khepera``, ``khepera-original``, ``minimal`` or a morphology JSON file. The fixed morphology of
+    #: ``neat``, the starting one of ``neatm`` (conf/method/neatm.yaml passes it to
+    #: ``morph.start_morphology``). Mandatory (conf/morphology/*.yaml set it), so ``morphology=file``
+    #: without a path is refused.
     name: str = MISSING
 
     def __post_init__(self) -> None:
         # MISSING passes here: OmegaConf builds the schema from a default instance, and refuses a
         # still-missing name itself when the config becomes an object.
         if not self.name.strip():
-            raise ValueError("morphology.name must be khepera, minimal or a morphology JSON file")
+            raise ValueError(
+                "morphology.name must be khepera, khepera-original, minimal or a morphology JSON file"
+            )
 
 
 @dataclass

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
+from omegaconf import OmegaConf
 
 from neatm.sim import KHEPERA, Morphology, SimConfig, TaskConfig, WorldBatch
 
@@ -33,3 +36,12 @@ def drive(batch: WorldBatch, wheels, steps: int) -> None:
     for _ in range(steps):
         batch.act(commands)
         batch.step()
+
+
+CONF = Path(__file__).resolve().parents[2] / "conf"
+
+
+def preset(name: str, **overrides) -> SimConfig:
+    """The SimConfig of a ``world`` preset (conf/world/NAME.yaml), as a training run composes it."""
+    node = OmegaConf.merge(OmegaConf.structured(SimConfig), OmegaConf.load(CONF / "world" / f"{name}.yaml"))
+    return OmegaConf.to_object(OmegaConf.merge(node, overrides))

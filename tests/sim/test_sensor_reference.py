@@ -1,0 +1,68 @@
+"""The compiled sensor kernel against the naive reference (benchmarks/naive_sensing.py: pymunk queries
+robot by robot, scipy's Gamma pdf) under every field shape and reading rule (facts sheet section (c))."""
+
+import importlib.util
+import math
+from pathlib import Path
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from neatm.sim import KHEPERA, Morphology, Sensor, SensorType, SimConfig
+
+from ._sim_scenes import preset, scene
+
+_spec = importlib.util.spec_from_file_location(
+    "naive_sensing", Path(__file__).resolve().parents[2] / "benchmarks" / "naive_sensing.py"
+)
+naive = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(naive)
+
+#: Fields pointing every way, a wide ultrasonic one sideways from the rim, so that scenes reach walls.
+WIDE = Morphology(
+    (
+        *KHEPERA.sensors,
+        Sensor(SensorType.ULTRASONIC, 2.5, -0.7),
+        Sensor(SensorType.IR, -2.0, 0.4),
+    ),
+    name="wide",
+)
+CONFIGS = {
+    "today": SimConfig(),
+    "report": preset("report"),
+    "original": preset("original"),
+    "triangle-exact": preset("report", sensor_field="triangle"),
+    "cone-original-rules": preset("original", sensor_field="cone"),
+    "today-fields-original-rules": SimConfig(
+        resource_sensing="original", robot_sensing="original", wall_sensing="original"
+    ),
+}
+
+poses = st.tuples(st.floats(-1.8, 1.8), st.floats(-1.8, 1.8), st.floats(-math.pi, math.pi))
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.sampled_from(sorted(CONFIGS)),
+    st.tuples(st.floats(0.4, 19.6), st.floats(0.4, 19.6)),
+    st.lists(poses, min_size=2, max_size=7),
+    st.lists(poses, min_size=1, max_size=5),
+)
+def test_kernel_matches_the_naive_reference(name, centre, robots, resources):
+    """Robots and resources scattered round a point (overlaps and walls included): every reading of every
+    robot equals the reference's, under today's fields, each preset and the mixed switches."""
+    sim = CONFIGS[name]
+    # A small spread per object keeps hypothesis's favourite zeros from stacking robots exactly (an apex
+    # exactly on another robot's rim is a measure-zero tie that the two sides may break differently).
+    c = np.array([*centre, 0.0])
+    spread = np.array([0.0131, 0.0077, 0.0])
+    robots = np.array(robots) + c + spread * np.arange(len(robots))[:, None]
+    robots = np.clip(robots, [0.16, 0.16, -math.pi], [19.84, 19.84, math.pi])
+    squares = np.clip(np.array(resources) + c - spread * np.arange(len(resources))[:, None], 0.3, 19.7)
+    sizes = sorted(((i % 3) for i in range(len(squares))), reverse=True)
+    batch = scene(robots.tolist(), squares.tolist(), sizes=sizes, sim=sim, morphology=WIDE)
+    kernel = batch.observe()[0]
+    naive.isolate_robots(batch.worlds[0])
+    reference = naive.pymunk_observe(batch.worlds[0].space, batch.robots[0], WIDE, sim)
+    np.testing.assert_allclose(kernel, reference, atol=2e-4)
