@@ -213,7 +213,8 @@ class SimConfig:
         check_number(
             "ultrasonic_blind", self.ultrasonic_blind, low=0.0, high=self.ultrasonic_range, high_open=span
         )
-        if self.sensor_field is FieldShape.triangle:  # the far corners need tan(fov / 2) finite
+        originals = (self.resource_sensing, self.robot_sensing, self.wall_sensing)
+        if self.sensor_field is FieldShape.triangle or Sensing.original in originals:  # tan(fov / 2) finite
             check_number("ir_fov", self.ir_fov, high=math.pi, high_open=True)
             check_number("ultrasonic_fov", self.ultrasonic_fov, high=math.pi, high_open=True)
         check_number("bottom_offset", self.bottom_offset, low=0.0, high=self.robot_radius)

@@ -71,3 +71,31 @@ def test_configs_are_omegaconf_structured():
     with pytest.raises(ValueError, match="ir_fov"):
         OmegaConf.to_object(cfg)
     assert math.isclose(OmegaConf.structured(SimConfig).ultrasonic_fov, math.radians(55))
+
+
+def test_sensor_switches_are_checked():
+    """The sensor switches (facts sheet (c)) take their names as strings, and refuse others by field."""
+    sim = SimConfig(sensor_field="triangle", resource_sensing="original", ir_response="gamma")
+    assert (sim.sensor_field, sim.resource_sensing, sim.ir_response) == ("triangle", "original", "gamma")
+    with pytest.raises(ValueError, match="sensor_field must be one of"):
+        SimConfig(sensor_field="sphere")
+    with pytest.raises(ValueError, match="ultrasonic_response"):
+        SimConfig(ultrasonic_response="log")
+    # The triangle and the original's rules need tan(fov / 2): a field of view below pi.
+    with pytest.raises(ValueError, match="ultrasonic_fov"):
+        SimConfig(sensor_field="triangle", ultrasonic_fov=math.pi)
+    with pytest.raises(ValueError, match="ir_fov"):
+        SimConfig(wall_sensing="original", ir_fov=math.pi)
+    SimConfig(ir_fov=math.pi)  # an exact cone may be a half-plane
+    with pytest.raises(ValueError, match="bottom_offset"):
+        SimConfig(bottom_offset=0.2)  # beyond the rim
+    with pytest.raises(ValueError, match="ultrasonic_blind"):
+        SimConfig(ultrasonic_response="span", ultrasonic_blind=4.0)  # span divides by range - blind
+
+
+def test_sensor_switches_compose_from_yaml():
+    node = OmegaConf.merge(
+        OmegaConf.structured(SimConfig), {"sensor_field": "triangle", "ir_response": "gamma"}
+    )
+    sim = OmegaConf.to_object(node)
+    assert sim.sensor_field == "triangle" and sim.ir_response == "gamma"

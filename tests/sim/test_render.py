@@ -72,3 +72,26 @@ def test_replay_command_line(tmp_path, capsys):
 def test_replay_refuses_bad_arguments(argv, tmp_path):
     with pytest.raises(SystemExit):
         main([*argv, "--steps", "1"])
+
+
+def test_fields_drawn_as_the_sim_shapes_them():
+    """Cones or the original's triangles (facts sheet (c)): 3.5 m out along an ultrasonic axis lies inside
+    the 4 m cone but beyond the triangle's 3.28 m reach; just beside the apex both are drawn."""
+    from neatm.sim import Morphology, Sensor, SensorType
+
+    from ._sim_scenes import scene
+
+    us = Morphology((Sensor(SensorType.ULTRASONIC, 0.0),), name="us")
+    frames = {}
+    for shape in ("cone", "triangle"):
+        sim = SimConfig(sensor_field=shape, ultrasonic_fov=1.22)
+        batch = scene([[5.0, 10.0, 0.0]], [[2.0, 18.0, 0.0]], sim=sim, morphology=us)
+        frames[shape] = np.asarray(render_frame(batch.snapshot(0), sim, scale=20))
+
+    def pixel(frame, x, y):
+        return tuple(int(v) for v in frame[int(round(4 + (20 - y) * 20)), int(round(4 + x * 20))])
+
+    white = (255, 255, 255)
+    assert pixel(frames["cone"], 5.15 + 3.5, 10.0) != white
+    assert pixel(frames["triangle"], 5.15 + 3.5, 10.0) == white
+    assert pixel(frames["cone"], 5.15 + 1.0, 10.0) == pixel(frames["triangle"], 5.15 + 1.0, 10.0) != white

@@ -166,3 +166,17 @@ def test_exact_cone_matches_brute_force(heading, offsets, others):
     else:
         exact = (1 - value) * 4.0
         assert exact <= expected + 1e-6 and exact == pytest.approx(expected, abs=5e-3)
+
+
+def test_khepera_original_morphology():
+    """Facts sheet (c), "Khepera morphology": the original ran 6 inputs, [bottom, IR +40, IR -40, US 0,
+    US +90, US -90]; the report's khepera adds the IR at 180 degrees."""
+    from neatm.sim import KHEPERA, KHEPERA_ORIGINAL, get_morphology
+
+    assert get_morphology("khepera-original") is KHEPERA_ORIGINAL and KHEPERA_ORIGINAL.n_inputs == 6
+    kinds = [(s.type, round(math.degrees(s.bearing)), s.orientation) for s in KHEPERA_ORIGINAL.sensors]
+    assert kinds == [
+        (SensorType.IR, 40, 0.0), (SensorType.IR, -40, 0.0), (SensorType.ULTRASONIC, 0, 0.0),
+        (SensorType.ULTRASONIC, 90, 0.0), (SensorType.ULTRASONIC, -90, 0.0),
+    ]  # fmt: skip
+    assert KHEPERA.n_inputs == 7 and set(KHEPERA_ORIGINAL.sensors) < set(KHEPERA.sensors)
