@@ -10,6 +10,11 @@ lies in the field, else the first hit along one of the field's two edge rays, el
 point on the far edge; no sampled rays. ``SimConfig.resource_sensing``, ``robot_sensing`` and
 ``wall_sensing`` switch each kind of object to the original's rule instead (facts sheet section (c)).
 Column 0 is the bottom sensor (``SimConfig.bottom_offset``, ``bottom_response``).
+
+Where the original's sensing is not reproduced (all small): JBox2D counts a fixture as in the field when
+it comes within its shapes' skins (0.01 m per polygon), so its fields are up to 2 cm wider; its set of
+fixtures in a field is the one found at the start of the last physics step (one 0.1 s step stale, up to
+6 cm of travel) while distances use the current poses, here both are current; it computes in float32.
 """
 
 from __future__ import annotations
