@@ -1,4 +1,4 @@
-"""Speciation: equation 3, threshold adjustment, first-fit assignment to leaders, offspring shares.
+"""Speciation: equation 3, threshold adjustment, first-fit assignment to leaders, species shares.
 
 Encog's OriginalNEATSpeciation (encog-neat-semantics.md section 5) without its optional quirks 10-12:
 the best species is the one that really holds the best genome, a species whose leader died is dropped
@@ -13,6 +13,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from .allocation import allocate_offspring
 from .config import NEATConfig
 from .genome import Genome
 
@@ -158,43 +159,24 @@ class Speciation:
         self._divide(best_species)
 
     def _divide(self, best_species: int | None) -> None:
-        """D-F: shares (mean fitness), rounded counts, stagnation, then level off to the population size."""
-        cfg, pop = self.config, self.config.population_size
+        """D-F: shares (mean fitness, stagnation penalty), then the offspring counts (``allocation.py``)."""
+        cfg = self.config
         for s in self.species:
             s.share = sum(g.fitness for g in s.members) / len(s.members)
             if cfg.stagnation_penalty > 0 and self._stagnant(s, best_species):
                 s.share *= cfg.stagnation_penalty  # Encog leaves the share whole and drops the species
             s.members.sort(key=_rank_key)
-        total = sum(s.share for s in self.species)
-        keep = []
-        for s in self.species:
-            if total < 1e-13:
-                s.offspring_count = _round(pop / len(self.species))
-                keep.append(s)
-                continue
-            count = _round(s.share / total * pop)
-            is_best = s.id == best_species
-            if is_best and count == 0:
-                count = 1
-            if count == 0 or self._drops(s, best_species):
-                continue
+        counts = allocate_offspring(
+            [s.share for s in self.species],
+            [s.leader.fitness for s in self.species],
+            next((i for i, s in enumerate(self.species) if s.id == best_species), None),
+            [self._drops(s, best_species) for s in self.species],
+            cfg.population_size,
+        )
+        for s, count in zip(self.species, counts, strict=True):
             s.offspring_count = count
-            keep.append(s)
-        if not keep:  # Encog refuses to remove the last species
-            keep = [max(self.species, key=lambda s: s.share)]
-        self.species = keep
-        self.species.sort(key=lambda s: -s.leader.fitness)
-        first = self.species[0]
-        first.offspring_count = max(first.offspring_count, 1)
-        diff = pop - sum(s.offspring_count for s in self.species)
-        for s in reversed(self.species[1:]):
-            if diff >= 0:
-                break
-            take = min(-diff, s.offspring_count)
-            s.offspring_count -= take
-            diff += take
-        first.offspring_count += diff  # what is left over (or still missing) goes to the best species
-        self.species = [s for s in self.species if s.offspring_count > 0]
+        living = [s for s in self.species if s.offspring_count > 0]
+        self.species = sorted(living, key=lambda s: -s.leader.fitness)
 
     def _stagnant(self, s: Species, best_species: int | None) -> bool:
         return s.gens_no_improvement > self.config.stagnation_generations and s.id != best_species
@@ -215,7 +197,3 @@ class Speciation:
         self.next_species_id = int(data["next_species_id"])
         self.species = [Species.from_dict(s, genomes) for s in data["species"]]
 
-
-def _round(x: float) -> int:
-    """Java's Math.round (half up); Python's round() is half to even."""
-    return int(math.floor(x + 0.5))
