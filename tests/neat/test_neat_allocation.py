@@ -12,12 +12,8 @@ from neatm.neat.allocation import allocate_offspring, java_round
 def test_counts_follow_the_shares_with_java_rounding():
     assert java_round(2.5) == 3 and java_round(3.5) == 4 and java_round(-0.5) == 0
     # 25 / 75 of 10 = 2.5 -> 3 and 7.5 -> 8: one too many, taken from the weaker leader's species.
-    assert allocate_offspring(
-        [1.0, 3.0], [1.0, 3.0], best=1, droppable=[False, False], population_size=10
-    ) == [
-        2,
-        8,
-    ]
+    counts = allocate_offspring([1.0, 3.0], [1.0, 3.0], best=1, droppable=[False, False], population_size=10)
+    assert counts == [2, 8]
 
 
 def test_a_stagnant_species_is_dropped_and_its_share_goes_to_the_best():
