@@ -12,7 +12,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from neatm.neat.context import ReproductionContext
+from neatm.neat.context import ReproductionContext, weighted_choice
 from neatm.neat.genome import Genome, LinkGene, NodeGene, NodeType
 from neatm.neat.operators import WeightMutation, sort_links
 from neatm.sim.morphology import Sensor, SensorType
@@ -59,11 +59,9 @@ class SensorPositionMutation:
 
     def __init__(self, config: MorphConfig) -> None:
         self.mutations = [m for m in config.position_mutations if m.probability > 0]
-        p = np.array([m.probability for m in self.mutations], dtype=float)
-        self.probabilities = p / p.sum()
 
     def choose(self, rng: np.random.Generator) -> PositionMutation:
-        return self.mutations[int(rng.choice(len(self.mutations), p=self.probabilities))]
+        return weighted_choice(self.mutations, [m.probability for m in self.mutations], rng)
 
     def __call__(self, parents: Sequence[Genome], ctx: ReproductionContext) -> Genome:
         child = parents[0].copy(ctx.new_genome_id())
@@ -94,8 +92,7 @@ class AddSensor:
         self.density = config.new_sensor_connection_density
         types = [(SensorType(t), p) for t, p in config.new_sensor_types.items() if p > 0]
         self.types = [t for t, _ in types]
-        p = np.array([p for _, p in types], dtype=float)
-        self.type_probabilities = p / p.sum()
+        self.type_probabilities = [p for _, p in types]
         self.weights = {t: WeightMutation(config.new_sensor_weights[t.value]) for t in self.types}
 
     def __call__(self, parents: Sequence[Genome], ctx: ReproductionContext) -> Genome:
@@ -106,7 +103,7 @@ class AddSensor:
         if child.n_inputs >= self.max_sensors:
             return child
         rng = ctx.rng
-        sensor_type = self.types[int(rng.choice(len(self.types), p=self.type_probabilities))]
+        sensor_type = weighted_choice(self.types, self.type_probabilities, rng)
         sensor = Sensor(sensor_type, *random_sensor_position(rng))
         node_id, innovation = ctx.innovations.new_node()
         last_input = max(i for i, n in enumerate(child.nodes) if n.type == NodeType.INPUT)

@@ -2,7 +2,7 @@
 
 from .activation import STEEPENED_SLOPE, activate, steepened_sigmoid
 from .config import AddNodeWeights, NEATConfig, WeightMutationSpec, WeightMutator
-from .context import Operator, ReproductionContext
+from .context import Operator, ReproductionContext, weighted_choice
 from .crossover import Crossover
 from .genome import Genome, LinkGene, NodeGene, NodeType
 from .innovation import InnovationTable
@@ -64,4 +64,5 @@ __all__ = [
     "neat_distance",
     "save_genome",
     "steepened_sigmoid",
+    "weighted_choice",
 ]

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import AddNodeWeights, NEATConfig, WeightMutationSpec, WeightMutator
-from .context import Operator, ReproductionContext
+from .context import Operator, ReproductionContext, weighted_choice
 from .crossover import Crossover
 from .genome import Genome, LinkGene, NodeGene, NodeType
 
@@ -105,8 +105,7 @@ class WeightMutation:
         if not specs:
             raise ValueError("WeightMutation needs at least one sub-operator with probability > 0")
         self.choices = [(selector_for(s), mutator_for(s)) for s in specs]
-        p = np.array([s.probability for s in specs], dtype=float)
-        self.probabilities = p / p.sum()
+        self.probabilities = [s.probability for s in specs]
 
     @classmethod
     def from_config(cls, config: NEATConfig) -> WeightMutation:
@@ -114,7 +113,7 @@ class WeightMutation:
 
     def mutate(self, links: Sequence[LinkGene], rng: np.random.Generator, weight_range: float) -> None:
         """Apply one drawn sub-operator to (a selection of) ``links`` in place."""
-        selector, mutator = self.choices[int(rng.choice(len(self.choices), p=self.probabilities))]
+        selector, mutator = weighted_choice(self.choices, self.probabilities, rng)
         mutator(selector(links, rng), rng, weight_range)
 
     def __call__(self, parents: Sequence[Genome], ctx: ReproductionContext) -> Genome:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from .context import Operator, ReproductionContext
+from .context import Operator, ReproductionContext, weighted_choice
 from .genome import Genome
 from .speciation import Species
 
@@ -37,7 +37,7 @@ class Reproduction:
         if sum(p for p, _ in ops) <= 0:
             raise ValueError("operator probabilities must not all be 0")
         self.operators = ops
-        self.mutations = [(p, op) for p, op in ops if op.n_parents == 1]
+        self.mutations = [(p, op) for p, op in ops if op.n_parents == 1 and p > 0]
 
     def next_generation(
         self, species: Sequence[Species], best: Genome, ctx: ReproductionContext
@@ -66,11 +66,9 @@ class Reproduction:
 
     def child(self, s: Species, species: Sequence[Species], ctx: ReproductionContext) -> Genome:
         rng, cfg = ctx.rng, ctx.config
-        allowed = [(p, op) for p, op in self.operators if op.n_parents <= len(s.members)]
-        for _ in range(MAX_CHILD_ATTEMPTS):
+        allowed = [(p, op) for p, op in self.operators if op.n_parents <= len(s.members) and p > 0]
+        for _ in range(MAX_CHILD_ATTEMPTS if allowed else 0):
             op = _draw(allowed, rng)
-            if op is None:
-                break
             parents = [truncation_select(s, cfg.survival_rate, rng)]
             while len(parents) < op.n_parents:
                 mate = self._mate(s, species, parents, ctx)
@@ -84,10 +82,9 @@ class Reproduction:
                 op.n_parents > 1
                 and cfg.crossover_mutation_prob > 0
                 and rng.random() < cfg.crossover_mutation_prob
+                and self.mutations
             ):
-                mutation = _draw(self.mutations, rng)
-                if mutation is not None:
-                    child = mutation([child], ctx)
+                child = _draw(self.mutations, rng)([child], ctx)
             child.birth_generation = ctx.generation
             child.fitness = child.adjusted_fitness = math.nan
             child.species_id = None
@@ -109,14 +106,5 @@ class Reproduction:
         return None
 
 
-def _draw(choices: Sequence[tuple[float, Operator]], rng) -> Operator | None:
-    """Roulette over the raw probabilities (normalised by their sum); None if they sum to 0."""
-    total = sum(p for p, _ in choices)
-    if total <= 0:
-        return None
-    u = rng.random() * total
-    for p, op in choices:
-        u -= p
-        if u < 0:
-            return op
-    return next(op for p, op in reversed(choices) if p > 0)
+def _draw(choices: Sequence[tuple[float, Operator]], rng) -> Operator:
+    return weighted_choice([op for _, op in choices], [p for p, _ in choices], rng)

@@ -196,4 +196,3 @@ class Speciation:
         self.threshold = float(data["threshold"])
         self.next_species_id = int(data["next_species_id"])
         self.species = [Species.from_dict(s, genomes) for s in data["species"]]
-

@@ -26,6 +26,7 @@ from neatm.neat import (
     WeightMutation,
     WeightMutationSpec,
     minimal_genome,
+    weighted_choice,
 )
 
 from .neat_helpers import Ids, assert_valid
@@ -226,3 +227,15 @@ def test_any_operator_sequence_keeps_genomes_valid(seed, steps):
             a, b = ops[step]([a], ctx), a
         assert_valid(a, cfg)
         assert isinstance(a, Genome)
+
+
+def test_weighted_choice_is_numpys_draw_and_never_picks_a_zero_weight():
+    items, weights = ["a", "b", "c", "d"], [0.3, 0.0, 0.5, 0.2]
+    ours, numpys = np.random.default_rng(5), np.random.default_rng(5)
+    p = np.array(weights) / sum(weights)
+    drawn = [weighted_choice(items, weights, ours) for _ in range(500)]
+    assert drawn == [items[int(numpys.choice(4, p=p))] for _ in range(500)]
+    assert ours.bit_generator.state == numpys.bit_generator.state  # one uniform per draw, as numpy's
+    assert "b" not in drawn and set(drawn) == {"a", "c", "d"}
+    with pytest.raises(ValueError, match="not all 0"):
+        weighted_choice(items, [0.0] * 4, ours)
