@@ -32,7 +32,7 @@ class Checkpoint:
     generation: int
     #: The run's TrainConfig as plain values.
     config: dict[str, Any]
-    #: The population state, in the NEAT core's save format.
+    #: The population state, in the NEAT core's save format without its NEAT config (``config.neat`` is it).
     population: dict[str, Any]
     #: One metrics dict per completed generation (index = generation).
     history: list[dict[str, float]] = field(default_factory=list)

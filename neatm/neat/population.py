@@ -71,7 +71,14 @@ class Population:
             raise ValueError("seed_genome must have no hidden nodes (its links are drawn afresh)")
         if not seed_genome.nodes or seed_genome.nodes[0].type != NodeType.BIAS:
             raise ValueError("seed_genome must start with its bias node")
-        self._setup(config, n_inputs, n_outputs, operators, distance, payload_codec)
+        self.config = config
+        self.n_inputs, self.n_outputs = int(n_inputs), int(n_outputs)
+        self.operators = list(default_operators(config) if operators is None else operators)
+        self.reproduction = Reproduction(self.operators)
+        self.distance = distance if distance is not None else partial(neat_distance, config=config)
+        self.speciation = Speciation(config, self.distance)
+        self.payload_codec = payload_codec
+        self._asked: list[Genome] | None = None
         self.rng = np.random.default_rng(seed)
         if not isinstance(self.rng.bit_generator, np.random.PCG64):
             raise ValueError("seed: a Generator must use PCG64 (its state is saved with the population)")
@@ -82,16 +89,6 @@ class Population:
         self._evaluated = False
         self._next_genome_id = 0
         self.genomes = [self._initial_genome(template) for _ in range(config.population_size)]
-
-    def _setup(self, config, n_inputs, n_outputs, operators, distance, payload_codec) -> None:
-        self.config = config
-        self.n_inputs, self.n_outputs = int(n_inputs), int(n_outputs)
-        self.operators = list(default_operators(config) if operators is None else operators)
-        self.reproduction = Reproduction(self.operators)
-        self.distance = distance if distance is not None else partial(neat_distance, config=config)
-        self.speciation = Speciation(config, self.distance)
-        self.payload_codec = payload_codec
-        self._asked: list[Genome] | None = None
 
     def _new_genome_id(self) -> int:
         self._next_genome_id += 1
@@ -175,31 +172,27 @@ class Population:
 
     # --- persistence ---
 
-    def state_dict(self) -> dict[str, Any]:
-        pool: dict[int, Genome] = {}
-        for g in self.genomes:
-            pool[g.id] = g
+    def genome_pool(self) -> dict[int, Genome]:
+        """Every genome the state refers to (population, species leaders and members, the best), by id."""
+        pool: dict[int, Genome] = {g.id: g for g in self.genomes}
         for s in self.species:
             for g in [s.leader, *s.members]:
                 pool.setdefault(g.id, g)
         if self.best is not None:
             pool.setdefault(self.best.id, self.best)
-        return {
-            "format": POPULATION_FORMAT,
-            "version": VERSION,
-            "config": self.config.to_dict(),
-            "n_inputs": self.n_inputs,
-            "n_outputs": self.n_outputs,
-            "generation": self.generation,
-            "evaluated": self._evaluated,
-            "next_genome_id": self._next_genome_id,
-            "rng": self.rng.bit_generator.state,
-            "innovations": self.innovations.to_dict(),
-            "speciation": self.speciation.to_dict(),
-            "genomes": [genome_to_dict(g, self.payload_codec) for g in pool.values()],
-            "population": [g.id for g in self.genomes],
-            "best": None if self.best is None else self.best.id,
-        }
+        return pool
+
+    def state_dict(self, include_config: bool = True) -> dict[str, Any]:
+        """The whole state as JSON values; ``include_config=False`` leaves the NEAT config out for a
+        container that stores it already (a training checkpoint), to be passed to ``from_state``."""
+        data: dict[str, Any] = {"format": POPULATION_FORMAT, "version": VERSION}
+        if include_config:
+            data["config"] = self.config.to_dict()
+        data.update(n_inputs=self.n_inputs, n_outputs=self.n_outputs)
+        data["genomes"] = [genome_to_dict(g, self.payload_codec) for g in self.genome_pool().values()]
+        for key, (attribute, dump, _) in SAVED.items():
+            data[key] = dump(getattr(self, attribute))
+        return data
 
     def save(self, path: str | Path) -> None:
         """Write the whole state to a versioned JSON file (atomically)."""
@@ -212,42 +205,51 @@ class Population:
         operators: Sequence[tuple[float, Operator]] | None = None,
         distance: Distance | None = None,
         payload_codec: PayloadCodec | None = None,
+        config: NEATConfig | None = None,
     ) -> Population:
-        """Rebuild from ``state_dict()``; operators, distance and codec are code, so pass the same ones."""
+        """Rebuild from ``state_dict()``; operators, distance and codec are code, so pass the same ones.
+
+        ``config`` is the NEAT config of a state saved without one; given with a state that has one, the
+        two must agree.
+        """
         if data.get("format") != POPULATION_FORMAT or data.get("version") != VERSION:
             raise PopulationFileError(f"not a {POPULATION_FORMAT} v{VERSION} state: {data.get('format')!r}")
+        if "config" in data:
+            try:
+                saved = NEATConfig.from_dict(data["config"])
+            except (TypeError, ValueError) as exc:
+                raise PopulationFileError(f"population config is invalid: {exc}") from None
+            if config is not None and config != saved:
+                raise PopulationFileError(
+                    "population state was saved with a different NEATConfig than the one given"
+                )
+            config = saved
+        elif config is None:
+            raise PopulationFileError("population state has no 'config' and none was given")
         try:
-            config = NEATConfig.from_dict(require(data, "config"))
-        except (TypeError, ValueError) as exc:
-            raise PopulationFileError(f"population config is invalid: {exc}") from None
-        self = cls.__new__(cls)
-        self._setup(
-            config, require(data, "n_inputs"), require(data, "n_outputs"), operators, distance, payload_codec
-        )
-        try:
+            # Built like a new population (so every attribute __init__ sets exists), then overwritten
+            # with the saved state; the throwaway generator only draws the discarded initial genomes.
+            population = cls(
+                config,
+                require(data, "n_inputs"),
+                require(data, "n_outputs"),
+                np.random.default_rng(0),
+                operators,
+                distance,
+                payload_codec=payload_codec,
+            )
             pool = {g.id: g for g in (genome_from_dict(d, payload_codec) for d in require(data, "genomes"))}
-            self.genomes = [pool[int(i)] for i in require(data, "population")]
-            best = require(data, "best")
-            self.best = None if best is None else pool[int(best)]
-            self.speciation.load_state(require(data, "speciation"), pool)
-            self.innovations = InnovationTable.from_dict(require(data, "innovations"))
-            self.generation = int(require(data, "generation"))
-            self._evaluated = bool(require(data, "evaluated"))
-            self._next_genome_id = int(require(data, "next_genome_id"))
-            rng_state = require(data, "rng")
-            if rng_state.get("bit_generator") != "PCG64":
-                raise PopulationFileError(f"rng state is {rng_state.get('bit_generator')!r}, expected PCG64")
-            self.rng = np.random.Generator(np.random.PCG64())
-            self.rng.bit_generator.state = rng_state
+            for key, (attribute, _, load) in SAVED.items():
+                setattr(population, attribute, load(require(data, key), pool, getattr(population, attribute)))
         except PopulationFileError:
             raise
         except (KeyError, TypeError, ValueError, AttributeError) as exc:
             raise PopulationFileError(f"malformed population state: {type(exc).__name__}: {exc}") from None
-        if len(self.genomes) != config.population_size:
+        if len(population.genomes) != config.population_size:
             raise PopulationFileError(
-                f"population holds {len(self.genomes)} genomes, config says {config.population_size}"
+                f"population holds {len(population.genomes)} genomes, config says {config.population_size}"
             )
-        return self
+        return population
 
     @classmethod
     def load(
@@ -258,6 +260,46 @@ class Population:
         payload_codec: PayloadCodec | None = None,
     ) -> Population:
         return cls.from_state(read_json(path, POPULATION_FORMAT), operators, distance, payload_codec)
+
+
+def _generator(state: dict[str, Any]) -> np.random.Generator:
+    if state.get("bit_generator") != "PCG64":
+        raise PopulationFileError(f"rng state is {state.get('bit_generator')!r}, expected PCG64")
+    rng = np.random.Generator(np.random.PCG64())
+    rng.bit_generator.state = state
+    return rng
+
+
+def _genome_id(genome: Genome | None) -> int | None:
+    return None if genome is None else genome.id
+
+
+#: The state a Population saves, each entry once: JSON key -> (attribute, to JSON, from JSON). A loader
+#: gets the saved value, the saved genomes by id and the attribute's value in a freshly built Population.
+#: Every other attribute ``__init__`` sets is rebuilt from ``from_state``'s arguments (``REBUILT``); a test
+#: checks that each attribute is in one of the two, so a new one cannot silently vanish after a load.
+SAVED: dict[str, tuple[str, Callable[[Any], Any], Callable[[Any, dict[int, Genome], Any], Any]]] = {
+    "generation": ("generation", int, lambda v, pool, _: int(v)),
+    "evaluated": ("_evaluated", bool, lambda v, pool, _: bool(v)),
+    "next_genome_id": ("_next_genome_id", int, lambda v, pool, _: int(v)),
+    "rng": ("rng", lambda rng: rng.bit_generator.state, lambda v, pool, _: _generator(v)),
+    "innovations": ("innovations", InnovationTable.to_dict, lambda v, pool, _: InnovationTable.from_dict(v)),
+    "speciation": ("speciation", Speciation.to_dict, lambda v, pool, fresh: fresh.load_state(v, pool)),
+    "population": ("genomes", lambda gs: [g.id for g in gs], lambda v, pool, _: [pool[int(i)] for i in v]),
+    "best": ("best", _genome_id, lambda v, pool, _: None if v is None else pool[int(v)]),
+}
+#: Attributes made from the config and the code passed in (operators, distance, payload codec), and the
+#: pending ``ask()`` (a saved population has none).
+REBUILT = (
+    "config",
+    "n_inputs",
+    "n_outputs",
+    "operators",
+    "reproduction",
+    "distance",
+    "payload_codec",
+    "_asked",
+)
 
 
 def evolve(

@@ -192,7 +192,8 @@ class Speciation:
             "species": [s.to_dict() for s in self.species],
         }
 
-    def load_state(self, data: dict[str, Any], genomes: dict[int, Genome]) -> None:
+    def load_state(self, data: dict[str, Any], genomes: dict[int, Genome]) -> Speciation:
         self.threshold = float(data["threshold"])
         self.next_species_id = int(data["next_species_id"])
         self.species = [Species.from_dict(s, genomes) for s in data["species"]]
+        return self

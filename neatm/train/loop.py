@@ -110,10 +110,10 @@ def train(
     if resumed is None:
         seed = np.random.SeedSequence(config.seed, spawn_key=(EVOLUTION_STREAM,))
         population = make_population(config.method, config.neat, config.morph, config.morphology.name, seed)
-        state = Checkpoint(0, to_container(config), population.state_dict())
+        state = Checkpoint(0, to_container(config), population.state_dict(include_config=False))
     else:
         hooks = population_hooks(config.method, config.neat, config.morph)
-        population = Population.from_state(resumed.population, **hooks)
+        population = Population.from_state(resumed.population, config=config.neat, **hooks)
         state = resumed
         state.config = to_container(config)
     run = Run(config, output_dir, sweep)
@@ -185,5 +185,5 @@ def run_generation(
     state.converged = config.stop_fitness is not None and metrics["best_fitness"] >= config.stop_fitness
     state.history.append(metrics)
     state.generation = generation + 1
-    state.population = population.state_dict()
+    state.population = population.state_dict(include_config=False)  # the NEAT config is in state.config
     return GenerationRecord(generation, population, result, metrics, improved, state, started)

@@ -16,6 +16,7 @@ from neatm.neat import (
     evolve,
     minimal_genome,
 )
+from neatm.neat.population import REBUILT, SAVED
 from neatm.neat.xor import xor_score
 
 from .neat_helpers import assert_valid
@@ -250,3 +251,26 @@ def test_seed_forms():
     assert fingerprint(a) == fingerprint(b)
     with pytest.raises(ValueError, match="PCG64"):
         Population(CFG, 2, 1, seed=np.random.Generator(np.random.MT19937(1)))
+
+
+def test_every_attribute_is_saved_or_rebuilt_so_none_vanishes_after_a_load():
+    pop = Population(CFG, 2, 1, seed=3)
+    for _ in range(3):
+        pop.tell(score(pop.ask()))
+    saved = {attribute for attribute, _, _ in SAVED.values()}
+    # A new attribute in __init__ fails here until it is saved (SAVED) or rebuilt on load (REBUILT).
+    assert set(vars(pop)) == saved | set(REBUILT)
+    loaded = Population.from_state(json.loads(json.dumps(pop.state_dict())))
+    for key, (attribute, dump, _) in SAVED.items():
+        assert dump(getattr(loaded, attribute)) == dump(getattr(pop, attribute)), key
+
+
+def test_a_state_saved_without_its_config_needs_the_same_one():
+    pop = Population(CFG, 2, 1, seed=3)
+    state = pop.state_dict(include_config=False)
+    assert "config" not in state
+    assert Population.from_state(state, config=CFG).state_dict() == pop.state_dict()
+    with pytest.raises(PopulationFileError, match="no 'config'"):
+        Population.from_state(state)
+    with pytest.raises(PopulationFileError, match="different NEATConfig"):
+        Population.from_state(pop.state_dict(), config=NEATConfig())

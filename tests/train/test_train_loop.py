@@ -33,6 +33,7 @@ def test_interrupted_and_resumed_equals_uninterrupted(in_tmp, uninterrupted):
         train(train_config(*RUN, f"tracking.uri={uri}"), in_tmp / "first", extra_recorders=[StopAfter(0)])
     first = json.loads((in_tmp / "first" / "checkpoint.json").read_text())
     assert first["generation"] == 1
+    assert "config" not in first["population"] and "neat" in first["config"]  # the NEAT config once
     client = MlflowClient(uri)
     assert client.get_run(first["run_id"]).info.status == "KILLED"
 
