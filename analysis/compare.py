@@ -34,8 +34,8 @@ from analysis.runs import (
     add_query_arguments,
     best_run,
     by_group,
-    experiment_id,
     fetch_morphology,
+    find_experiment,
     load_runs,
     open_store,
 )
@@ -130,7 +130,7 @@ def log_analysis(client: MlflowClient, query: Query, result: Analysis, n_runs: i
     tags = {"kind": "analysis", "mlflow.runName": name}
     if len(query.sweeps) == 1:
         tags["sweep"] = query.sweeps[0]
-    run_id = client.create_run(experiment_id(client, query.experiment), tags=tags).info.run_id
+    run_id = client.create_run(find_experiment(client, query.experiment), tags=tags).info.run_id
     # A dict: two morphology files with the same stem give the same key, and MLflow refuses repeats.
     pvalues = {
         metric_key(kind, r["experiment"], r["a"], r["b"]): r[f"{kind}_p"]

@@ -138,7 +138,9 @@ def add_query_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def experiment_id(client: MlflowClient, name: str) -> str:
+def find_experiment(client: MlflowClient, name: str) -> str:
+    """The id of the existing experiment ``name``; an AnalysisError naming those the store has if it is
+    missing (a reader never creates one, unlike the writer's ``neatm.track.store.ensure_experiment``)."""
     exp = client.get_experiment_by_name(name)
     if exp is None:
         known = sorted(e.name for e in client.search_experiments())
@@ -183,7 +185,7 @@ def _short(run: Run) -> str:
 def load_runs(client: MlflowClient, query: Query, notes: Notes | None = None) -> list[RunRecord]:
     """The usable training runs a query selects (analysis runs of our own are skipped)."""
     notes = notes if notes is not None else Notes()
-    exp_id = experiment_id(client, query.experiment)
+    exp_id = find_experiment(client, query.experiment)
     records = []
     # One search per sweep: each run carries one sweep tag, so the searches do not overlap.
     for run in (r for f in query.filters() for r in search_all(client, exp_id, f)):

@@ -22,6 +22,7 @@ import time
 import numpy as np
 import torch
 
+from neatm.morph.genes import N_OUTPUTS
 from neatm.neat import (
     AddLink,
     AddNode,
@@ -36,7 +37,6 @@ from neatm.neat.activation import STEEPENED_SLOPE, activate
 from neatm.nn import compile_genomes
 
 CYCLES = 4
-N_OUTPUTS = 2  # the two wheels
 STEPS_PER_EPISODE = 10_000  # report, table 12
 
 

@@ -19,6 +19,7 @@ from contextlib import closing
 import numpy as np
 from tqdm import tqdm
 
+from neatm.morph.genes import N_OUTPUTS
 from neatm.neat.genome import Genome
 from neatm.sim import EpisodeResult, SimConfig, TaskConfig
 
@@ -29,9 +30,6 @@ from .dispatch import Dispatcher
 from .processes import ProcessGroup
 from .rollout import TIMING_KEYS, Unit, UnitResult, run_unit
 from .seeding import scenario_seeds
-
-#: Wheel commands per robot: a network must have exactly this many outputs.
-N_OUTPUTS = 2
 
 
 def usable_cores() -> int:

@@ -2,7 +2,15 @@
 
 from .config import MorphConfig, MutationKind, OperatorProbabilities, PositionMutation
 from .distance import SensorDistance, sensor_differences
-from .genes import SENSOR_CODEC, SensorCodec, morphology_of, save_morphology, sensor_nodes, with_morphology
+from .genes import (
+    N_OUTPUTS,
+    SENSOR_CODEC,
+    SensorCodec,
+    morphology_of,
+    save_morphology,
+    sensor_nodes,
+    with_morphology,
+)
 from .operators import AddSensor, SensorPositionMutation
 from .population import (
     Method,
@@ -14,6 +22,7 @@ from .population import (
 )
 
 __all__ = [
+    "N_OUTPUTS",
     "SENSOR_CODEC",
     "AddSensor",
     "Method",

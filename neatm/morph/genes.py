@@ -16,6 +16,8 @@ from neatm.neat.genome import Genome, NodeGene, NodeType
 from neatm.sim.morphology import Morphology, MorphologyError, Sensor
 
 _SENSOR_KEYS = {"type", "bearing", "orientation"}
+#: A robot's network outputs: its two wheel commands, left and right (report s. 4.1.3).
+N_OUTPUTS = 2
 
 
 class SensorCodec:

@@ -65,7 +65,6 @@ class SensorPositionMutation:
 
     def __call__(self, parents: Sequence[Genome], ctx: ReproductionContext) -> Genome:
         child = parents[0].copy(ctx.new_genome_id())
-        child.birth_generation = ctx.generation
         mutation = self.choose(ctx.rng)
         nodes = sensor_nodes(child)
         k = min(mutation.n_sensors, len(nodes))
@@ -97,7 +96,6 @@ class AddSensor:
 
     def __call__(self, parents: Sequence[Genome], ctx: ReproductionContext) -> Genome:
         child = parents[0].copy(ctx.new_genome_id())
-        child.birth_generation = ctx.generation
         sensor_nodes(child)  # a genome without NEAT-M's input layout is refused before anything changes
         # The cap counts every sensor, the bottom one included (MorphConfig.max_sensors).
         if child.n_inputs >= self.max_sensors:

@@ -8,6 +8,7 @@ table 7's operators and equation 3, so its morphology never changes.
 
 from __future__ import annotations
 
+import functools
 from enum import StrEnum
 from pathlib import Path
 from typing import Any
@@ -16,19 +17,15 @@ import numpy as np
 
 from neatm.neat.config import NEATConfig
 from neatm.neat.context import Operator
-from neatm.neat.crossover import Crossover
 from neatm.neat.genome import Genome
-from neatm.neat.operators import AddLink, AddNode, RemoveLink, WeightMutation
+from neatm.neat.operators import neat_operators
 from neatm.neat.population import Population, minimal_genome
 from neatm.sim.morphology import Morphology, get_morphology
 
 from .config import MorphConfig
 from .distance import SensorDistance
-from .genes import SENSOR_CODEC, with_morphology
+from .genes import N_OUTPUTS, SENSOR_CODEC, with_morphology
 from .operators import AddSensor, SensorPositionMutation
-
-#: Two wheel commands (report s. 4.1.3).
-N_OUTPUTS = 2
 
 
 class Method(StrEnum):
@@ -39,17 +36,16 @@ class Method(StrEnum):
 def neatm_operators(neat_config: NEATConfig, morph_config: MorphConfig) -> list[tuple[float, Operator]]:
     """Table 10: NEAT's operators (weight mutation still table 8's) plus the two sensor operators."""
     p = morph_config.operators
-    ops: list[tuple[float, Operator | None]] = [
-        (p.crossover, Crossover()),
-        (p.link_weight, WeightMutation.from_config(neat_config) if p.link_weight > 0 else None),
-        (p.add_node, AddNode()),
-        (p.add_link, AddLink()),
-        (p.remove_link, RemoveLink()),
-        (p.sensor_position, SensorPositionMutation(morph_config)),
-        (p.add_sensor, AddSensor(morph_config)),
-    ]
-    # Operators at probability 0 are left out, as the NEAT core's default list does.
-    return [(prob, op) for prob, op in ops if prob > 0]
+    return neat_operators(
+        neat_config,
+        p.crossover,
+        p.link_weight,
+        p.add_node,
+        p.add_link,
+        p.remove_link,
+        (p.sensor_position, functools.partial(SensorPositionMutation, morph_config)),
+        (p.add_sensor, functools.partial(AddSensor, morph_config)),
+    )
 
 
 def population_hooks(

@@ -64,7 +64,6 @@ class Crossover:
             id=ctx.new_genome_id(),
             nodes=child_nodes(best, other, links),
             links=links,
-            birth_generation=ctx.generation,
         )
 
 

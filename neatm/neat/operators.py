@@ -10,8 +10,9 @@ apply table 8's weight mutation to any list of links.
 
 from __future__ import annotations
 
+import functools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -239,13 +240,35 @@ class RemoveLink:
         return child
 
 
+def neat_operators(
+    config: NEATConfig,
+    crossover: float,
+    weights: float,
+    add_node: float,
+    add_link: float,
+    remove_link: float,
+    *more: tuple[float, Callable[[], Operator]],
+) -> list[tuple[float, Operator]]:
+    """Table 7's operators with these probabilities, then ``more`` as (probability, factory); operators at
+    probability 0 are left out (and never built: a weight mutation needs a sub-operator above 0)."""
+    makers: list[tuple[float, Callable[[], Operator]]] = [
+        (crossover, Crossover),
+        (weights, functools.partial(WeightMutation.from_config, config)),
+        (add_node, AddNode),
+        (add_link, AddLink),
+        (remove_link, RemoveLink),
+        *more,
+    ]
+    return [(p, make()) for p, make in makers if p > 0]
+
+
 def default_operators(config: NEATConfig) -> list[tuple[float, Operator]]:
     """Table 7's operators with the config's probabilities (those at 0 are left out)."""
-    ops: list[tuple[float, Operator]] = [
-        (config.p_crossover, Crossover()),
-        (config.p_weights, WeightMutation.from_config(config) if config.p_weights > 0 else None),
-        (config.p_add_node, AddNode()),
-        (config.p_add_link, AddLink()),
-        (config.p_remove_link, RemoveLink()),
-    ]
-    return [(p, op) for p, op in ops if p > 0]
+    return neat_operators(
+        config,
+        config.p_crossover,
+        config.p_weights,
+        config.p_add_node,
+        config.p_add_link,
+        config.p_remove_link,
+    )

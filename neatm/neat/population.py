@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from neatm.jsonio import write_json
+from neatm.jsonio import read_versioned, write_json
 
 from .config import NEATConfig
 from .context import Operator, ReproductionContext
@@ -32,7 +32,6 @@ from .serialization import (
     PopulationFileError,
     genome_from_dict,
     genome_to_dict,
-    read_json,
     require,
 )
 from .speciation import Distance, Speciation, Species, neat_distance
@@ -259,7 +258,8 @@ class Population:
         distance: Distance | None = None,
         payload_codec: PayloadCodec | None = None,
     ) -> Population:
-        return cls.from_state(read_json(path, POPULATION_FORMAT), operators, distance, payload_codec)
+        data = read_versioned(path, POPULATION_FORMAT, VERSION, PopulationFileError)
+        return cls.from_state(data, operators, distance, payload_codec)
 
 
 def _generator(state: dict[str, Any]) -> np.random.Generator:

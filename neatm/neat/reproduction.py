@@ -85,6 +85,7 @@ class Reproduction:
                 and self.mutations
             ):
                 child = _draw(self.mutations, rng)([child], ctx)
+            # What makes any operator's output a newborn, set here only: its generation, no score yet.
             child.birth_generation = ctx.generation
             child.fitness = child.adjusted_fitness = math.nan
             child.species_id = None

@@ -108,13 +108,8 @@ def save_genome(genome: Genome, path: str | Path, payload_codec: PayloadCodec | 
 
 
 def load_genome(path: str | Path, payload_codec: PayloadCodec | None = None) -> Genome:
-    data = read_json(path, GENOME_FORMAT)
+    data = read_versioned(path, GENOME_FORMAT, VERSION, PopulationFileError)
     return genome_from_dict(require(data, "genome"), payload_codec)
-
-
-def read_json(path: str | Path, fmt: str) -> dict[str, Any]:
-    """Read a versioned file and check its format and version."""
-    return read_versioned(path, fmt, VERSION, PopulationFileError)
 
 
 def require(data: dict[str, Any], key: str) -> Any:

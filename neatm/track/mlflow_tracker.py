@@ -17,7 +17,7 @@ from mlflow.tracking import MlflowClient
 from mlflow.utils.validation import MAX_METRICS_PER_BATCH, MAX_PARAM_VAL_LENGTH, MAX_PARAMS_TAGS_PER_BATCH
 
 from .config import TrackingConfig, tracking_uri
-from .store import experiment_id
+from .store import ensure_experiment
 
 
 def flatten(tree: Any, prefix: str = "") -> dict[str, str]:
@@ -50,7 +50,7 @@ class MlflowTracker:
 
     def start(self, tags: Mapping[str, str], params: Mapping[str, Any], run_name: str) -> str:
         """A new run with ``tags`` and the flattened ``params``; returns its id."""
-        exp_id = experiment_id(self.client, self.config.experiment_name)
+        exp_id = ensure_experiment(self.client, self.config.experiment_name)
         run = self.client.create_run(exp_id, tags={k: str(v) for k, v in tags.items()}, run_name=run_name)
         self.run_id = run.info.run_id
         flat = [Param(k, v) for k, v in flatten(params).items()]

@@ -15,8 +15,9 @@ from omegaconf import DictConfig
 from .config import DEFAULT_EXPERIMENT, TrackingConfig, tracking_uri
 
 
-def experiment_id(client: MlflowClient, name: str) -> str:
-    """The id of experiment ``name``, created if it does not exist (and restored if it was deleted)."""
+def ensure_experiment(client: MlflowClient, name: str) -> str:
+    """The id of experiment ``name``, created if it does not exist (and restored if it was deleted): what
+    a writer needs. A reader looks it up without creating it (``analysis.runs.find_experiment``)."""
     experiment = client.get_experiment_by_name(name)
     if experiment is None:
         try:
@@ -33,7 +34,7 @@ def experiment_id(client: MlflowClient, name: str) -> str:
 
 def prepare_store(config: TrackingConfig) -> str:
     """Create the store (schema included) and the experiment; returns the experiment id."""
-    return experiment_id(MlflowClient(tracking_uri(config)), config.experiment_name)
+    return ensure_experiment(MlflowClient(tracking_uri(config)), config.experiment_name)
 
 
 class PrepareStore(Callback):

@@ -15,11 +15,10 @@ from hydra.types import RunMode
 from omegaconf import DictConfig
 
 from neatm.checkpoint import CheckpointError
+from neatm.sim.config import EXPERIMENTS
 
 from .config import ConfigError, to_train_config
 from .loop import train
-
-EXPERIMENTS = ("exp1", "exp2", "exp3")
 
 
 def _terminate(signum, frame) -> None:
@@ -31,7 +30,7 @@ def _terminate(signum, frame) -> None:
 def check_choices(choices: dict, resume: str | None) -> None:
     """A new run must name its experiment (a resume takes it from the checkpoint)."""
     if resume is None and choices.get("experiment") is None:
-        raise ConfigError(f"choose an experiment: +experiment=<one of {', '.join(EXPERIMENTS)}>")
+        raise ConfigError(f"choose an experiment: +experiment=<one of {', '.join(sorted(EXPERIMENTS))}>")
 
 
 @hydra.main(version_base="1.3", config_path="../../conf", config_name="config")

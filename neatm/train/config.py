@@ -16,11 +16,13 @@ from omegaconf.errors import OmegaConfBaseException
 from neatm.checks import check_number
 from neatm.evaluate.config import EvaluatorConfig
 from neatm.morph.config import MorphConfig
+from neatm.morph.population import Method
 from neatm.neat.config import NEATConfig
 from neatm.sim.config import SimConfig, TaskConfig
 from neatm.track.config import TrackingConfig
 
-METHODS = ("neat", "neatm")
+#: The method names (``neatm.morph.Method``): what ``method`` may be.
+METHODS = tuple(m.value for m in Method)
 SCHEMA_NAME = "train_schema"
 
 

@@ -28,7 +28,7 @@ def test_child_has_exactly_the_fitter_parents_innovations(make_ctx):
         # matching genes come whole (weight and flag together) from one parent
         seen.add((by_innov[10].weight, by_innov[11].weight, by_innov[11].enabled))
         assert (by_innov[13].weight, by_innov[14].weight) == (0.3, 0.4)
-        assert child.birth_generation == 1 and np.isnan(child.fitness)
+        assert np.isnan(child.fitness)  # its birth generation is set by reproduction, for every child
     assert {(w, e) for _, w, e in seen} == {(0.2, False), (-0.2, True)}
     assert {w for w, _, _ in seen} == {0.1, -0.1}
 
