@@ -8,12 +8,13 @@ per second of
       driven, the robots standing);
   (c) naive: one world at a time, state read one attribute at a time, each sensor cone read by pymunk
       queries with the kernel's exact rule (``benchmarks/naive_sensing.py``: the same readings, so the
-      same work), control velocities set one robot at a time.
+      same work), control velocities set one robot at a time (force drive: the wheels' full force and the
+      damping impulse applied one robot at a time, without the torque ramp).
 Rates are per second of this process's CPU time (``time.process_time``), so that other jobs on a shared
 machine do not distort them; (a) and (b) alternate over rounds and the medians are compared. The last
 line: ``sim: full_vs_bare=X full_vs_naive=Y generation_core_minutes=Z`` with Z the projected time of one
 report-scale generation (500 episodes of 10,000 control steps) on one core, from (a).
-Usage: python benchmarks/sim.py [--worlds 64] [--steps 200] [--rounds 3]
+Usage: python benchmarks/sim.py [--world report|original] [--worlds 64] [--steps 200] [--rounds 3]
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ import numpy as np
 from naive_sensing import isolate_robots, pymunk_observe
 
 from neatm.sim import KHEPERA, SimConfig, WorldBatch, task_for
+from neatm.sim.config import Drive
+from neatm.sim.presets import WORLDS, world_config
 
 EPISODES_PER_GENERATION = 500  # 100 genomes x 5 runs (tables 6 and 12)
 STEPS_PER_EPISODE = 10_000  # table 12
@@ -86,7 +89,19 @@ def naive(n_worlds: int, steps: int, sim: SimConfig, rng: np.random.Generator) -
             poses = [(b.position.x, b.position.y, b.angle) for b in world.robots]  # one attribute at a time
             pymunk_observe(space, poses, KHEPERA, sim)
             commands = rng.uniform(-1, 1, (len(world.robots), 2))
-            for body, control, (left, right) in zip(world.robots, world.controls, commands, strict=True):
+            if sim.drive is Drive.force:
+                half, full = sim.axle_length / 2, sim.drive_force / 2
+                for body, (left, right) in zip(world.robots, commands, strict=True):
+                    body.apply_force_at_local_point((left * full, 0.0), (0.0, half))
+                    body.apply_force_at_local_point((right * full, 0.0), (0.0, -half))
+                    forward = body.velocity.dot(body.rotation_vector) * body.mass
+                    kick = -sim.forward_damping * max(
+                        -sim.forward_damping_cap, min(forward, sim.forward_damping_cap)
+                    )
+                    body.apply_impulse_at_local_point((kick, 0.0))
+                    body.angular_velocity *= 1 - sim.spin_cut
+            # (no control bodies with the force drive)
+            for body, control, (left, right) in zip(world.robots, world.controls, commands, strict=False):
                 speed = sim.max_speed * (left + right) / 2
                 spin = sim.max_speed * (right - left) / sim.axle_length
                 half = spin * period / 2
@@ -104,13 +119,14 @@ def naive(n_worlds: int, steps: int, sim: SimConfig, rng: np.random.Generator) -
 def main(argv: list[str] | None = None) -> None:
     formatter = argparse.RawDescriptionHelpFormatter
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=formatter)
+    parser.add_argument("--world", default="report", choices=WORLDS, help="conf/world preset")
     parser.add_argument("--worlds", type=int, default=64)
     parser.add_argument("--steps", type=int, default=200, help="control steps per timed round")
     parser.add_argument("--rounds", type=int, default=3, help="alternating full/bare rounds (median)")
     args = parser.parse_args(argv)
     if min(args.worlds, args.steps, args.rounds) < 1:
         parser.error("--worlds, --steps and --rounds must be positive")
-    sim = SimConfig()
+    sim = world_config(args.world)
     rng = np.random.default_rng(0)
     full_rates, bare_rates, standing_rates, phases = [], [], [], []
     for _ in range(args.rounds):
@@ -122,7 +138,10 @@ def main(argv: list[str] | None = None) -> None:
     naive_rate = naive(args.worlds, max(5, args.steps // 5), sim, rng)
     f, b = statistics.median(full_rates), statistics.median(bare_rates)
     phase = {k: statistics.median(p[k] for p in phases) for k in phases[0]}
-    print(f"worlds={args.worlds} steps={args.steps} rounds={args.rounds} (exp2, khepera, random commands)")
+    print(
+        f"world={args.world} worlds={args.worlds} steps={args.steps} rounds={args.rounds} "
+        "(exp2, khepera, random commands)"
+    )
     print(f"(a) full : {f:9.0f} world-steps/s  ({1e6 / f:.0f} us per world-step)")
     print("          WorldBatch.timings shares: " + ", ".join(f"{k} {v:.0%}" for k, v in phase.items()))
     print(f"(b) bare : {b:9.0f} world-steps/s  ({1e6 / b:.0f} us per world-step)")

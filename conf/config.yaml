@@ -9,6 +9,7 @@ defaults:
   - evaluator: processes
   - tracking: mlflow
   - scale: paper
+  - world: report
   - _self_
 
 hydra:

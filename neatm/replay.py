@@ -5,8 +5,12 @@ The robots are driven by a command source, a callable from observations (W, R, i
 held for 20 steps), ``forward``, ``spin`` and constant ``L,R`` (e.g. ``0.8,1``). Other parts add their own
 with ``register_command_source`` (a saved genome, for instance).
 
+The world is a preset of conf/world (``--world report``, the default, or ``original``); ``--world both``
+runs the same seed and commands in both and draws them side by side (report left, original right).
+
 Examples:
   python -m neatm.replay --seed 3 --morphology khepera --experiment exp2 --steps 300 --out replay.gif
+  python -m neatm.replay --seed 3 --world both --commands forward --steps 300 --out worlds.gif
   python -m neatm.replay --seed 3 --morphology my_morph.json --commands 0.8,1 --out last.png
   python -m neatm.replay --seed 3 --genome outputs/.../best/genome.json --steps 1000 --out best.gif
 """
@@ -14,7 +18,7 @@ Examples:
 from __future__ import annotations
 
 import argparse
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +29,8 @@ from neatm.morph import SENSOR_CODEC
 from neatm.neat.config import NEATConfig
 from neatm.neat.serialization import load_genome
 from neatm.sim import Morphology, SimConfig, TaskConfig, WorldBatch, get_morphology, task_for
-from neatm.sim.render import render_frame, save_gif, save_png
+from neatm.sim.presets import WORLDS, world_config
+from neatm.sim.render import beside, render_frame, save_gif, save_png
 from neatm.sim.world import Snapshot
 
 CommandSource = Callable[[np.ndarray], np.ndarray]
@@ -118,12 +123,30 @@ def render(
     snapshots: list[Snapshot], sim: SimConfig, out: str | Path, scale: float = 30.0, sensors: bool = True
 ):
     """``.gif``: every snapshot, animated; ``.png``: the last one. Returns the path written."""
+    return render_worlds([(snapshots, sim)], out, scale, sensors)
+
+
+def render_worlds(
+    runs: list[tuple[list[Snapshot], SimConfig]],
+    out: str | Path,
+    scale: float = 30.0,
+    sensors: bool = True,
+    labels: Sequence[str] = (),
+):
+    """Episodes side by side, left to right (one world each, e.g. one seed in two worlds), each under
+    its label; a run that ended early holds its last frame. ``.gif``: animated; ``.png``: the last
+    frames."""
     out = Path(out)
-    if out.suffix.lower() == ".gif":
-        return save_gif([render_frame(s, sim, scale, sensors) for s in snapshots], out)
-    if out.suffix.lower() == ".png":
-        return save_png(render_frame(snapshots[-1], sim, scale, sensors), out)
-    raise ValueError(f"output {out} must end in .gif or .png")
+    suffix = out.suffix.lower()
+    if suffix not in (".gif", ".png"):
+        raise ValueError(f"output {out} must end in .gif or .png")
+    length = max(len(snapshots) for snapshots, _ in runs)
+    steps = range(length) if suffix == ".gif" else [length - 1]
+    frames = [
+        beside([render_frame(s[min(k, len(s) - 1)], sim, scale, sensors) for s, sim in runs], labels)
+        for k in steps
+    ]
+    return save_gif(frames, out) if suffix == ".gif" else save_png(frames[0], out)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -146,6 +169,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--scale", type=float, default=30.0, help="pixels per metre")
     parser.add_argument("--no-sensors", action="store_true", help="do not draw the sensor fields")
     parser.add_argument("--out", default="replay.gif", help="output .gif (animation) or .png (last frame)")
+    parser.add_argument(
+        "--world", default="report", choices=[*WORLDS, "both"], help="conf/world preset, or both side by side"
+    )
     args = parser.parse_args(argv)
     try:
         if Path(args.out).suffix.lower() not in (".gif", ".png"):
@@ -157,22 +183,39 @@ def main(argv: list[str] | None = None) -> None:
             genome = load_genome(args.genome, SENSOR_CODEC)
             # Decoded as a run with the default configs decodes it.
             decoder = GenomeDecoder.for_run(NEATConfig(), EvaluatorConfig())
-            morphology, source = genome_commands(genome, decoder)
+            morphology = genome_commands(genome, decoder)[0]
+
+            def make_source():
+                return genome_commands(genome, decoder)[1]
         else:
             morphology = get_morphology(args.morphology)
-            source = command_source(args.commands, args.seed, morphology)
+
+            def make_source():
+                return command_source(args.commands, args.seed, morphology)
+
+            make_source()  # a bad --commands fails here
     except (ValueError, OSError) as e:  # MorphologyError and PopulationFileError are ValueErrors
         parser.error(str(e))
-    sim = SimConfig()
-    snapshots, batch = run_episode(morphology, args.seed, source, task, sim, args.steps, args.every)
-    path = render(snapshots, sim, args.out, args.scale, not args.no_sensors)
-    (result,) = batch.results()
-    # Equation 5's time bonus assumes the episode ran to its end; a cut replay would earn it unfairly.
-    score = f"fitness {result.fitness:.2f}" if batch.done[0] else f"cut before the {task.max_steps}-step end"
-    print(
-        f"{path}: {len(snapshots) if path.suffix == '.gif' else 1} frame(s), {result.steps} steps, "
-        f"value {result.value_collected:g}/{result.value_total:g}, {score}"
-    )
+    names = ["report", "original"] if args.world == "both" else [args.world]
+    runs, lines = [], []
+    for name in names:
+        sim = world_config(name)
+        snapshots, batch = run_episode(
+            morphology, args.seed, make_source(), task, sim, args.steps, args.every
+        )
+        runs.append((snapshots, sim))
+        (result,) = batch.results()
+        # Equation 5's time bonus assumes the episode ran to its end; a cut replay would earn it unfairly.
+        score = (
+            f"fitness {result.fitness:.2f}" if batch.done[0] else f"cut before the {task.max_steps}-step end"
+        )
+        lines.append(
+            f"world {name}: {len(snapshots)} snapshot(s), {result.steps} steps, "
+            f"value {result.value_collected:g}/{result.value_total:g}, {score}"
+        )
+    path = render_worlds(runs, args.out, args.scale, not args.no_sensors, names if len(names) > 1 else ())
+    frames = max(len(s) for s, _ in runs) if path.suffix == ".gif" else 1
+    print(f"{path}: {frames} frame(s); " + "; ".join(lines))
 
 
 if __name__ == "__main__":

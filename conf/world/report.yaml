@@ -1,20 +1,41 @@
-# @package sim
-# The report's text, with the original's intended values where the text is silent and the original is not
-# a bug (issue 11). Sensors (facts sheet (c)): the original's ranges, fields of view and response curves
-# (IR 0.2 m / 0.2 rad Gamma curve, ultrasonic 4 m / 1.22 rad flat inside 20 cm, the bottom sensor 0.1425 m
-# ahead reading the IR curve), but exact cones and every object's exact nearest point.
-ir_range: 0.2
-ir_fov: 0.2
-ir_response: gamma
-ultrasonic_range: 4.0
-ultrasonic_fov: 1.22
-ultrasonic_blind: 0.2
-ultrasonic_response: span
-sensor_field: cone
-resource_sensing: exact
-robot_sensing: exact
-wall_sensing: exact
-bottom_offset: 0.1425
-bottom_response: gamma
-bottom_radius: 0.05
-bottom_height: 0.0025
+# @package _global_
+# world=report (the default): the report's text; where it is silent, the original's intended values
+# (not its bugs). Only SimConfig fields; each is documented in neatm/sim/config.py and listed in the
+# README ("Two worlds") beside world=original. What is not set here is neatm's own value (SimConfig()).
+world: report
+sim:
+  # --- physics: neatm's calibrated world (table 2's 1/2/3 rule holds sharply: 2 N/kg static and
+  # kinetic against 5 N per robot), 60 Hz physics; the original's damping and materials
+  damping: 0.1
+  robot_friction: 0.7
+  resource_friction: 0.3
+  wall_friction: 0.8
+  # --- drive: the kinematic drive (0.5 m/s, table 3), every robot acts once per step
+  # --- placement: the original's padded boxes, robots first, without its wall quirk
+  placement: boxes
+  placement_gap: 0.03
+  # --- pickup heuristic: a field in front with the report's "properly aligned" (20 degrees), the
+  # original's pushingBots slots (1/2/3) on one sticky side; neatm's tow bar and steering
+  small_slots: 1
+  medium_slots: 2
+  large_slots: 3
+  sticky_side: true
+  anchor_reach: 0.375
+  # --- sensors (facts sheet (c)): the original's ranges, fields of view and response curves (IR 0.2 m /
+  # 0.2 rad Gamma curve, ultrasonic 4 m / 1.22 rad flat inside 20 cm, the bottom sensor 0.1425 m ahead
+  # reading the IR curve), but exact cones and every object's exact nearest point
+  ir_range: 0.2
+  ir_fov: 0.2
+  ir_response: gamma
+  ultrasonic_range: 4.0
+  ultrasonic_fov: 1.22
+  ultrasonic_blind: 0.2
+  ultrasonic_response: span
+  sensor_field: cone
+  resource_sensing: exact
+  robot_sensing: exact
+  wall_sensing: exact
+  bottom_offset: 0.1425
+  bottom_response: gamma
+  bottom_radius: 0.05
+  bottom_height: 0.0025

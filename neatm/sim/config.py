@@ -10,8 +10,33 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from enum import StrEnum
+from typing import Optional  # OmegaConf reads Optional[...], not X | None
 
 from neatm.checks import check_number
+
+#: Standard gravity, for the original's friction coefficients (its limits are mu m g; facts sheet (a)).
+G = 9.81
+
+
+# Lower-case member names: OmegaConf reads enums by name, so YAML says `drive: force`.
+class Drive(StrEnum):
+    kinematic = "kinematic"  # neatm: a kinematic control body pulls the robot along its wheel arc
+    force = "force"  # the original: one force per wheel, a torque ramp, the robot's own ground friction
+
+
+class Joint(StrEnum):
+    tow_bar = "tow_bar"  # neatm: a pin between the two centres, no torque, the pair does not collide
+    weld = "weld"  # the original: robot welded square to the face at an anchor, the pair still collides
+
+
+class Steering(StrEnum):
+    turn_to_target = "turn_to_target"  # neatm: turn in place toward the target area, then drive
+    quadrant = "quadrant"  # the original: its four-quadrant wheel rule toward a compass heading
+
+
+class Placement(StrEnum):
+    circles = "circles"  # neatm: resources (large first) then robots, bounding circles, outside the area
+    boxes = "boxes"  # the original: robots then resources (small first), padded axis-aligned boxes
 
 
 # Enum members are lower-case: OmegaConf reads enums by name, so YAML says `triangle`.
@@ -69,21 +94,110 @@ class SimConfig:
     large_side: float = 0.80
     large_mass: float = 6.0
 
-    #: Ground (Coulomb) friction force per kg of a resource. Not in the report ("simplified friction",
-    #: 4.1.6): 2.0 N/kg is the middle of the band (5 N drive / 3..2 N per kg) where one robot moves a small
-    #: resource, two a medium and three a large one (table 2).
-    ground_friction: float = 2.0
-    #: Contact friction coefficient between two touching shapes (robots, resources, walls). Not in the report.
-    contact_friction: float = 0.5
+    # ------------------------------------------------------------------ physics (facts sheet (a))
+    # Every value below is neatm's as it was before the two worlds (``SimConfig()``); conf/world/original.yaml
+    # and conf/world/report.yaml set the two readings (README "Two worlds").
 
-    # Section 4.1.6: control (sensing and acting) at 10 Hz; physics faster. 60 Hz physics is the report's
-    # velocity rate; neatm integrates positions at the same rate.
+    #: Ground friction of a resource, N per kg, before it moves (static) and while it slides (kinetic).
+    #: Report: "simplified friction" (4.1.6), table 2's one/two/three robots. neatm: 2.0 for both, the
+    #: middle of the band (5 N drive / 3..2 N per kg) where the table-2 rule holds sharply. Original: a
+    #: TopDownFrictionJoint of 0.6 g static and 0.1 g kinetic (5.886 / 0.981; facts sheet (a)).
+    resource_friction_static: float = 2.0
+    resource_friction_kinetic: float = 2.0
+    #: Ground friction torque of a resource, N m per kg, static and kinetic. None: that of a uniformly
+    #: loaded square, 0.383 x side x the force limit (neatm). Original: 0.05 g and 0.01 g (facts sheet (a)).
+    resource_spin_friction_static: Optional[float] = None  # noqa: UP045
+    resource_spin_friction_kinetic: Optional[float] = None  # noqa: UP045
+    #: Ground friction of a robot, N per kg (force) and N m per kg (torque), static and kinetic: only the
+    #: force drive uses it (the kinematic drive's control joint is the robot's grip). Report: silent.
+    #: Original: 0.3 g / 0.2 g, torque 0.04 g / 0.06 g (facts sheet (a)).
+    robot_friction_static: float = 0.0
+    robot_friction_kinetic: float = 0.0
+    robot_spin_friction_static: float = 0.0
+    robot_spin_friction_kinetic: float = 0.0
+    #: A body counts as static (its static limits apply for the step) while its velocity at the step's
+    #: start, after the drive's force, is below both: 0.1 m/s and 0.1 rad/s in the original's joint
+    #: (facts sheet (a)). JBox2D re-tests this in each of its velocity iterations; neatm once per control
+    #: step, for the pymunk joints' force limits.
+    static_speed: float = 0.1
+    static_spin: float = 0.1
+    #: The share of the static limits that holds against a push, in pymunk. Its joints clamp the
+    #: impulse of a whole step; JBox2D's tests the static limit in each of its 6 velocity iterations
+    #: against the force that would stop the body within dt/6, so a push breaks it loose far below the
+    #: limit. 1/3 reproduces the facts sheet's emulated figures (one robot moves a small resource at
+    #: about 0.4 m/s, a medium one needs two, three make a large one creep; see tests/sim). 1: exact
+    #: Coulomb static friction (neatm, where static and kinetic are equal anyway).
+    static_friction_scale: float = 1.0
+
+    #: Contact friction of each material; a pair's coefficient is sqrt(a b) (Box2D's rule). Report: silent.
+    #: neatm: 0.5 for every pair. Original: robot 0.7, resource 0.3, wall 0.8 (facts sheet (a)).
+    robot_friction: float = 0.5
+    resource_friction: float = 0.5
+    wall_friction: float = 0.5
+    #: Restitution of each material; a pair's is max(a, b) (Box2D's rule), at every impact speed (the
+    #: original set Box2D's velocity threshold to 1e-6; pymunk has none). neatm: 0 (inelastic). Original:
+    #: robot 1.0, resource 0.4, wall 1.0, so robots bounce off everything (facts sheet (a)).
+    robot_restitution: float = 0.0
+    resource_restitution: float = 0.0
+    wall_restitution: float = 0.0
+    #: Linear and angular damping of every dynamic body, per second: v /= 1 + damping dt each physics
+    #: step (Box2D's rule; pymunk has one value for both, as the original used 0.1 for both). neatm: 0.
+    #: Report: silent. Original: 0.1 (facts sheet (a)).
+    damping: float = 0.0
+    #: Largest rotation of a body in one physics step, rad; None: no cap (pymunk). JBox2D caps it at
+    #: pi/2 (15.7 rad/s at 0.1 s steps), which bounds the original's spin (facts sheet (a), Turning).
+    #: neatm applies it to the velocity between control steps.
+    max_rotation: Optional[float] = None  # noqa: UP045
+
+    # Section 4.1.6: control (sensing and acting) at 10 Hz; physics faster. neatm: 60 Hz physics, read
+    # from the report's "velocities 60 times a second". Original: ONE 0.1 s JBox2D step per control step
+    # with 6 velocity and 3 position iterations; the report's 60/30 per second is iterations x 10 Hz
+    # (facts sheet (a), Time step). pymunk has one iteration count and no position iterations.
     control_hz: float = 10.0
     physics_hz: float = 60.0
     #: Chipmunk solver iterations (pymunk's default); the 1-2-3 rule holds at 5, 10 and 20.
     solver_iterations: int = 10
-    #: Allowed contact overlap, metres (pymunk's default 0.1 is meant for pixels).
+    #: Allowed contact overlap, metres (pymunk's default 0.1 is meant for pixels; Box2D's is 0.005).
     collision_slop: float = 0.005
+
+    # ------------------------------------------------------------------ drive (facts sheet (a))
+    #: How wheel commands move a robot. ``kinematic`` (neatm, the report's reading: 0.5 m/s per wheel at
+    #: command 1, reached at once): a control body moves along the wheel arc and pulls the robot with at
+    #: most the wheels' force and torque. ``force`` (the original): each wheel pushes along the heading
+    #: with command x torque(v) / wheel radius at ``axle_length / 2`` to the side; the torque is
+    #: ``motor_torque`` below ``ramp_start`` and falls to 0 at ``max_speed``; the robot's ground friction
+    #: (``robot_friction_*``) and the ``forward_damping`` impulse resist it (facts sheet (a), Drive model).
+    drive: Drive = Drive.kinematic
+    #: Force drive: the torque ramp starts at this speed, m/s (original 0.2; it ends at ``max_speed``).
+    ramp_start: float = 0.2
+    #: Force drive: which speed the torque ramp reads. False: the speed along the heading (the intent).
+    #: True: the original's bug, the world-frame x velocity, and only when its sign equals the wheel
+    #: command's; so a robot facing east is limited and one facing west is not (facts sheet (a)).
+    ramp_world_x: bool = False
+    #: Force drive: each control step the robot gets an impulse of this fraction of min(m v_fwd, cap)
+    #: against its velocity along the heading (the original's misdirected "lateral friction", 0.8 with a
+    #: 1.0 N s cap, removes about 80 % of the forward speed) and its spin is cut by ``spin_cut`` (0.08).
+    #: 0 / 0: none (facts sheet (a), "Lateral friction" hack).
+    forward_damping: float = 0.0
+    forward_damping_cap: float = 1.0
+    spin_cut: float = 0.0
+    #: MASON's shuffled update order: each step every robot acts before or after the physics step at
+    #: random (p 1/2), so a physics step gets 0, 1 or 2 of its actions (forces add up; a kinematic
+    #: robot keeps its last command when it gets none). Drawn per world and step from the world's seed.
+    #: False: every robot acts once per step, before the physics (neatm; facts sheet (a), Update order).
+    shuffled_order: bool = False
+
+    # ------------------------------------------------------------------ placement (facts sheet (a))
+    #: ``circles`` (neatm): resources (large first) then robots, bounding circles ``placement_gap`` apart,
+    #: centres outside the target area. ``boxes`` (the original): robots, then resources small to large,
+    #: axis-aligned bounding boxes padded by ``placement_gap`` that may not overlap each other nor the
+    #: target area's box (facts sheet (a), Placement).
+    placement: Placement = Placement.circles
+    #: Gap between placed objects, m: neatm 0.05; the original pads each box by 0.03.
+    placement_gap: float = 0.05
+    #: Boxes only: the original keeps a resource's centre one whole rotated-box width (not half) from
+    #: the walls, e.g. 1.16 m for a large box at 45 degrees (a quirk; facts sheet (a), Placement).
+    placement_wall_quirk: bool = False
 
     # ---- Sensors (section 4.1.4, table 4; facts sheet section (c)). Today's values are the defaults; the
     # presets conf/world/report.yaml and conf/world/original.yaml set the original's.
@@ -151,17 +265,51 @@ class SimConfig:
     #: the area).
     bottom_height: float = 0.0025
 
+    # ------------------------------------------------------------------ pickup heuristic (facts sheet (b))
     #: Section 4.1.5's guidance heuristic on or off (off: robots only push, e.g. for calibration).
     guidance: bool = True
     # Section 4.1.5: the pickup field, 10 x 20 cm just in front of the robot (neatm reads it as 10 cm
-    # deep and 20 cm wide).
+    # deep and 20 cm wide; so does the original).
     pickup_depth: float = 0.10
     pickup_width: float = 0.20
+    #: Where the pickup field is. True: just ahead of the rim (the report; the original's intent and its
+    #: drawing). False: centred on the robot's centre, wholly inside its body, the original's bug (its
+    #: sensor ignored its offset), so a pickup fires only when a resource penetrates the robot by about
+    #: 3 cm (field corners) to 9 cm (front; facts sheet (b), Pickup field).
+    pickup_in_front: bool = True
+    #: Tolerance of the overlap test, m: JBox2D's polygon skins (0.01 m on the field and on the resource)
+    #: make the original's field touch a resource 0.02 m away. neatm and the report: 0 (exact).
+    pickup_skin: float = 0.0
     #: "Properly aligned" (4.1.5) is not defined: the heading must be within this angle of a face normal.
+    #: pi/4 means any heading: the original has no alignment condition (facts sheet (b)).
     pickup_alignment: float = math.radians(20.0)
-    #: Strength of the pickup joint, N. Not in the report; far above what 20 robots can pull apart.
-    pickup_max_force: float = 200.0
-    #: Heading-error gain of the guidance heuristic's steering (wheel command per radian). Not in the report.
+    #: Attachment cap per resource size: the original's ``pushingBots`` anchor slots per side (1, 2, 3 for
+    #: small, medium, large, table 2's robots needed); a pickup is refused once that many robots hold the
+    #: resource. 0: no cap (neatm). Facts sheet (a), pushingBots.
+    small_slots: int = 0
+    medium_slots: int = 0
+    large_slots: int = 0
+    #: The first robot to attach fixes the resource's "sticky" side (the side nearest its centre); later
+    #: robots attach only on that side, at the nearest free slot (evenly spaced along it), and only with
+    #: their centre within ``anchor_reach`` of it. Reset when the resource is collected. False: any face,
+    #: no slots (neatm). Needs the slots. Original: True, reach 2.5 r = 0.375 m (facts sheet (b)).
+    sticky_side: bool = False
+    anchor_reach: float = 0.375
+    #: The pickup joint. ``tow_bar`` (neatm): a pin between the centres at their current distance, no
+    #: torque, the pair does not collide. ``weld`` (the original): the robot is snapped square to the
+    #: face with its front point (r + 0.01 m) at its slot (the face's middle without slots) and welded
+    #: there; the pair still collides (facts sheet (b), Joint).
+    joint: Joint = Joint.tow_bar
+    #: Strength of the pickup joint, N; None: unbreakable (the original's weld). neatm's tow bar: 200 N,
+    #: far above what 20 robots can pull apart.
+    pickup_max_force: Optional[float] = 200.0  # noqa: UP045
+    #: How a robot holding a resource steers toward the target area (the south wall, compass -pi/2).
+    #: ``turn_to_target`` (neatm): turn in place (gain ``guidance_gain``), drive forward once facing it.
+    #: ``quadrant`` (the original): its four-quadrant rule, e.g. target ahead-left: right wheel 1, left
+    #: 1 - a/(pi/2); target behind: both wheels backwards. With the force drive and a weld such a robot
+    #: cannot turn: |left - right| <= 1 is below the 1.47 needed to turn (facts sheet (b), Steering).
+    steering: Steering = Steering.turn_to_target
+    #: Heading-error gain of ``turn_to_target`` (wheel command per radian). Not in the report.
     guidance_gain: float = 2.0
 
     def __post_init__(self) -> None:
@@ -185,19 +333,62 @@ class SimConfig:
             "medium_mass",
             "large_side",
             "large_mass",
-            "ground_friction",
             "control_hz",
             "ir_range",
             "ultrasonic_range",
             "pickup_depth",
             "pickup_width",
-            "pickup_max_force",
             "guidance_gain",
             "collision_slop",
+            "anchor_reach",
+            "forward_damping_cap",
+            "placement_gap",
         ):
             check_number(name, getattr(self, name), low=0.0, low_open=True)
+        for name in (
+            "resource_friction_static",
+            "resource_friction_kinetic",
+            "robot_friction_static",
+            "robot_friction_kinetic",
+            "robot_spin_friction_static",
+            "robot_spin_friction_kinetic",
+            "static_speed",
+            "static_spin",
+            "static_friction_scale",
+            "robot_friction",
+            "resource_friction",
+            "wall_friction",
+            "damping",
+            "pickup_skin",
+        ):
+            check_number(name, getattr(self, name), low=0.0)
+        for name in ("resource_spin_friction_static", "resource_spin_friction_kinetic"):
+            if getattr(self, name) is not None:
+                check_number(name, getattr(self, name), low=0.0)
+        for name in ("robot_restitution", "resource_restitution", "wall_restitution", "forward_damping"):
+            check_number(name, getattr(self, name), low=0.0, high=1.0)
+        check_number("spin_cut", self.spin_cut, low=0.0, high=1.0, high_open=True)
+        check_number("ramp_start", self.ramp_start, low=0.0, high=self.max_speed)
+        for name in ("small_slots", "medium_slots", "large_slots"):
+            check_number(name, getattr(self, name), low=0, integer=True)
+        if self.sticky_side and 0 in self.slots():
+            raise ValueError("sticky_side needs slots: small_slots, medium_slots and large_slots >= 1")
+        if self.pickup_max_force is not None:
+            check_number("pickup_max_force", self.pickup_max_force, low=0.0, low_open=True)
+        if self.max_rotation is not None:
+            check_number("max_rotation", self.max_rotation, low=0.0, low_open=True)
+        # Strings from Python are accepted as the enums' names (OmegaConf converts YAML's itself).
+        for name, kind in (
+            ("drive", Drive),
+            ("joint", Joint),
+            ("steering", Steering),
+            ("placement", Placement),
+        ):
+            value = getattr(self, name)
+            if value not in set(kind):
+                raise ValueError(f"{name} must be one of {[k.value for k in kind]}, got {value!r}")
+            setattr(self, name, kind(value))
         check_number("target_depth", self.target_depth, low=0.0, high=self.arena_size / 2, low_open=True)
-        check_number("contact_friction", self.contact_friction, low=0.0)
         check_number("physics_hz", self.physics_hz, low=0.0, low_open=True)
         ratio = self.physics_hz / self.control_hz
         if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
@@ -232,6 +423,11 @@ class SimConfig:
         return self.robot_diameter / 2
 
     @property
+    def robot_inertia(self) -> float:
+        """A uniform disc's, 1/2 m r^2 (the original's 0.0079 kg m^2; facts sheet (a), Robot body)."""
+        return self.robot_mass * self.robot_radius**2 / 2
+
+    @property
     def drive_force(self) -> float:
         """Both wheels' torque at the wheel rim, N (table 3: 2 x 0.075 N m / 0.03 m = 5 N)."""
         return 2 * self.motor_torque / (self.wheel_diameter / 2)
@@ -251,6 +447,10 @@ class SimConfig:
 
     def resource_masses(self) -> tuple[float, float, float]:
         return (self.small_mass, self.medium_mass, self.large_mass)
+
+    def slots(self) -> tuple[int, int, int]:
+        """Attachment cap per size (small, medium, large); 0 is no cap."""
+        return (self.small_slots, self.medium_slots, self.large_slots)
 
 
 _ENUM_FIELDS = {

@@ -1,10 +1,12 @@
-"""Wheel commands -> control-body motion for all robots of all worlds, with the guidance heuristic.
+"""Wheel commands -> robot motion for all robots of all worlds: the heuristic's override and two drives.
 
-Differential drive: wheel speeds ``max_speed * command``, forward speed their mean, spin their difference
-over the axle. The control body moves at a constant velocity for a whole control step, so it is aimed
-along the chord of the step's arc (heading + w T / 2, speed * sinc(w T / 2)): the robot then stays on its
-differential-drive arc without any per-physics-step work. Attached robots are driven by the guidance
-heuristic (section 4.1.5) instead: turn toward the target area, drive forward once facing it.
+``wheel_commands`` puts the pickup heuristic's commands in place of the controller's for attached robots.
+``kinematic_drive`` (neatm): wheel speeds ``max_speed * command``, forward speed their mean, spin their
+difference over the axle; the control body moves at a constant velocity for a whole control step, so it is
+aimed along the chord of the step's arc (heading + w T / 2, speed * sinc(w T / 2)) and the robot stays on
+its differential-drive arc without any per-physics-step work. ``force_drive`` (the original, facts sheet
+(a)): each wheel's force and the forward-damping impulse, as the change they make to the robot's velocity.
+``ground_states`` decides which bodies are static for the next step (their static friction limits hold).
 """
 
 from __future__ import annotations
@@ -13,19 +15,57 @@ import math
 
 from numba import njit
 
+#: ``steering`` codes of ``wheel_commands`` (SimConfig.steering).
+TURN_TO_TARGET, QUADRANT = 0, 1
+
 
 @njit(cache=True)
-def drive_law(
+def wheel_commands(
     robots,  # (W, R, >=3) x, y, heading
-    commands,  # (W, R, 2) left, right in [-1, 1]
+    commands,  # (W, R, 2) the controller's left, right in [-1, 1]
     attached,  # (W, R) resource index or -1
+    done,  # (W,) bool
+    steering,  # TURN_TO_TARGET or QUADRANT
+    gain,  # TURN_TO_TARGET's steering gain, wheel command per radian
+    target_heading,  # the compass direction of the target area
+    wheels,  # out (W, R, 2)
+):
+    half_pi = math.pi / 2
+    for w in range(robots.shape[0]):
+        if done[w]:
+            continue
+        for r in range(robots.shape[1]):
+            if attached[w, r] < 0:
+                wheels[w, r, 0], wheels[w, r, 1] = commands[w, r, 0], commands[w, r, 1]
+                continue
+            error = (target_heading - robots[w, r, 2] + math.pi) % (2 * math.pi) - math.pi
+            if steering == TURN_TO_TARGET:
+                turn = min(max(gain * error, -1.0), 1.0)
+                forward = max(math.cos(error), 0.0)
+                left, right = forward - turn, forward + turn
+                scale = max(1.0, abs(left), abs(right))
+                left, right = left / scale, right / scale
+            elif error >= 0.0:  # the original's four quadrants of the target's bearing
+                if error < half_pi:
+                    left, right = (half_pi - error) / half_pi, 1.0
+                else:
+                    left, right = -(error - half_pi) / half_pi, -1.0
+            elif error < -half_pi:
+                left, right = -1.0, (error + half_pi) / half_pi
+            else:
+                left, right = 1.0, (half_pi + error) / half_pi
+            wheels[w, r, 0], wheels[w, r, 1] = left, right
+
+
+@njit(cache=True)
+def kinematic_drive(
+    robots,  # (W, R, >=3) x, y, heading
+    wheels,  # (W, R, 2) left, right in [-1, 1]
     done,  # (W,) bool
     max_speed,
     axle,
     period,  # control period, s
-    gain,  # the heuristic's steering gain, wheel command per radian
-    target_heading,  # the direction of the target area
-    velocity,  # out (W, R, 2)
+    velocity,  # out (W, R, 2): the control bodies'
     spin,  # out (W, R)
 ):
     for w in range(robots.shape[0]):
@@ -33,15 +73,7 @@ def drive_law(
             continue
         for r in range(robots.shape[1]):
             h = robots[w, r, 2]
-            if attached[w, r] >= 0:
-                error = (target_heading - h + math.pi) % (2 * math.pi) - math.pi
-                turn = min(max(gain * error, -1.0), 1.0)
-                forward = max(math.cos(error), 0.0)
-                left, right = forward - turn, forward + turn
-                scale = max(1.0, abs(left), abs(right))
-                left, right = left / scale, right / scale
-            else:
-                left, right = commands[w, r, 0], commands[w, r, 1]
+            left, right = wheels[w, r, 0], wheels[w, r, 1]
             speed = max_speed * (left + right) / 2
             omega = max_speed * (right - left) / axle
             half = omega * period / 2
@@ -50,3 +82,87 @@ def drive_law(
             velocity[w, r, 0] = speed * math.cos(h + half)
             velocity[w, r, 1] = speed * math.sin(h + half)
             spin[w, r] = omega
+
+
+@njit(cache=True, inline="always")
+def _wheel_force(command, speed, full, ramp_start, ramp_end):
+    """One wheel's force: command x torque(speed) / wheel radius, the torque falling linearly from full
+    at ``ramp_start`` to 0 at ``ramp_end``; ``speed`` limits only when it has the command's sign."""
+    if command == 0.0 or speed == 0.0 or (speed > 0.0) != (command > 0.0):
+        return command * full
+    speed = abs(speed)
+    if speed <= ramp_start:
+        return command * full
+    if speed >= ramp_end:
+        return 0.0
+    return command * full * (1.0 - (speed - ramp_start) / (ramp_end - ramp_start))
+
+
+@njit(cache=True)
+def force_drive(
+    robots,  # (W, R, 6) x, y, heading, vx, vy, spin
+    wheels,  # (W, R, 2) left, right in [-1, 1]
+    acts,  # (W, R) int: how many times each robot acts before this physics step (0, 1 or 2)
+    done,  # (W,) bool
+    mass,
+    inertia,
+    full,  # one wheel's force at full torque, N
+    half_axle,  # each wheel's distance from the centre line, m
+    ramp_start,
+    ramp_end,
+    world_x,  # the ramp reads the world-frame x velocity (the original's bug), else the forward speed
+    damping,  # forward-damping fraction of min(m v_fwd, cap)
+    cap,
+    spin_cut,
+    period,  # the time the wheels' force acts, s
+    change,  # out (W, R, 2): the robots' velocity change before the solver
+    spin_change,  # out (W, R)
+):
+    """Each act adds the two wheels' forces (held for ``period``) and applies the damping impulse and
+    spin cut at once, as the original's robot step does: the change they make to the velocity that the
+    next physics step's solver starts from (before damping)."""
+    for w in range(robots.shape[0]):
+        if done[w]:
+            continue
+        for r in range(robots.shape[1]):
+            h = robots[w, r, 2]
+            ux, uy = math.cos(h), math.sin(h)
+            vx, vy, om = robots[w, r, 3], robots[w, r, 4], robots[w, r, 5]
+            left, right = wheels[w, r, 0], wheels[w, r, 1]
+            f_left = f_right = 0.0
+            for _ in range(acts[w, r]):
+                speed = vx if world_x else vx * ux + vy * uy
+                f_left += _wheel_force(left, speed, full, ramp_start, ramp_end)
+                f_right += _wheel_force(right, speed, full, ramp_start, ramp_end)
+                forward = mass * (vx * ux + vy * uy)  # momentum along the heading
+                j = -damping * min(max(forward, -cap), cap)
+                vx += j * ux / mass
+                vy += j * uy / mass
+                om -= spin_cut * om
+            kick = period * (f_left + f_right) / mass
+            change[w, r, 0] = vx + kick * ux - robots[w, r, 3]
+            change[w, r, 1] = vy + kick * uy - robots[w, r, 4]
+            spin_change[w, r] = om + period * half_axle * (f_right - f_left) / inertia - robots[w, r, 5]
+
+
+@njit(cache=True)
+def ground_states(
+    velocity,  # (W, N, 3) vx, vy, spin of the ground-tied bodies as the next physics step starts
+    decay,  # damping factor of one physics step
+    speed,  # static below this speed, m/s ...
+    spin,  # ... and this spin, rad/s
+    done,  # (W,) bool
+    kinetic,  # (W, N) bool, in/out: which bodies have their kinetic limits
+    changed,  # out (W, N) bool
+):
+    """The original's joint is static while the body's post-force velocity is below both thresholds."""
+    for w in range(velocity.shape[0]):
+        for k in range(velocity.shape[1]):
+            changed[w, k] = False
+            if done[w]:
+                continue
+            vx, vy, om = velocity[w, k, 0] * decay, velocity[w, k, 1] * decay, velocity[w, k, 2] * decay
+            moving = vx * vx + vy * vy >= speed * speed or abs(om) >= spin
+            if moving != kinetic[w, k]:
+                kinetic[w, k] = moving
+                changed[w, k] = True

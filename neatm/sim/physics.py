@@ -1,11 +1,14 @@
-"""One world's top-down pymunk physics: arena, robots with a differential drive, resources with friction.
+"""One world's top-down pymunk physics: arena, robots, resources, ground friction, the pickup joints.
 
 Seen from above there is no gravity. Ground friction is the pivot/gear idiom of pymunk's tank example (and
-ARGoS's 2D engine): each resource is tied to the static body by a PivotJoint and a GearJoint with
-``max_bias`` 0 and ``max_force`` the Coulomb limit, which gives exact static friction and kinetic friction
-above it. Each robot is tied the same way to a kinematic control body whose velocity the drive sets once
-per control step; the joints' force limits are the wheels' force and torque (they are also the robot's
-grip on the ground). State goes in and out through ``pymunk.batch``, never one attribute at a time.
+ARGoS's 2D engine): a body is tied to the static body by a PivotJoint and a GearJoint with ``max_bias`` 0
+and ``max_force`` the Coulomb limit, which gives exact static friction and kinetic friction above it; where
+static and kinetic limits differ (the original's TopDownFrictionJoint) the limits are switched between
+control steps (``World.set_friction``). With the kinematic drive each robot is tied the same way to a
+kinematic control body whose velocity the drive sets once per control step (the joints' limits are the
+wheels' force and torque); with the force drive the drive sets the robot's own velocity (its impulses and
+the wheels' force over the step) and the robot has its own ground friction. State goes in and out through
+``pymunk.batch``, never one attribute at a time.
 """
 
 from __future__ import annotations
@@ -15,13 +18,19 @@ import math
 import numpy as np
 import pymunk
 import pymunk.batch as pb
+from pymunk._chipmunk_cffi import lib as _chipmunk
 
-from .config import SimConfig, TaskConfig
+from .config import Drive, Joint, Placement, SimConfig, TaskConfig
 
 #: Rotational friction of a uniformly loaded square of side a is k * a * (friction force): k = 0.383.
 _SQUARE_SPIN_FRICTION = 0.3826
 _WALL_THICKNESS = 0.5
+#: The original welds a robot's front point, 1 cm ahead of its rim, to the face (facts sheet (b), Joint).
+WELD_GAP = 0.01
+#: Collision types (and material indices) of robots, resources and walls.
+ROBOT, RESOURCE, WALL = 0, 1, 2
 _VELOCITY_FIELDS = pb.BodyFields.VELOCITY | pb.BodyFields.ANGULAR_VELOCITY
+_FORCE_FIELDS = pb.BodyFields.FORCE | pb.BodyFields.TORQUE
 _STATE_FIELDS = pb.BodyFields.POSITION | pb.BodyFields.ANGLE | _VELOCITY_FIELDS
 _LAYOUT = pb.get_body_layout(_STATE_FIELDS)
 _STRIDE = _LAYOUT.float_stride
@@ -40,10 +49,12 @@ STATE_COLUMNS = np.array(
 # read() copies (vx, vy, spin) as one block and drive() writes such records; pymunk documents the packing
 # order, this guards against a change.
 _VELOCITY_LAYOUT = dict(pb.get_body_layout(_VELOCITY_FIELDS).fields)
-if _LAYOUT[pb.BodyFields.ANGULAR_VELOCITY][0] != _VEL + 2 or _VELOCITY_LAYOUT != {
-    pb.BodyFields.VELOCITY: (0, 2),
-    pb.BodyFields.ANGULAR_VELOCITY: (2, 1),
-}:
+_FORCE_LAYOUT = dict(pb.get_body_layout(_FORCE_FIELDS).fields)
+if (
+    _LAYOUT[pb.BodyFields.ANGULAR_VELOCITY][0] != _VEL + 2
+    or _VELOCITY_LAYOUT != {pb.BodyFields.VELOCITY: (0, 2), pb.BodyFields.ANGULAR_VELOCITY: (2, 1)}
+    or _FORCE_LAYOUT != {pb.BodyFields.FORCE: (0, 2), pb.BodyFields.TORQUE: (2, 1)}
+):
     raise ImportError("this pymunk packs batch records differently; neatm.sim.physics needs updating")
 
 
@@ -51,22 +62,26 @@ class PlacementError(RuntimeError):
     """The arena is too crowded to place every robot and resource without overlap."""
 
 
+_TRIES = 10_000
+
+
 def place(rng: np.random.Generator, sim: SimConfig, task: TaskConfig) -> tuple[np.ndarray, np.ndarray]:
     """Random non-overlapping start poses outside the target area: (resources (M, 3), robots (R, 3)).
 
-    Each row is (x, y, angle). Resources are placed first, largest first, then robots; overlap is judged on
-    bounding circles with a 5 cm gap.
+    Each row is (x, y, angle), resources in the task's order (large first). ``sim.placement`` picks the
+    rule (see SimConfig.placement).
     """
     sides = np.array(sim.resource_sides())[task.resource_sizes()]
+    if sim.placement is Placement.boxes:
+        return _place_boxes(rng, sim, sides, task.n_robots)
     radii = np.concatenate([sides / math.sqrt(2), np.full(task.n_robots, sim.robot_radius)])
     centers = np.zeros((len(radii), 2))
-    gap = 0.05
     for i, r in enumerate(radii):
-        for _ in range(10_000):
+        for _ in range(_TRIES):
             x = rng.uniform(r, sim.arena_size - r)
             y = rng.uniform(sim.target_depth + r, sim.arena_size - r)
             d = np.hypot(centers[:i, 0] - x, centers[:i, 1] - y)
-            if np.all(d >= radii[:i] + r + gap):
+            if np.all(d >= radii[:i] + r + sim.placement_gap):
                 centers[i] = x, y
                 break
         else:
@@ -77,11 +92,89 @@ def place(rng: np.random.Generator, sim: SimConfig, task: TaskConfig) -> tuple[n
     return poses[:m], poses[m:]
 
 
+def _place_boxes(rng: np.random.Generator, sim: SimConfig, sides: np.ndarray, n_robots: int):
+    """The original's rule: robots, then resources small to large, each on a padded axis-aligned box
+    that overlaps neither the boxes placed so far nor the target area's (facts sheet (a), Placement)."""
+    size, gap = sim.arena_size, sim.placement_gap
+    boxes = [(0.0, 0.0, size, sim.target_depth)]  # (x0, y0, x1, y1); the target area comes first
+
+    def free(x, y, w, h):
+        return all(
+            x + w / 2 < b[0] or x - w / 2 > b[2] or y + h / 2 < b[1] or y - h / 2 > b[3] for b in boxes
+        )
+
+    robots = np.zeros((n_robots, 3))
+    d = 2 * sim.robot_radius + gap
+    for i in range(n_robots):
+        angle = rng.uniform(-math.pi, math.pi)
+        for _ in range(_TRIES):
+            x, y = rng.uniform(d / 2, size - d / 2, 2)
+            if free(x, y, d, d):
+                break
+        else:
+            raise PlacementError(f"could not place robot {i} of {n_robots} without overlap")
+        boxes.append((x - d / 2, y - d / 2, x + d / 2, y + d / 2))
+        robots[i] = x, y, angle
+    resources = np.zeros((len(sides), 3))
+    for i in reversed(range(len(sides))):  # the task lists them large first
+        for _ in range(_TRIES):
+            angle = rng.uniform(-math.pi, math.pi)
+            w = sides[i] * (abs(math.sin(angle)) + abs(math.cos(angle))) + gap
+            margin = w if sim.placement_wall_quirk else w / 2
+            x, y = rng.uniform(margin, size - margin, 2)
+            if free(x, y, w, w):
+                break
+        else:
+            raise PlacementError(f"could not place resource {i} of {len(sides)} without overlap")
+        boxes.append((x - w / 2, y - w / 2, x + w / 2, y + w / 2))
+        resources[i] = x, y, angle
+    return resources, robots
+
+
+def spin_friction(sim: SimConfig, side: float, mass: float) -> tuple[float, float]:
+    """A resource's ground friction torque limits (static, kinetic), N m."""
+    static, kinetic = sim.resource_spin_friction_static, sim.resource_spin_friction_kinetic
+    return (
+        _SQUARE_SPIN_FRICTION * side * sim.resource_friction_static * mass
+        if static is None
+        else static * mass,
+        _SQUARE_SPIN_FRICTION * side * sim.resource_friction_kinetic * mass
+        if kinetic is None
+        else kinetic * mass,
+    )
+
+
+def _restitution(sim: SimConfig) -> tuple[list[float], dict[tuple[int, int], float]]:
+    """Shape elasticities and the pairs a callback must correct, for Box2D's max(a, b) rule.
+
+    pymunk multiplies the two shapes' values. Robots meet everything, so the shape values make every
+    robot pair right (robot: its own value, others: the robot pair's over it); the rarer pairs whose
+    product is still wrong (e.g. resource on resource in the original) are corrected before each solve.
+    """
+    e = [sim.robot_restitution, sim.resource_restitution, sim.wall_restitution]
+    pair = {(a, b): max(e[a], e[b]) for a in range(3) for b in range(a, 3) if (a, b) != (WALL, WALL)}
+    if e[ROBOT] > 0:
+        shape = [e[ROBOT]] + [pair[(ROBOT, k)] / e[ROBOT] for k in (RESOURCE, WALL)]
+    else:
+        shape = [math.sqrt(pair[(k, k)]) if k != WALL else e[WALL] for k in range(3)]
+    fix = {ab: v for ab, v in pair.items() if not math.isclose(shape[ab[0]] * shape[ab[1]], v)}
+    return shape, fix
+
+
+def _set_restitution(value: float):
+    def pre_solve(arbiter, space, data):
+        arbiter.restitution = value
+
+    return pre_solve
+
+
 class World:
     """The pymunk space of one episode and the bulk read/write of its bodies.
 
-    Body rows (``pymunk.batch`` order) are robots, then resources, then control bodies, then the static
-    body; the order is checked at construction. Sleeping is off, so the order never changes.
+    Body rows (``pymunk.batch`` order) are robots, then resources, then (kinematic drive) the control
+    bodies, then the static body; the order is checked at construction. Sleeping is off, so the order
+    never changes. ``ground`` lists the bodies with ground friction by row (robots with the force drive,
+    then resources); ``friction_limits`` their (static, kinetic) x (force, torque) limits.
     """
 
     def __init__(self, sim: SimConfig, task: TaskConfig, resources: np.ndarray, robots: np.ndarray):
@@ -91,20 +184,37 @@ class World:
         space = pymunk.Space()
         space.iterations = sim.solver_iterations
         space.collision_slop = sim.collision_slop
-        space.damping = 1.0  # no drag: all resistance is the friction joints'
+        # Box2D damps v /= 1 + c dt per step; pymunk multiplies by damping ** dt.
+        dt = 1.0 / sim.physics_hz
+        space.damping = (1.0 / (1.0 + sim.damping * dt)) ** (1.0 / dt)
         self.space = space
-        shape_friction = math.sqrt(sim.contact_friction)  # pymunk multiplies the two shapes' frictions
+        elasticity, fixes = _restitution(sim)
+        for (a, b), value in fixes.items():
+            space.on_collision(a + 1, b + 1, pre_solve=_set_restitution(value))
 
+        def material(shape: pymunk.Shape, kind: int, friction: float) -> None:
+            shape.friction = math.sqrt(friction)  # pymunk multiplies the two shapes': sqrt(a b), Box2D's
+            shape.elasticity = elasticity[kind]
+            shape.collision_type = kind + 1  # 0 is pymunk's default type
+            space.add(shape)
+
+        ground: list[tuple[pymunk.Body, float, float, float, float]] = []  # body, limits (fs, fk, ts, tk)
+        force_drive = sim.drive is Drive.force
         self.robots: list[pymunk.Body] = []
         r = sim.robot_radius
         for x, y, a in robots:
             body = pymunk.Body(sim.robot_mass, pymunk.moment_for_circle(sim.robot_mass, 0, r))
             body.position = (x, y)
             body.angle = a
-            shape = pymunk.Circle(body, r)
-            shape.friction = shape_friction
-            space.add(body, shape)
+            space.add(body)
+            material(pymunk.Circle(body, r), ROBOT, sim.robot_friction)
             self.robots.append(body)
+            if force_drive:
+                m = sim.robot_mass
+                ground.append((
+                    body, sim.robot_friction_static * m, sim.robot_friction_kinetic * m,
+                    sim.robot_spin_friction_static * m, sim.robot_spin_friction_kinetic * m,
+                ))  # fmt: skip
 
         self.resources: list[pymunk.Body] = []
         sizes = task.resource_sizes()
@@ -113,21 +223,23 @@ class World:
             body = pymunk.Body(mass, pymunk.moment_for_box(mass, (side, side)))
             body.position = (x, y)
             body.angle = a
-            shape = pymunk.Poly.create_box(body, (side, side), radius=0.0)
-            shape.friction = shape_friction
-            space.add(body, shape)
+            space.add(body)
+            material(pymunk.Poly.create_box(body, (side, side), radius=0.0), RESOURCE, sim.resource_friction)
             self.resources.append(body)
-            limit = sim.ground_friction * mass
-            self._tie(space.static_body, body, limit, _SQUARE_SPIN_FRICTION * side * limit)
+            ts, tk = spin_friction(sim, side, mass)
+            ground.append(
+                (body, sim.resource_friction_static * mass, sim.resource_friction_kinetic * mass, ts, tk)
+            )
 
         self.controls: list[pymunk.Body] = []
-        for body in self.robots:
-            control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-            control.position = body.position
-            control.angle = body.angle
-            space.add(control)
-            self._tie(control, body, sim.drive_force, sim.drive_torque)
-            self.controls.append(control)
+        if not force_drive:
+            for body in self.robots:
+                control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+                control.position = body.position
+                control.angle = body.angle
+                space.add(control)
+                self._tie(control, body, sim.drive_force, sim.drive_torque)
+                self.controls.append(control)
 
         # Walls are thick segments outside the arena, so their inner faces lie exactly on its edges.
         s, t = sim.arena_size, _WALL_THICKNESS / 2
@@ -137,25 +249,55 @@ class World:
             ((-t, -t), (-t, s + t)),
             ((s + t, -t), (s + t, s + t)),
         ):
-            shape = pymunk.Segment(space.static_body, a, b, t)
-            shape.friction = shape_friction
-            space.add(shape)
+            material(pymunk.Segment(space.static_body, a, b, t), WALL, sim.wall_friction)
+
+        # Every body starts static: its static limits hold until it moves (set_friction).
+        k = sim.static_friction_scale
+        limits = [[[fs * k, ts * k], [fk, tk]] for _, fs, fk, ts, tk in ground]
+        self.friction_limits = np.array(limits).reshape(-1, 2, 2)  # (bodies, static/kinetic, force/torque)
+        self.ground = [self._tie(space.static_body, g[0], *limits[i][0]) for i, g in enumerate(ground)]
+        self._ground_c = [(pivot._constraint, gear._constraint) for pivot, gear in self.ground]
+        self._limits = self.friction_limits.tolist()  # plain floats for set_friction
 
         self._state = pb.Buffer()
         n_bodies = self._check_order()
-        # What drive() writes: every body's (vx, vy, spin) as read() found it, the controls' changed.
+        # What drive() writes: every body's (vx, vy, spin) as read() found it, the driven ones changed.
         self._velocities = np.zeros((n_bodies, 3))
         self._velocity_buffer = pb.Buffer()
         self._velocity_buffer.set_float_buf(self._velocities.reshape(-1))
-        self.joints: dict[tuple[int, int], pymunk.Constraint] = {}
+        # Force drive: every body's (fx, fy, torque), the robots' set by drive().
+        self._force_drive = force_drive
+        self._forces = np.zeros((n_bodies, 3))
+        self._force_buffer = pb.Buffer()
+        self._force_buffer.set_float_buf(self._forces.reshape(-1))
+        self._controls = slice(self.n_robots + self.n_resources, 2 * self.n_robots + self.n_resources)
+        self._spin_cap = None if sim.max_rotation is None else sim.max_rotation * sim.physics_hz
+        self.joints: dict[tuple[int, int], list[pymunk.Constraint]] = {}
 
-    def _tie(self, anchor: pymunk.Body, body: pymunk.Body, max_force: float, max_torque: float) -> None:
+    def _tie(self, anchor: pymunk.Body, body: pymunk.Body, max_force: float, max_torque: float):
         pivot = pymunk.PivotJoint(anchor, body, (0, 0), (0, 0))
         gear = pymunk.GearJoint(anchor, body, 0.0, 1.0)
         for joint, limit in ((pivot, max_force), (gear, max_torque)):
             joint.max_bias = 0.0  # velocity constraint only: friction, not a spring back to the start
             joint.max_force = limit
         self.space.add(pivot, gear)
+        return pivot, gear
+
+    def set_friction(self, bodies: np.ndarray, kinetic: np.ndarray) -> None:
+        """Switch ground-tied bodies (indices into ``ground``) to their kinetic (True) or static limits.
+
+        Called every step for the bodies whose state changed; Chipmunk's setter is called directly, as
+        pymunk's property costs several times more per joint.
+        """
+        set_max_force, limits, joints = (
+            _chipmunk.cpConstraintSetMaxForce,
+            self._limits,
+            self._ground_c,
+        )
+        for body, moving in zip(bodies.tolist(), kinetic.tolist(), strict=True):
+            (force, torque), (pivot, gear) = limits[body][moving], joints[body]
+            set_max_force(pivot, force)
+            set_max_force(gear, torque)
 
     def _check_order(self) -> int:
         self._state.clear()
@@ -176,14 +318,25 @@ class World:
         self._velocities[:] = rows[:, _VEL : _VEL + 3]
 
     def drive(self, velocity: np.ndarray, spin: np.ndarray) -> None:
-        """Set the control bodies' velocity ((R, 2)) and spin ((R,)). Valid right after ``read``.
+        """Kinematic drive: set the control bodies' velocity ((R, 2)) and spin ((R,)). Force drive: set
+        the robots' force ((R, 2)) and torque ((R,)) for the next physics step (pymunk clears them after
+        it). Valid right after ``read``.
 
-        pymunk.batch writes every body, so the others get back the velocities ``read`` found.
+        pymunk.batch writes every body, so the others get back the velocities ``read`` found, capped at
+        ``max_rotation`` as JBox2D caps every body's rotation per step before moving it.
         """
         v = self._velocities
-        c = self.n_robots + self.n_resources
-        v[c : c + self.n_robots, :2] = velocity
-        v[c : c + self.n_robots, 2] = spin
+        if self._force_drive:
+            self._forces[: self.n_robots, :2] = velocity
+            self._forces[: self.n_robots, 2] = spin
+            pb.set_space_bodies(self.space, _FORCE_FIELDS, self._force_buffer)
+            if self._spin_cap is None:
+                return
+        else:
+            v[self._controls, :2] = velocity
+            v[self._controls, 2] = spin
+        if self._spin_cap is not None:
+            np.clip(v[:, 2], -self._spin_cap, self._spin_cap, out=v[:, 2])
         pb.set_space_bodies(self.space, _VELOCITY_FIELDS, self._velocity_buffer)
 
     def step(self, substeps: int, dt: float) -> None:
@@ -191,19 +344,34 @@ class World:
         for _ in range(substeps):
             step(dt)
 
-    def attach(self, robot: int, resource: int) -> None:
-        """Join a robot to a resource (the pickup heuristic's joint).
+    def attach(self, robot: int, resource: int, anchor: tuple[float, float], side_angle: float) -> None:
+        """Join a robot to a resource (the pickup heuristic's joint, ``sim.joint``).
 
-        The report does not say which joint; neatm uses a tow bar between the two centres (a PinJoint at
-        the current distance): it transmits pulls and pushes but no torque, so the robot can turn on the
-        spot and several robots' pulls add up without twisting the resource. The joined pair does not
-        collide: the bar keeps them apart, and contact friction would stop the robot turning.
+        ``tow_bar``: the report does not say which joint; a pin between the two centres at their current
+        distance transmits pulls and pushes but no torque, so the robot can turn on the spot and several
+        robots' pulls add up without twisting the resource. The pair does not collide: the bar keeps them
+        apart, and contact friction would stop the robot turning.
+        ``weld``: the original's. The robot is snapped to face the side square (its heading the
+        resource's angle plus ``side_angle``) with its front point on ``anchor`` (resource frame), then
+        pinned there and geared to the resource's angle; the pair still collides.
         """
-        joint = pymunk.PinJoint(self.robots[robot], self.resources[resource])
-        joint.max_force = self.sim.pickup_max_force
-        joint.collide_bodies = False
-        self.space.add(joint)
-        self.joints[(robot, resource)] = joint
+        body, res = self.robots[robot], self.resources[resource]
+        if self.sim.joint is Joint.tow_bar:
+            joints = [pymunk.PinJoint(body, res)]
+        else:
+            front = self.sim.robot_radius + WELD_GAP
+            body.angle = res.angle + side_angle
+            body.position = res.local_to_world(anchor) - pymunk.Vec2d(front, 0).rotated(body.angle)
+            joints = [
+                pymunk.PivotJoint(res, body, anchor, (front, 0)),
+                pymunk.GearJoint(res, body, side_angle, 1.0),
+            ]
+        for joint in joints:
+            if self.sim.pickup_max_force is not None:
+                joint.max_force = self.sim.pickup_max_force
+            joint.collide_bodies = self.sim.joint is Joint.weld
+            self.space.add(joint)
+        self.joints[(robot, resource)] = joints
 
     def release(self, robot: int, resource: int) -> None:
-        self.space.remove(self.joints.pop((robot, resource)))
+        self.space.remove(*self.joints.pop((robot, resource)))

@@ -2,7 +2,8 @@
 
 Uncollected resources are yellow, collected ones cyan, collected then pushed out magenta; robots are
 green circles with a black heading mark (darker green while the pickup heuristic holds a resource);
-sensor fields are translucent grey cones or triangles, as the SimConfig's ``sensor_field``; the
+sensor fields are translucent grey cones or triangles, as the SimConfig's ``sensor_field``; a free
+robot's pickup field is a red outline (where it really is); the
 target area is a pale band along its wall.
 """
 
@@ -26,6 +27,7 @@ ROBOT_HOLDING = (10, 100, 30)
 HEADING = (0, 0, 0)
 RESOURCE = {0: (255, 220, 0), COLLECTED: (0, 220, 230), PUSHED_OUT: (230, 0, 200)}  # 0: uncollected
 SENSOR_FIELD = (90, 90, 90, 40)
+PICKUP_FIELD = (200, 60, 60)
 
 
 def render_frame(
@@ -78,6 +80,10 @@ def render_frame(
         draw.polygon(corners, fill=RESOURCE[int(status)], outline=(60, 60, 60))
 
     r = sim.robot_radius
+    # The pickup field where it really is: ahead of the rim, or (the original's bug) inside the body.
+    ahead = r + sim.pickup_depth / 2 if sim.pickup_in_front else 0.0
+    field = [(-sim.pickup_depth / 2, -sim.pickup_width / 2), (sim.pickup_depth / 2, -sim.pickup_width / 2)]
+    field += [(sim.pickup_depth / 2, sim.pickup_width / 2), (-sim.pickup_depth / 2, sim.pickup_width / 2)]
     for (x, y, h), held in zip(snapshot.robots, snapshot.attached, strict=True):
         cx, cy = px(x, y)
         draw.ellipse(
@@ -89,6 +95,27 @@ def render_frame(
             fill=HEADING,
             width=max(1, int(scale / 15)),
         )
+        if sim.guidance and held < 0:
+            c, s = math.cos(h), math.sin(h)
+            corners = [px(x + c * (ahead + fx) - s * fy, y + s * (ahead + fx) + c * fy) for fx, fy in field]
+            draw.polygon(corners, outline=PICKUP_FIELD)
+    return image
+
+
+def beside(frames: Sequence[Image.Image], labels: Sequence[str] = (), gap: int = 6) -> Image.Image:
+    """Frames side by side, left to right, on the background colour, each with its label (if given)
+    in its top-left corner."""
+    if len(frames) == 1 and not labels:
+        return frames[0]
+    width = sum(f.width for f in frames) + gap * (len(frames) - 1)
+    image = Image.new("RGB", (width, max(f.height for f in frames)), BACKGROUND)
+    draw = ImageDraw.Draw(image)
+    x = 0
+    for k, frame in enumerate(frames):
+        image.paste(frame, (x, 0))
+        if k < len(labels):
+            draw.text((x + 8, 8), labels[k], fill=WALL)
+        x += frame.width + gap
     return image
 
 

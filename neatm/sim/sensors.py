@@ -1,4 +1,4 @@
-"""Compiled geometry over all robots of all worlds: the sensors and the pickup field.
+"""Compiled geometry over all robots of all worlds: the sensors.
 
 A positioned sensor has a field with its apex on the robot's rim (table 4: bearing, orientation, range,
 field of view): a cone (a sector of radius range) or the original's triangle (``SimConfig.sensor_field``).
@@ -515,58 +515,3 @@ def sense(
                 out[w, r, 1 + s] = _response(code, nearest, rng, blind) if nearest < np.inf else 0.0
             for s in range(1 + n_sensors[w], out.shape[2]):
                 out[w, r, s] = 0.0
-
-
-@njit(cache=True)
-def pickups(
-    robots,  # (W, R, >=3)
-    centers,  # (W, M, >=3) resource poses
-    half_sides,  # (M,)
-    attached,  # (W, R) resource index or -1
-    available,  # (W, M) bool: may be picked up
-    active,  # (W,) bool
-    radius,
-    depth,
-    width,
-    alignment,
-    out,  # (W, R) int: resource to attach, or -1
-):
-    """For each free robot, the nearest available resource in its pickup field that it is aligned with.
-
-    The field is a ``depth`` x ``width`` rectangle just in front of the rim (section 4.1.5); overlap is
-    tested exactly (separating axes). Aligned: the heading is within ``alignment`` of a face's normal.
-    """
-    quarter = math.pi / 2
-    field_bound = math.sqrt(depth * depth + width * width) / 2
-    for w in range(robots.shape[0]):
-        for r in range(robots.shape[1]):
-            out[w, r] = -1
-            if not active[w] or attached[w, r] >= 0:
-                continue
-            x, y, h = robots[w, r, 0], robots[w, r, 1], robots[w, r, 2]
-            ux, uy = math.cos(h), math.sin(h)
-            fx = x + (radius + depth / 2) * ux
-            fy = y + (radius + depth / 2) * uy
-            nearest = np.inf
-            for m in range(centers.shape[1]):
-                hs = half_sides[m]
-                dx, dy = centers[w, m, 0] - fx, centers[w, m, 1] - fy
-                if not available[w, m] or dx * dx + dy * dy > (hs * 1.4143 + field_bound) ** 2:
-                    continue
-                theta = centers[w, m, 2]
-                skew = (h - theta + quarter / 2) % quarter - quarter / 2
-                if abs(skew) > alignment:
-                    continue
-                c, s = math.cos(theta), math.sin(theta)
-                overlap = True
-                for axx, axy in ((ux, uy), (-uy, ux), (c, s), (-s, c)):
-                    rect = depth / 2 * abs(axx * ux + axy * uy) + width / 2 * abs(-axx * uy + axy * ux)
-                    square = hs * (abs(axx * c + axy * s) + abs(-axx * s + axy * c))
-                    if abs(dx * axx + dy * axy) > rect + square:
-                        overlap = False
-                        break
-                if overlap:
-                    d = (centers[w, m, 0] - x) ** 2 + (centers[w, m, 1] - y) ** 2
-                    if d < nearest:
-                        nearest = d
-                        out[w, r] = m

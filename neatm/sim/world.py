@@ -16,17 +16,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import SimConfig, TaskConfig
-from .drive import drive_law
+from .config import Drive, SimConfig, Steering, TaskConfig
+from .drive import QUADRANT, TURN_TO_TARGET, force_drive, ground_states, kinematic_drive, wheel_commands
 from .episode import EpisodeResult
 from .morphology import Morphology
 from .physics import STATE_COLUMNS, World, place
-from .sensors import CONE_COLUMNS, cone_table, pickups, sense, sense_options, sensor_model
+from .pickup import SIDE_ANGLES, anchor, pickups
+from .sensors import CONE_COLUMNS, cone_table, sense, sense_options, sensor_model
 
 #: The target area lies along the wall y = 0: the guidance heuristic steers attached robots this way.
 TARGET_HEADING = -math.pi / 2
 #: Resource status: never collected (yellow in figure 10), collected (cyan), collected then out (magenta).
 UNCOLLECTED, COLLECTED, PUSHED_OUT = 0, 1, 2
+#: Spawn key of a world's update-order stream (SimConfig.shuffled_order), beside its placement's.
+_ORDER_STREAM = 7
 
 
 @dataclass(frozen=True)
@@ -103,6 +106,12 @@ class WorldBatch:
         self._half_sides = self.sides / 2
 
         self.worlds = []
+        self._order_rngs = [
+            np.random.default_rng(
+                np.random.SeedSequence(ss.entropy, spawn_key=(*ss.spawn_key, _ORDER_STREAM))
+            )
+            for ss in sequences
+        ]
         for w, ss in enumerate(sequences):
             resources, robots = (
                 starts[w] if starts is not None else place(np.random.default_rng(ss), sim, task)
@@ -124,9 +133,27 @@ class WorldBatch:
         np.take(self._raw, STATE_COLUMNS, axis=2, out=self._state)
         self._obs = np.zeros((n_worlds, n_robots, self.max_inputs), dtype=np.float32)
         self._commands = np.zeros((n_worlds, n_robots, 2))
+        self._wheels = np.zeros((n_worlds, n_robots, 2))
         self._velocity = np.zeros((n_worlds, n_robots, 2))
         self._spin = np.zeros((n_worlds, n_robots))
-        self._pickup = np.full((n_worlds, n_robots), -1, dtype=np.int64)
+        self._new_velocity = np.zeros_like(self._velocity)
+        self._new_spin = np.zeros_like(self._spin)
+        # Update order: how often each robot acts before the next physics step, and whether it acted
+        # after the last one (SimConfig.shuffled_order).
+        self._acts = np.ones((n_worlds, n_robots), dtype=np.int64)
+        self._after = np.zeros((n_worlds, n_robots), dtype=np.int64)
+        self._pickup = np.full((n_worlds, n_robots, 3), -1, dtype=np.int64)
+        # Ground friction that switches between static and kinetic limits (the original's joint).
+        limits = self.worlds[0].friction_limits
+        self._switching = bool(np.any(limits[:, 0] != limits[:, 1]))
+        self._kinetic = np.zeros((n_worlds, len(limits)), dtype=bool)
+        self._changed = np.zeros_like(self._kinetic)
+        self._ground_velocity = np.zeros((n_worlds, len(limits), 3))
+        # Attachment bookkeeping: the cap, the sticky side and its taken slots.
+        self._slots = np.array(sim.slots())[sizes].astype(np.int64)
+        self.holders = np.zeros((n_worlds, n_res), dtype=np.int64)
+        self.sticky = np.full((n_worlds, n_res), -1, dtype=np.int64)
+        self._taken = np.zeros((n_worlds, n_res, max(1, max(sim.slots()))), dtype=bool)
 
         self.attached = np.full((n_worlds, n_robots), -1, dtype=np.int64)
         self.status = np.full((n_worlds, n_res), UNCOLLECTED, dtype=np.int8)
@@ -137,6 +164,7 @@ class WorldBatch:
         self.timings = {"physics": 0.0, "sensing": 0.0, "control": 0.0}
         self._control_dt = 1.0 / sim.control_hz
         self._physics_dt = 1.0 / sim.physics_hz
+        self._decay = self.worlds[0].space.damping ** self._physics_dt  # damping of one physics step
 
     # ----------------------------------------------------------------- views of the state
     @property
@@ -180,13 +208,12 @@ class WorldBatch:
         live = np.flatnonzero(~self._done)
         if len(live) == 0:
             return
+        self._drive(live)
         sim, velocity, spin = self.sim, self._velocity, self._spin
-        drive_law(
-            self.robots, self._commands, self.attached, self._done, sim.max_speed, sim.axle_length,
-            self._control_dt, sim.guidance_gain, TARGET_HEADING, velocity, spin,
-        )  # fmt: skip
         substeps, dt, clock = sim.substeps, self._physics_dt, time.perf_counter
         physics = 0.0
+        if self._switching:
+            self._switch_friction(live)
         for w in live:
             world = self.worlds[w]
             world.drive(velocity[w], spin[w])
@@ -239,6 +266,65 @@ class WorldBatch:
         )
 
     # ----------------------------------------------------------------- pieces of a step
+    def _drive(self, live: np.ndarray) -> None:
+        """The driven bodies' velocities for the next physics step, from the commands, the heuristic and
+        (shuffled order) how often each robot acts before it."""
+        sim, done = self.sim, self._done
+        steering = QUADRANT if sim.steering is Steering.quadrant else TURN_TO_TARGET
+        wheel_commands(
+            self.robots, self._commands, self.attached, done, steering, sim.guidance_gain, TARGET_HEADING,
+            self._wheels,
+        )  # fmt: skip
+        if sim.shuffled_order:
+            for w in live:
+                before = self._order_rngs[w].random(self.n_robots) < 0.5
+                self._acts[w] = self._after[w] + before
+                self._after[w] = ~before
+        velocity, spin = self._new_velocity, self._new_spin
+        if sim.drive is Drive.kinematic:
+            kinematic_drive(
+                self.robots,
+                self._wheels,
+                done,
+                sim.max_speed,
+                sim.axle_length,
+                self._control_dt,
+                velocity,
+                spin,
+            )
+            # A robot that did not act keeps its control body's motion.
+            acted = self._acts > 0
+            np.copyto(self._velocity, velocity, where=acted[..., None])
+            np.copyto(self._spin, spin, where=acted)
+            return
+        force_drive(
+            self.robots, self._wheels, self._acts, done, sim.robot_mass, sim.robot_inertia,
+            sim.drive_force / 2, sim.axle_length / 2, sim.ramp_start, sim.max_speed, sim.ramp_world_x,
+            sim.forward_damping, sim.forward_damping_cap, sim.spin_cut, self._control_dt, velocity, spin,
+        )  # fmt: skip
+        # pymunk moves a body with the velocity it has before the step, then adds force / m x dt and
+        # damps, then solves: so the change goes in as the force that makes it, as JBox2D adds it after
+        # its own position update (exact with one physics step per control step, the original's).
+        scale = self._decay / self._physics_dt
+        np.multiply(velocity, sim.robot_mass * scale, out=self._velocity)
+        np.multiply(spin, sim.robot_inertia * scale, out=self._spin)
+
+    def _switch_friction(self, live: np.ndarray) -> None:
+        """Static or kinetic ground friction for the next step, from each body's velocity as it starts."""
+        g = self._ground_velocity
+        n = 0
+        if self.sim.drive is Drive.force:  # the robots come first, with the drive's velocity
+            n = self.n_robots
+            g[:, :n, :2], g[:, :n, 2] = self._velocity, self._spin
+        g[:, n:] = self.resources[..., 3:6]
+        decay = self.worlds[0].space.damping ** self._physics_dt
+        ground_states(
+            g, decay, self.sim.static_speed, self.sim.static_spin, self._done, self._kinetic, self._changed
+        )
+        for w in np.flatnonzero(self._changed.any(axis=1)):
+            bodies = np.flatnonzero(self._changed[w])
+            self.worlds[w].set_friction(bodies, self._kinetic[w, bodies])
+
     def _check_finite(self, live: np.ndarray) -> None:
         bad = live[~np.isfinite(self._state[live]).all(axis=(1, 2))]
         for w in bad:
@@ -265,16 +351,48 @@ class WorldBatch:
                 self.worlds[w].release(int(r), int(m))
             self.attached[w, holders] = -1
         self.status[arrived] = COLLECTED
+        self.holders[arrived] = 0
+        self.sticky[arrived] = -1
+        self._taken[arrived] = False
 
     def _pick_up(self) -> None:
-        if not self.sim.guidance:
+        sim = self.sim
+        if not sim.guidance:
             return
+        offset = sim.robot_radius + sim.pickup_depth / 2 if sim.pickup_in_front else 0.0
         pickups(
-            self.robots, self.resources, self._half_sides, self.attached, self.status != COLLECTED,
-            ~self._done, self.sim.robot_radius, self.sim.pickup_depth, self.sim.pickup_width,
-            self.sim.pickup_alignment, self._pickup,
+            self.robots, self.resources, self._half_sides, self._slots, self.attached,
+            self.status != COLLECTED, ~self._done, self.holders, self.sticky, self._taken, sim.robot_radius,
+            sim.pickup_depth, sim.pickup_width, offset, sim.pickup_skin, sim.pickup_alignment,
+            sim.sticky_side, sim.anchor_reach, self._pickup,
         )  # fmt: skip
-        for w, r in zip(*np.nonzero(self._pickup >= 0), strict=True):
-            m = int(self._pickup[w, r])
-            self.worlds[w].attach(int(r), m)
-            self.attached[w, r] = m
+        moved = set()
+        for w, r in zip(*np.nonzero(self._pickup[..., 0] >= 0), strict=True):
+            self._join(int(w), int(r), *(int(v) for v in self._pickup[w, r]))
+            moved.add(int(w))
+        for w in moved:
+            self._reread(w)
+
+    def attach(self, w: int, robot: int, resource: int, side: int, slot: int = -1) -> None:
+        """Join a robot to a resource as a pickup does, at ``slot`` (-1: the middle) of ``side``
+        (neatm.sim.pickup.LEFT ... BOTTOM), whatever the pickup field sees (scripted scenes)."""
+        if self.attached[w, robot] >= 0:
+            raise ValueError(f"robot {robot} of world {w} already holds resource {self.attached[w, robot]}")
+        if self.sim.sticky_side:
+            if not 0 <= slot < self._slots[resource] or self._taken[w, resource, slot]:
+                raise ValueError(f"slot {slot} of resource {resource} is not free")
+            self.sticky[w, resource] = side
+            self._taken[w, resource, slot] = True
+        self.holders[w, resource] += 1
+        self._join(w, robot, resource, side, slot)
+        self._reread(w)
+
+    def _join(self, w: int, robot: int, resource: int, side: int, slot: int) -> None:
+        point = anchor(side, slot, int(self._slots[resource]), float(self._half_sides[resource]))
+        self.worlds[w].attach(robot, resource, point, float(SIDE_ANGLES[side]))
+        self.attached[w, robot] = resource
+
+    def _reread(self, w: int) -> None:
+        """A weld snaps the robot square: observe() must see where it is now."""
+        self.worlds[w].read(self._raw[w])
+        self._state[w] = self._raw[w][..., STATE_COLUMNS]

@@ -72,6 +72,9 @@ class TrainConfig:
     method: str = "neat"
     #: Name of the scale preset (conf/scale), recorded as the run's ``scale`` tag.
     scale: str = "paper"
+    #: Name of the world preset (conf/world: ``report``, the report's text, or ``original``, the report's
+    #: own simulator as it ran); the preset sets ``sim.*`` fields only.
+    world: str = "report"
     #: The run seed: every random draw of the run descends from it (docs/INTERFACES.md, Randomness).
     seed: int = 0
     #: Table 12: at most 250 generations.

@@ -225,13 +225,14 @@ def _print(line: str) -> None:
 
 
 def run_tags(config: TrainConfig, sweep: str | None) -> dict[str, str]:
-    """The contract's tags (docs/INTERFACES.md): experiment, method, seed, morphology, scale, sweep."""
+    """The contract's tags (docs/INTERFACES.md): experiment, method, seed, morphology, scale, world, sweep."""
     tags = {
         "experiment": config.experiment,
         "method": config.method,
         "seed": str(config.seed),
         "morphology": config.morphology.name,
         "scale": config.scale,
+        "world": config.world,
     }
     if sweep:
         tags["sweep"] = sweep

@@ -99,3 +99,31 @@ def test_sensor_switches_compose_from_yaml():
     )
     sim = OmegaConf.to_object(node)
     assert sim.sensor_field == "triangle" and sim.ir_response == "gamma"
+
+
+def test_world_presets():
+    from neatm.sim.config import Drive, Joint
+    from neatm.sim.presets import world_config
+
+    original, report = world_config("original"), world_config("report")
+    assert (original.drive, original.joint, original.substeps) == (Drive.force, Joint.weld, 1)
+    assert (report.drive, report.slots(), report.sticky_side) == (Drive.kinematic, (1, 2, 3), True)
+    assert world_config("original", damping=0.0).damping == 0.0
+    with pytest.raises(ValueError, match="unknown world 'mars'"):
+        world_config("mars")
+
+
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        ({"drive": "rocket"}, "drive"),
+        ({"sticky_side": True}, "sticky_side"),
+        ({"robot_restitution": 1.5}, "robot_restitution"),
+        ({"spin_cut": 1.0}, "spin_cut"),
+        ({"ramp_start": 0.6}, "ramp_start"),
+        ({"small_slots": -1}, "small_slots"),
+    ],
+)
+def test_world_switches_range_checked(kwargs, field):
+    with pytest.raises(ValueError, match=field):
+        SimConfig(**kwargs)

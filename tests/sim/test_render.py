@@ -95,3 +95,14 @@ def test_fields_drawn_as_the_sim_shapes_them():
     assert pixel(frames["cone"], 5.15 + 3.5, 10.0) != white
     assert pixel(frames["triangle"], 5.15 + 3.5, 10.0) == white
     assert pixel(frames["cone"], 5.15 + 1.0, 10.0) == pixel(frames["triangle"], 5.15 + 1.0, 10.0) != white
+
+
+def test_replay_renders_both_worlds_side_by_side(tmp_path, capsys):
+    out = tmp_path / "worlds.png"
+    main("--seed 3 --world both --commands forward --steps 20 --scale 10 --out".split() + [str(out)])
+    with Image.open(out) as image:
+        assert image.size == (2 * (10 * 20 + 8) + 6, 10 * 20 + 8)
+        left, right = np.asarray(image)[:, :208], np.asarray(image)[:, 214:]
+    assert not np.array_equal(left, right)  # the same seed, two worlds
+    printed = capsys.readouterr().out
+    assert "world report" in printed and "world original" in printed

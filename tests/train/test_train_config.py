@@ -135,3 +135,13 @@ def test_sweep_files_compose(sweep: str):
         assert params["+experiment"] == "exp2,exp3"
         assert params["morphology.name"].count(".json") == 2
     assert cfg.tracking.sweep
+
+
+@pytest.mark.parametrize("world", ["report", "original"])
+def test_world_presets_compose_as_the_presets_module_reads_them(world: str):
+    from neatm.sim.presets import world_config
+
+    overrides = [f"world={world}"] if world != "report" else []  # report is the default
+    config = train_config("+experiment=exp2", *overrides)
+    assert config.world == world and config.sim == world_config(world)
+    assert to_train_config(to_container(config)) == config

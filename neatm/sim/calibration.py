@@ -1,0 +1,150 @@
+"""Calibration scenes and figures of the two worlds: ``python -m neatm.sim.calibration``.
+
+Scripted one-world scenes (given start poses), the measurements the calibration tests check (top speed
+by heading, turning, how many robots move a resource) and a table of them for ``world=report`` and
+``world=original`` beside the facts sheet's figures (original-implementation.md, sections (a)-(b)). The
+original's figures are given with the fixed update order, as the facts sheet emulated it, and with
+MASON's shuffled order, the preset's.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from .config import SimConfig, TaskConfig
+from .morphology import KHEPERA, Morphology
+from .pickup import TOP
+from .presets import world_config
+from .world import WorldBatch
+
+FAR = [18.0, 18.0, 0.0]  # a task needs a resource: one out of the way
+
+
+def scene(
+    robots,
+    resources,
+    sizes=(0,),
+    sim: SimConfig | None = None,
+    morphology: Morphology = KHEPERA,
+    max_steps: int = 10_000,
+) -> WorldBatch:
+    """One world with robots (x, y, heading) and resources (x, y, angle) of the given sizes (0/1/2).
+
+    The task lists resources large first, so give them in that order."""
+    counts = [list(sizes).count(k) for k in range(3)]
+    if list(sizes) != sorted(sizes, reverse=True):
+        raise ValueError("resources are ordered large, medium, small")
+    task = TaskConfig(
+        n_small=counts[0], n_medium=counts[1], n_large=counts[2], n_robots=len(robots), max_steps=max_steps
+    )
+    starts = [(np.array(resources, dtype=float), np.array(robots, dtype=float))]
+    return WorldBatch([morphology], [0], task, sim or SimConfig(), starts=starts)
+
+
+def drive(batch: WorldBatch, wheels, steps: int) -> None:
+    """Drive every robot with the same (left, right) command for a number of control steps."""
+    commands = np.broadcast_to(np.asarray(wheels, dtype=float), (batch.n_worlds, batch.n_robots, 2))
+    for _ in range(steps):
+        batch.act(commands)
+        batch.step()
+
+
+def speed_over(batch: WorldBatch, wheels, warmup: int, steps: int, body: str = "robots") -> float:
+    """Mean speed (m/s) of body 0 (a robot or a resource) over ``steps`` control steps after a warm-up."""
+    drive(batch, wheels, warmup)
+    start = getattr(batch, body)[0, 0, :2].copy()
+    drive(batch, wheels, steps)
+    return float(np.hypot(*(getattr(batch, body)[0, 0, :2] - start))) * batch.sim.control_hz / steps
+
+
+def top_speed(sim: SimConfig, heading: float) -> float:
+    """Mean speed of a lone robot with both wheels at +1, facing ``heading`` (radians), after 2 s."""
+    batch = scene([[10.0, 10.0, heading]], [FAR], sim=sim)
+    return speed_over(batch, (1.0, 1.0), 20, 30)
+
+
+def spin_rate(sim: SimConfig, difference: float) -> float:
+    """Mean turn rate (rad/s) of a lone robot with wheels (-difference / 2, +difference / 2)."""
+    batch = scene([[10.0, 10.0, math.pi / 2]], [FAR], sim=sim)
+    wheels = (-difference / 2, difference / 2)
+    drive(batch, wheels, 10)
+    turned, previous = 0.0, batch.robots[0, 0, 2]
+    for _ in range(20):
+        drive(batch, wheels, 1)
+        turned += (batch.robots[0, 0, 2] - previous + math.pi) % (2 * math.pi) - math.pi
+        previous = batch.robots[0, 0, 2]
+    return turned / 2.0
+
+
+def carry(sim: SimConfig, size: int, n: int, steps: int = 30) -> float:
+    """Speed (m/s) of a resource with n robots joined to its north face as a pickup joins them, guided
+    south by the heuristic; NaN when the resource has fewer slots than n."""
+    if 0 < sim.slots()[size] < n:
+        return math.nan
+    side = sim.resource_sides()[size]
+    robots = [[10.0 + (i - (n - 1) / 2) * 0.35, 12.0 + side / 2 + 0.3, -math.pi / 2] for i in range(n)]
+    batch = scene(robots, [[10.0, 12.0, 0.0]], sizes=(size,), sim=sim)
+    for r in range(n):
+        batch.attach(0, r, 0, TOP, r if sim.slots()[size] else -1)
+    return speed_over(batch, (1.0, 1.0), 0, steps, body="resources")
+
+
+def push(sim: SimConfig, size: int, n: int, line: bool = False, steps: int = 30) -> float:
+    """Speed (m/s) at which n robots abreast (or nose to tail) push a resource north, unattached."""
+    side = sim.resource_sides()[size]
+    robots = []
+    for i in range(n):
+        if line:
+            x, y = 10.0, 12.0 - side / 2 - 0.152 - 0.302 * i
+        else:
+            x, y = 10.0 + (i - (n - 1) / 2) * 0.302, 12.0 - side / 2 - 0.152
+        robots.append([x, y, math.pi / 2])
+    batch = scene(robots, [[10.0, 12.0, 0.0]], sizes=(size,), sim=sim)
+    drive(batch, (1.0, 1.0), steps)
+    return float(np.hypot(*(batch.resources[0, 0, :2] - [10.0, 12.0]))) * sim.control_hz / steps
+
+
+def figures() -> list[tuple[str, str, str, str]]:
+    """Rows of (figure, facts sheet, world=original: fixed order (shuffled), world=report)."""
+    worlds = [
+        world_config("original", shuffled_order=False),
+        world_config("original"),
+        world_config("report"),
+    ]
+    measures = [
+        ("top speed facing west (m/s)", "0.64", lambda s: top_speed(s, math.pi)),
+        ("top speed facing east (m/s)", "0.26", lambda s: top_speed(s, 0.0)),
+        ("top speed at 45 degrees (m/s)", "0.36", lambda s: top_speed(s, math.pi / 4)),
+        ("turn rate, wheel difference 1.4 (rad/s)", "0 below 1.47", lambda s: spin_rate(s, 1.4)),
+        ("turn rate, wheel difference 1.5 (rad/s)", "> 0", lambda s: spin_rate(s, 1.5)),
+        ("turn rate, wheels (-1, 1) (rad/s)", "up to 15.7", lambda s: spin_rate(s, 2.0)),
+    ]
+    facts = ("moves with 1 (about 0.45)", "needs 2", "creeps with 3 (0-0.016)")
+    for size, name in enumerate(("small", "medium", "large")):
+        for n in range(1, 4):
+            label = f"{name}, {n} joined robot(s) (m/s)"
+            measures.append((label, facts[size], lambda s, size=size, n=n: carry(s, size, n)))
+    for size, name in enumerate(("small", "medium", "large")):
+        for n in range(1, 4):
+            label = f"{name}, {n} robot(s) pushing, unattached (m/s)"
+            measures.append((label, "-", lambda s, size=size, n=n: push(replace(s, guidance=False), size, n)))
+    rows = []
+    for label, fact, measure in measures:
+        fixed, shuffled, report = (measure(sim) for sim in worlds)
+        rows.append((label, fact, f"{fixed:.3f} ({shuffled:.3f})", f"{report:.3f}"))
+    rows = [tuple(cell.replace("nan", "capped") for cell in row) for row in rows]
+    return rows
+
+
+def main() -> None:
+    print("| figure | facts sheet | world=original: fixed order (shuffled) | world=report |")
+    print("| --- | --- | --- | --- |")
+    for row in figures():
+        print("| " + " | ".join(row) + " |")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,130 @@
+"""The pickup heuristic's test for all robots of all worlds at once (section 4.1.5, facts sheet (b)).
+
+A free robot picks up the nearest available resource (not collected, below its cap) that overlaps its
+pickup field and, where an alignment is required, that it is square to. With slots and a sticky side
+(the original's anchors) the pickup then needs the sticky side, a free slot on it and the robot's centre
+within reach of that slot; the first robot fixes the side. The kernel updates the per-resource bookkeeping
+(holders, sticky side, taken slots) itself, robot by robot, so a cap holds within one step too; the world
+makes the joints.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+#: Sides of a resource in its own frame, and the heading (relative to the resource's angle) of a robot
+#: square to each, facing into it.
+LEFT, RIGHT, TOP, BOTTOM = 0, 1, 2, 3
+SIDE_ANGLES = np.array([0.0, math.pi, -math.pi / 2, math.pi / 2])
+
+
+@njit(cache=True, inline="always")
+def _closest_side(lx, ly, half):
+    """The side nearest a point in the resource's frame (the original's rule)."""
+    if abs(ly) < half:
+        return RIGHT if lx > 0.0 else LEFT
+    if abs(lx) < half:
+        return TOP if ly > 0.0 else BOTTOM
+    if abs(lx) > abs(ly):
+        return RIGHT if lx > 0.0 else LEFT
+    return TOP if ly > 0.0 else BOTTOM
+
+
+@njit(cache=True, inline="always")
+def anchor(side, slot, n_slots, half):
+    """A slot's point in the resource's frame: slots evenly spaced along the side; slot -1 its middle."""
+    along = 0.0 if slot < 0 else -half + 2.0 * half * (slot + 0.5) / n_slots
+    if side == LEFT:
+        return -half, along
+    if side == RIGHT:
+        return half, along
+    if side == TOP:
+        return along, half
+    return along, -half
+
+
+@njit(cache=True)
+def pickups(
+    robots,  # (W, R, >=3)
+    centers,  # (W, M, >=3) resource poses
+    half_sides,  # (M,)
+    slots,  # (M,) int: the cap (slots per side); 0 no cap
+    attached,  # (W, R) resource index or -1
+    available,  # (W, M) bool: may be picked up (not collected)
+    active,  # (W,) bool
+    holders,  # (W, M) int, in/out: robots holding each resource
+    sticky,  # (W, M) int, in/out: the sticky side, -1 none
+    taken,  # (W, M, max slots) bool, in/out: slots taken on the sticky side
+    radius,
+    depth,
+    width,
+    offset,  # distance of the field's centre ahead of the robot's centre
+    skin,  # tolerance of the overlap test
+    alignment,  # largest angle between heading and a face normal; >= pi/4 is any heading
+    use_sticky,  # sticky side, slots and reach apply
+    reach,  # largest distance of the robot's centre from its slot
+    out,  # (W, R, 3) int: resource to attach (or -1), side, slot (-1 the side's middle)
+):
+    quarter = math.pi / 2
+    field_bound = math.sqrt(depth * depth + width * width) / 2 + skin
+    for w in range(robots.shape[0]):
+        for r in range(robots.shape[1]):
+            out[w, r, 0] = -1
+            if not active[w] or attached[w, r] >= 0:
+                continue
+            x, y, h = robots[w, r, 0], robots[w, r, 1], robots[w, r, 2]
+            ux, uy = math.cos(h), math.sin(h)
+            fx, fy = x + offset * ux, y + offset * uy
+            nearest, best = np.inf, -1
+            for m in range(centers.shape[1]):
+                hs = half_sides[m]
+                dx, dy = centers[w, m, 0] - fx, centers[w, m, 1] - fy
+                if (
+                    not available[w, m]
+                    or (slots[m] > 0 and holders[w, m] >= slots[m])
+                    or dx * dx + dy * dy > (hs * 1.4143 + field_bound) ** 2
+                ):
+                    continue
+                theta = centers[w, m, 2]
+                skew = (h - theta + quarter / 2) % quarter - quarter / 2
+                if abs(skew) > alignment:
+                    continue
+                c, s = math.cos(theta), math.sin(theta)
+                overlap = True  # separating axes; the skin widens the field (square corners, < 1 cm off)
+                for axx, axy in ((ux, uy), (-uy, ux), (c, s), (-s, c)):
+                    rect = depth / 2 * abs(axx * ux + axy * uy) + width / 2 * abs(-axx * uy + axy * ux)
+                    square = hs * (abs(axx * c + axy * s) + abs(-axx * s + axy * c))
+                    if abs(dx * axx + dy * axy) > rect + square + skin:
+                        overlap = False
+                        break
+                if overlap:
+                    d = (centers[w, m, 0] - x) ** 2 + (centers[w, m, 1] - y) ** 2
+                    if d < nearest:
+                        nearest, best = d, m
+            if best < 0:
+                continue
+            m, hs = best, half_sides[best]
+            c, s = math.cos(centers[w, m, 2]), math.sin(centers[w, m, 2])
+            rx, ry = x - centers[w, m, 0], y - centers[w, m, 1]
+            lx, ly = c * rx + s * ry, -s * rx + c * ry  # the robot's centre in the resource's frame
+            side = _closest_side(lx, ly, hs)
+            slot = -1
+            if use_sticky:
+                if sticky[w, m] >= 0 and sticky[w, m] != side:
+                    continue
+                closest = np.inf
+                for k in range(slots[m]):
+                    if not taken[w, m, k]:
+                        ax, ay = anchor(side, k, slots[m], hs)
+                        d = (ax - lx) ** 2 + (ay - ly) ** 2
+                        if d < closest:
+                            closest, slot = d, k
+                if slot < 0 or closest > reach * reach:
+                    continue
+                sticky[w, m] = side
+                taken[w, m, slot] = True
+            holders[w, m] += 1
+            out[w, r, 0], out[w, r, 1], out[w, r, 2] = m, side, slot
