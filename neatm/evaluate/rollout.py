@@ -59,12 +59,34 @@ def single_threaded() -> Iterator[None]:
         numba.set_num_threads(numba_threads)
 
 
-def network_commands(network: BatchedNetwork, observations: np.ndarray) -> np.ndarray:
+def network_commands(
+    network: BatchedNetwork, observations: np.ndarray, outputs: np.ndarray | None = None
+) -> np.ndarray:
     """Wheel commands (W, R, 2) in [-1, 1] for observations (W, R, inputs), genome g driving worlds
-    g*k .. g*k+k-1 (every robot of a genome's worlds is one agent of its network)."""
-    inputs = torch.from_numpy(observations).reshape(network.n_genomes, -1, observations.shape[2])
-    outputs = network.activate(inputs)  # (genomes, worlds per genome * robots, 2) in (0, 1)
-    return (2.0 * outputs - 1.0).reshape(observations.shape[0], observations.shape[1], -1).numpy()
+    g*k .. g*k+k-1 (every robot of a genome's worlds is one agent of its network).
+
+    ``outputs``: a float32 (W, R, 2) array to hold the network outputs, kept by a loop that calls this
+    every step so that nothing is allocated for them.
+    """
+    n_worlds, n_robots, width = observations.shape
+    if outputs is None:
+        outputs = np.empty((n_worlds, n_robots, network.n_outputs), dtype=np.float32)
+    # A reshape of C-ordered arrays: views, no copies. Outputs in (0, 1) per genome and agent.
+    network.activate_into(
+        np.ascontiguousarray(observations).reshape(network.n_genomes, -1, width),
+        outputs.reshape(network.n_genomes, -1, network.n_outputs),
+    )
+    commands = np.empty(outputs.shape)
+    _wheel_commands(outputs, commands)
+    return commands
+
+
+@numba.njit(cache=True)
+def _wheel_commands(outputs, commands):
+    """commands = 2 * outputs - 1, rounded in float32 (the outputs' precision) as before, then widened."""
+    flat_in, flat_out = outputs.reshape(-1), commands.reshape(-1)
+    for i in range(flat_in.size):
+        flat_out[i] = np.float32(2.0) * flat_in[i] - np.float32(1.0)
 
 
 def genome_commands(
@@ -85,10 +107,11 @@ def drive(worlds: WorldBatch, network: BatchedNetwork, on_step: Callable[[], Non
     if worlds.n_worlds % network.n_genomes:
         raise ValueError(f"{worlds.n_worlds} worlds cannot be shared by {network.n_genomes} genomes")
     activation = 0.0
+    outputs = np.empty((worlds.n_worlds, worlds.n_robots, network.n_outputs), dtype=np.float32)
     while not worlds.done.all():
         observations = worlds.observe()
         t0 = time.perf_counter()
-        commands = network_commands(network, observations)
+        commands = network_commands(network, observations, outputs)
         activation += time.perf_counter() - t0
         worlds.act(commands)
         worlds.step()

@@ -30,6 +30,7 @@ from collections.abc import Sequence
 
 import numpy as np
 import torch
+from numba import njit
 
 from neatm.neat.activation import STEEPENED_SLOPE
 from neatm.neat.genome import Genome, NodeType
@@ -40,7 +41,8 @@ class BatchedNetwork:
 
     ``activate(inputs)`` takes (genomes, agents, >= max_inputs) and returns (genomes, agents,
     n_outputs) in (0, 1). With ``stateful=True`` the output and hidden nodes keep their values from one
-    call to the next (recurrent memory across control steps) until :meth:`reset`.
+    call to the next (recurrent memory across control steps) until :meth:`reset`. ``activate_into`` is
+    the control loop's form of the same call (numpy in, numpy out, nothing allocated).
     """
 
     def __init__(
@@ -70,6 +72,7 @@ class BatchedNetwork:
         self._recurrent_weights = recurrent_weights
         self._output_weights = output_weights  # the output rows of recurrent_weights
         self._state: torch.Tensor | None = None  # (active nodes, agents), stateful mode only
+        self._buffers: _Buffers | None = None  # for the last agent count seen
 
     @property
     def device(self) -> torch.device:
@@ -92,44 +95,129 @@ class BatchedNetwork:
         """Outputs (genomes, agents, n_outputs) for inputs (genomes, agents, columns >= max_inputs).
 
         Column k of genome g's inputs feeds its k-th input node; columns past a genome's input count
-        are never read (they may hold anything, NaN included).
+        are never read (they may hold anything, NaN included). Returns a new tensor.
         """
         x = torch.as_tensor(inputs, dtype=self.dtype, device=self.device)
-        if x.ndim != 3 or x.shape[0] != self.n_genomes or x.shape[2] < self.max_inputs:
+        buffers = self._prepare(tuple(x.shape))
+        # (G, A, M) -> (G * M, A): one row per (genome, input column), matching input_weights' columns.
+        buffers.columns.copy_(x[:, :, : self.max_inputs].transpose(1, 2).reshape(-1, buffers.agents))
+        out = self._forward(buffers)
+        return out.view(self.n_genomes, self.n_outputs, -1).transpose(1, 2).contiguous()
+
+    def activate_into(self, inputs: np.ndarray, out: np.ndarray) -> None:
+        """``activate`` for the control loop: inputs a numpy array (genomes, agents, >= max_inputs), the
+        outputs written into ``out`` (genomes, agents, n_outputs), any float dtype.
+
+        The same arithmetic as ``activate`` (bit for bit), with no tensor made per call: between two
+        control steps the physics evicts torch's code and data from the core's caches, so every torch
+        call made in the loop costs several times what it costs in a tight loop. The layout changes are
+        two compiled copies and the torch work is only the sparse products and sigmoids, into buffers
+        kept from call to call.
+        """
+        buffers = self._prepare(inputs.shape)
+        if out.shape != (self.n_genomes, buffers.agents, self.n_outputs):
+            raise ValueError(
+                f"out must be shaped {(self.n_genomes, buffers.agents, self.n_outputs)}, got {out.shape}"
+            )
+        _gather_columns(inputs, buffers.columns_host)
+        if buffers.columns_host is not buffers.columns_numpy:
+            buffers.columns.copy_(torch.from_numpy(buffers.columns_host))
+        result = self._forward(buffers)
+        if result.device.type != "cpu":
+            result = result.cpu()
+        _scatter_outputs(result.numpy(), out)
+
+    def _prepare(self, shape: tuple[int, ...]) -> _Buffers:
+        """Check an input shape and return the buffers for its agent count (made on first use)."""
+        if len(shape) != 3 or shape[0] != self.n_genomes or shape[2] < self.max_inputs:
             raise ValueError(
                 f"inputs must be shaped (genomes={self.n_genomes}, agents, columns>={self.max_inputs}), "
-                f"got {tuple(x.shape)}"
+                f"got {tuple(shape)}"
             )
-        agents = x.shape[1]
+        agents = shape[1]
         state = self._state
         if state is not None and state.shape[1] != agents:
             raise ValueError(
                 f"stateful network holds state for {state.shape[1]} agents, got {agents}; call reset() first"
             )
-        # (G, A, M) -> (G * M, A): one row per (genome, input column), matching input_weights' columns.
-        columns = x[:, :, : self.max_inputs].transpose(1, 2).reshape(-1, agents)
-        c = torch.addmm(self._bias.expand(-1, agents), self._input_weights, columns)
-        n_out = self.n_genomes * self.n_outputs
+        if self._buffers is None or self._buffers.agents != agents:
+            self._buffers = _Buffers(self, agents)
+        return self._buffers
+
+    def _forward(self, b: _Buffers) -> torch.Tensor:
+        """The outputs (genomes * n_outputs, agents) for ``b.columns``: a view of a buffer, valid until
+        the next call."""
+        c = torch.addmm(b.bias, self._input_weights, b.columns, out=b.c)
         if self.stateful:
-            post = torch.sigmoid(c) if state is None else self._cycle(c, self._recurrent_weights, state)
+            # Ping-pong between the two state buffers; the carried state is one of them.
+            post = self._state
+            if post is None:
+                post = torch.sigmoid(c, out=b.post[0])
+            else:
+                post = self._cycle(c, self._recurrent_weights, post, b.other(post))
             for _ in range(self.passes - 1):
-                post = self._cycle(c, self._recurrent_weights, post)
+                post = self._cycle(c, self._recurrent_weights, post, b.other(post))
             self._state = post
-            out = post[:n_out]
-        elif self.passes == 1:
-            out = torch.sigmoid(c[:n_out])
-        else:
-            post = torch.sigmoid(c)
-            for _ in range(self.passes - 2):
-                post = self._cycle(c, self._recurrent_weights, post)
-            # Nothing reads the hidden nodes after the last pass: compute the outputs only.
-            out = self._cycle(c[:n_out], self._output_weights, post)
-        return out.view(self.n_genomes, self.n_outputs, agents).transpose(1, 2).contiguous()
+            return b.head(post)
+        if self.passes == 1:
+            return torch.sigmoid(b.c_head, out=b.out)
+        post = torch.sigmoid(c, out=b.post[0])
+        for _ in range(self.passes - 2):
+            post = self._cycle(c, self._recurrent_weights, post, b.other(post))
+        # Nothing reads the hidden nodes after the last pass: compute the outputs only.
+        return self._cycle(b.c_head, self._output_weights, post, b.out)
 
     @staticmethod
-    def _cycle(c: torch.Tensor, weights: torch.Tensor, post: torch.Tensor) -> torch.Tensor:
-        """One synchronous update of the rows of ``weights``: sigmoid(c + weights @ post)."""
-        return torch.addmm(c, weights, post).sigmoid_()
+    def _cycle(c: torch.Tensor, weights: torch.Tensor, post: torch.Tensor, out: torch.Tensor) -> torch.Tensor:
+        """One synchronous update of the rows of ``weights``: sigmoid(c + weights @ post), into ``out``."""
+        return torch.addmm(c, weights, post, out=out).sigmoid_()
+
+
+class _Buffers:
+    """A network's working tensors for one agent count, reused by every call with that count."""
+
+    def __init__(self, net: BatchedNetwork, agents: int) -> None:
+        n_nodes, n_out = net.n_nodes, net.n_genomes * net.n_outputs
+        like = {"dtype": net.dtype, "device": net.device}
+        self.agents = agents
+        self.bias = net._bias.expand(-1, agents).contiguous()
+        self.columns = torch.zeros(net.n_genomes * net.max_inputs, agents, **like)
+        # What the gather kernel writes: the columns themselves on the CPU, a host copy otherwise.
+        self.columns_numpy = self.columns.numpy() if net.device.type == "cpu" else None
+        self.columns_host = (
+            self.columns_numpy if self.columns_numpy is not None else self.columns.cpu().numpy()
+        )
+        self.c = torch.empty(n_nodes, agents, **like)
+        self.c_head = self.c[:n_out]
+        self.post = (torch.empty(n_nodes, agents, **like), torch.empty(n_nodes, agents, **like))
+        self._heads = (self.post[0][:n_out], self.post[1][:n_out])
+        self.out = torch.empty(n_out, agents, **like)
+
+    def other(self, post: torch.Tensor) -> torch.Tensor:
+        return self.post[1] if post is self.post[0] else self.post[0]
+
+    def head(self, post: torch.Tensor) -> torch.Tensor:
+        return self._heads[0] if post is self.post[0] else self._heads[1]
+
+
+@njit(cache=True)
+def _gather_columns(inputs, columns):
+    """(G, A, >= M) -> (G * M, A): row g * M + k holds input column k of genome g's agents."""
+    width = columns.shape[0] // inputs.shape[0]
+    for g in range(inputs.shape[0]):
+        for a in range(inputs.shape[1]):
+            for k in range(width):
+                columns[g * width + k, a] = inputs[g, a, k]
+
+
+@njit(cache=True)
+def _scatter_outputs(outputs, out):
+    """(G * O, A) -> (G, A, O)."""
+    n_out = out.shape[2]
+    for g in range(out.shape[0]):
+        for a in range(out.shape[1]):
+            for o in range(n_out):
+                out[g, a, o] = outputs[g * n_out + o, a]
 
 
 def compile_genomes(
