@@ -10,6 +10,10 @@ are checked to give the same outputs before they are timed.
 Times are CPU seconds of this process (``time.process_time``) with torch on one thread: the machine is
 shared, and CPU time is what one core spends, whatever else runs beside it.
 
+Last, the evaluator's own call (one unit: 5 genomes x 100 agents, ``activate_into`` as the control loop
+calls it) alone and "as in the loop": with a sweep over 64 MB between calls, which evicts the core's
+caches as a control step's physics and sensing do (the evaluator benchmark measures the real loop).
+
     python benchmarks/activation.py [--genomes 100] [--agents 100] [--seed 0]
 """
 
@@ -38,6 +42,7 @@ from neatm.nn import compile_genomes
 
 CYCLES = 4
 STEPS_PER_EPISODE = 10_000  # report, table 12
+UNIT_GENOMES = 5  # EvaluatorConfig.chunk_genomes
 
 
 def evolved_genome(ctx: ReproductionContext, n_inputs: int, n_hidden: int, n_links: int) -> Genome:
@@ -95,6 +100,23 @@ def cpu_seconds_per_call(net, x: np.ndarray, min_seconds: float = 1.0) -> float:
         net.activate(x)
         calls += 1
     return elapsed / calls
+
+
+def unit_call_us(genomes: list[Genome], x: np.ndarray, calls: int = 300) -> tuple[float, float]:
+    """Median wall-clock us per ``activate_into`` call: back to back, and after evicting the caches."""
+    net = compile_genomes(genomes, cycles=CYCLES)
+    out = np.empty((len(genomes), x.shape[1], N_OUTPUTS), dtype=np.float32)
+    sweep = np.zeros(8_000_000)  # 64 MB, more than any core's L2
+    times: dict[bool, list[float]] = {False: [], True: []}
+    for call in range(calls + 10):
+        for evicted in (False, True):
+            if evicted:
+                sweep += 1.0
+            start = time.perf_counter()
+            net.activate_into(x, out)
+            if call >= 10:
+                times[evicted].append(time.perf_counter() - start)
+    return 1e6 * float(np.median(times[False])), 1e6 * float(np.median(times[True]))
 
 
 def main() -> None:
@@ -188,9 +210,17 @@ def main() -> None:
             f"    other call shapes: {genomes_in_call:3d} genomes x {agents:3d} agents: "
             f"{1e6 * t:6.0f} us per call, {genomes_in_call * agents / t:12,.0f} activations/s"
         )
+    alone_us, loop_us = unit_call_us(genomes[:UNIT_GENOMES], x[:UNIT_GENOMES])
+    print(
+        f"evaluator's call ({UNIT_GENOMES} genomes x {args.agents} agents, activate_into): {alone_us:.0f} us "
+        f"alone, {loop_us:.0f} us with the caches evicted between calls ({loop_us / alone_us:.1f}x)"
+    )
     vs_reference = batched_rate / reference_rate
     vs_neat_python = "na" if neat_python_rate is None else f"{batched_rate / neat_python_rate:.0f}"
-    summary = f"vs_reference={vs_reference:.0f} vs_neat_python={vs_neat_python} compile_ms={compile_ms:.1f}"
+    summary = (
+        f"vs_reference={vs_reference:.0f} vs_neat_python={vs_neat_python} compile_ms={compile_ms:.1f} "
+        f"unit_alone_us={alone_us:.0f} unit_evicted_us={loop_us:.0f}"
+    )
     print(f"activation: {summary}")
 
 
