@@ -1,19 +1,34 @@
-"""Evaluator throughput: one exp2 generation, serial and on 2 worker processes, against a naive evaluator.
+"""Evaluator throughput at the report's scale, per world, against bare pymunk and a naive evaluator.
 
-The generation: 100 genomes of evolved size (8-12 inputs with random sensor morphologies, 5-10 hidden
-nodes, 30-60 links, grown as in ``benchmarks/activation.py``) x 5 runs x 20 robots, ``--steps`` control
-steps per episode (the report's 10,000 would take hours; the projection below scales up). Printed:
-episodes per second serial and with 2 workers (and the check that both give the same fitness), the
-share of time in physics, sensing, control, activation and the rest, the peak memory of each worker,
-the projected wall time of one report-scale generation (500 episodes x 10,000 steps) and of 250 of them
-on this machine, and the naive evaluator's speed per core.
+Three measurements, all printed with their ratios (the machine may be shared: only ratios taken side by
+side in one run mean anything, and CPU times, not wall times, are what a core would spend).
 
-The naive evaluator (here only, for comparison): one world at a time (a one-world WorldBatch, so the
-physics, heuristic and bookkeeping are the same code), one network at a time (the reference activation
-of that world's genome on its 20 robots), sensing by pymunk queries with the same exact cone rule as the
-compiled kernel (checked: the readings agree).
+1. Full-length sample, per world (``--worlds``, each ``conf/world/NAME.yaml`` when the file exists,
+   ``today`` = ``SimConfig()``): the evaluator's first ``--units`` units of one generation (a unit is
+   ``chunk_genomes`` genomes x ``runs`` worlds, as the evaluator cuts it) run for ``--steps`` control
+   steps (the report's 10,000), driven exactly as the evaluator drives them (``rollout.drive``'s loop).
+   Beside every world run two bare shadows, pymunk only: each control step they take the real world's
+   bodies as they were before the step (one bulk write: positions, angles, velocities, the kinematic
+   bodies' new velocities), replay its joint events and step, with no sensing, drive law, heuristic or
+   bookkeeping. ``bare`` steps with the world's own physics settings, ``floor60`` with today's (six
+   1/60 s steps per control step, 10 solver iterations, the default spatial index, no sleeping, 5 mm
+   slop), the yardstick the issue fixes. The sample's cost per world-step is printed over the episode
+   (in ``--bucket``-step slices) and for its first 500 steps, which is what a short benchmark would
+   have extrapolated from.
+2. ``speedup_2_workers``: ``--speedup-genomes`` genomes x runs x ``--speedup-steps`` steps on the serial
+   backend and on ``--workers`` processes, with the check that fitness is identical, and the bound from
+   the busiest worker's CPU time (what the wall clock would show on idle cores).
+3. ``vs_naive``: one world at a time (a one-world WorldBatch, so physics, heuristic and bookkeeping are
+   the same code), the reference activation robot by robot, sensing by pymunk queries with the same
+   exact cone rule as the compiled kernel (checked: the readings agree), per core against the batched
+   serial run of the same episodes.
 
-    python benchmarks/evaluator.py [--population 100] [--runs 5] [--steps 500] [--workers 2]
+The projection: a report-scale generation is 100 genomes x 5 runs x 10,000 steps, every episode to the
+step limit; its core-minutes are the sample's CPU per world-step (set-up per episode included) x
+5,000,000.
+
+    python benchmarks/evaluator.py [--worlds report,original] [--experiment exp2] [--units 1]
+        [--steps 10000] [--speedup-genomes 20] [--speedup-steps 300] [--workers 2]
 """
 
 from __future__ import annotations
@@ -21,24 +36,39 @@ from __future__ import annotations
 import argparse
 import math
 import time
-from dataclasses import replace
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 import psutil
+import pymunk
+import pymunk.batch as pb
 from activation import evolved_genome  # the sibling benchmark's genomes of evolved size
 from naive_sensing import isolate_robots, pymunk_observe
+from omegaconf import OmegaConf
 
 from neatm.evaluate import EvaluatorConfig, GenomeDecoder, make_evaluator, scenario_seeds
-from neatm.evaluate.rollout import TIMING_KEYS, single_threaded
+from neatm.evaluate.rollout import TIMING_KEYS, network_commands, single_threaded
 from neatm.morph import morphology_of, with_morphology
 from neatm.neat import InnovationTable, NEATConfig, ReproductionContext
 from neatm.neat.activation import activate
 from neatm.sim import Morphology, Sensor, SensorType, SimConfig, TaskConfig, WorldBatch, task_for
+from neatm.sim.physics import World
 
 REPORT_STEPS = 10_000  # table 12
 REPORT_EPISODES = 500  # 100 genomes x 5 runs (section 4.3)
 REPORT_GENERATIONS = 250  # table 12
+PREFIX_STEPS = 500  # what the benchmark used to extrapolate from
+CONF_WORLD = Path(__file__).resolve().parent.parent / "conf" / "world"
+_STATE_FIELDS = (
+    pb.BodyFields.POSITION | pb.BodyFields.ANGLE | pb.BodyFields.VELOCITY | pb.BodyFields.ANGULAR_VELOCITY
+)
+_LAYOUT = pb.get_body_layout(_STATE_FIELDS)
+_VELOCITY_COLUMNS = np.r_[
+    _LAYOUT[pb.BodyFields.VELOCITY][0] : _LAYOUT[pb.BodyFields.VELOCITY][0] + 2,
+    _LAYOUT[pb.BodyFields.ANGULAR_VELOCITY][0],
+]
 
 
 def population(n: int, seed: int) -> list:
@@ -62,6 +92,224 @@ def population(n: int, seed: int) -> list:
         genome.id = i
         genomes.append(genome)
     return genomes
+
+
+def world_config(name: str) -> tuple[SimConfig | None, str]:
+    """The SimConfig of a world preset (conf/world/NAME.yaml) and where it came from; None if absent."""
+    if name == "today":
+        return SimConfig(), "SimConfig() defaults"
+    path = CONF_WORLD / f"{name}.yaml"
+    if not path.exists():
+        return None, f"{path.relative_to(CONF_WORLD.parent.parent)} is not on this branch"
+    node = OmegaConf.load(path)
+    node = node.get("sim", node)  # a `_global_` package file nests its values under `sim:`
+    merged = OmegaConf.merge(OmegaConf.structured(SimConfig), node)
+    return OmegaConf.to_object(merged), str(path.relative_to(CONF_WORLD.parent.parent))
+
+
+def floor60(sim: SimConfig) -> SimConfig:
+    """The same world stepped as today: six 1/60 s steps per control step, 10 iterations, 5 mm slop,
+    and pymunk's defaults for every other knob."""
+    today = SimConfig()
+    knobs = ("physics_hz", "solver_iterations", "collision_slop", "spatial_hash_cell", "sleep_time")
+    return replace(sim, **{k: getattr(today, k) for k in knobs if hasattr(today, k)})
+
+
+#: A bare shadow's physics: its SimConfig and, for a knob SimConfig has no field for, a change to its space.
+Variant = tuple[SimConfig, Callable[[pymunk.Space], None] | None]
+
+
+def variants(sim: SimConfig, knobs: bool) -> dict[str, Variant]:
+    """The bare shadows of a world: its own physics, the floor60 yardstick and, with ``knobs``, one
+    change at a time of pymunk's settings (the same motion replayed, so only the stepping cost differs)."""
+    out: dict[str, Variant] = {"bare": (sim, None), "floor60": (floor60(sim), None)}
+    if knobs:
+        n = sim.substeps
+        out |= {
+            "iterations/2": (replace(sim, solver_iterations=max(1, sim.solver_iterations // 2)), None),
+            "iterations*2": (replace(sim, solver_iterations=2 * sim.solver_iterations), None),
+            "slop*2": (replace(sim, collision_slop=2 * sim.collision_slop), None),
+            "hash 0.5 m": (sim, lambda space: space.use_spatial_hash(0.5, 1000)),
+            "hash 1 m": (sim, lambda space: space.use_spatial_hash(1.0, 500)),
+        }
+        if n % 2 == 0:
+            out["physics/2"] = (replace(sim, physics_hz=sim.physics_hz / 2), None)
+        if n > 1:
+            out["one step"] = (replace(sim, physics_hz=sim.control_hz), None)
+    return out
+
+
+class Shadow:
+    """A bare pymunk copy of one world, stepped from the real world's state before each control step."""
+
+    def __init__(self, variant: Variant, task: TaskConfig, resources: np.ndarray, robots: np.ndarray):
+        sim, tweak = variant
+        self.world = World(sim, task, resources, robots)
+        if tweak is not None:
+            tweak(self.world.space)
+        self.sim = sim
+        self._buffer = pb.Buffer()
+        self._records: np.ndarray | None = None
+        self.events: list[tuple[str, tuple]] = []  # the real world's, during its latest control step
+        self._due: list[tuple[str, tuple]] = []  # those from the step before: in force for this one
+
+    def step(self, records: np.ndarray) -> None:
+        """Set every body to ``records`` (see ``replay_records``), replay the joint events the real world
+        had before this step, then take this world's physics steps."""
+        self._records = records  # pymunk reads the buffer during the call; keep it alive
+        self._buffer.set_float_buf(records.reshape(-1))
+        pb.set_space_bodies(self.world.space, _STATE_FIELDS, self._buffer)
+        for name, args in self._due:
+            getattr(self.world, name)(*args)
+        self._due, self.events = self.events, []
+        self.world.step(self.sim.substeps, 1.0 / self.sim.physics_hz)
+
+
+def replay_records(before: np.ndarray, after: np.ndarray, kinematic: np.ndarray) -> np.ndarray:
+    """The bodies as they were before a control step, the kinematic ones with the velocity the step
+    gave them (the drive sets it before the physics runs)."""
+    records = before.copy()
+    records[np.ix_(kinematic, _VELOCITY_COLUMNS)] = after[np.ix_(kinematic, _VELOCITY_COLUMNS)]
+    return records
+
+
+def body_records(space: pymunk.Space, buffer: pb.Buffer) -> np.ndarray:
+    buffer.clear()
+    pb.get_space_bodies(space, _STATE_FIELDS, buffer)
+    return np.frombuffer(buffer.float_buf()).reshape(-1, _LAYOUT.float_stride).copy()
+
+
+def kinematic_rows(space: pymunk.Space) -> np.ndarray:
+    buffer = pb.Buffer()
+    pb.get_space_bodies(space, pb.BodyFields.BODY_ID, buffer)
+    types = {b.id: b.body_type for b in space.bodies}
+    ids = np.frombuffer(buffer.int_buf(), dtype=np.uintp)
+    return np.array([types.get(int(i)) == pymunk.Body.KINEMATIC for i in ids])
+
+
+def record_events(world, shadows: list[Shadow]) -> None:
+    """Forward the real world's attach/release calls (rare events) to its shadows, arguments included."""
+    for name in ("attach", "release"):
+        method = getattr(world, name)
+
+        def forward(*args, _method=method, _name=name):
+            _method(*args)
+            for shadow in shadows:
+                shadow.events.append((_name, args))
+
+        setattr(world, name, forward)
+
+
+@dataclass
+class Sample:
+    world_steps: int = 0
+    cpu: float = 0.0  # the evaluator's loop: sensing, activation, act, step (thread CPU seconds)
+    setup_cpu: float = 0.0  # networks compiled and worlds built
+    bare: dict[str, float] = field(default_factory=dict)  # variant -> thread CPU seconds
+    phases: dict[str, float] = field(default_factory=lambda: dict.fromkeys(TIMING_KEYS[:4], 0.0))
+    buckets: dict[int, list[float]] = field(default_factory=dict)  # slice -> [cpu, world steps]
+    episodes: int = 0
+
+    @property
+    def per_step(self) -> float:
+        """CPU seconds per world-step, set-up included as it is in a full-length episode."""
+        return (self.cpu + self.setup_cpu) / self.world_steps
+
+
+def run_sample(
+    units, task: TaskConfig, sim: SimConfig, decoder: GenomeDecoder, bucket: int, knobs: bool
+) -> Sample:
+    """The evaluator's loop over whole units, with the bare shadows stepped beside it (timed apart)."""
+    bare_sims = variants(sim, knobs)
+    sample = Sample(bare=dict.fromkeys(bare_sims, 0.0))
+    clock = time.thread_time
+    for genomes, seeds in units:
+        t = clock()
+        runs = len(seeds)
+        network, morphologies = decoder.decode(genomes)
+        worlds = WorldBatch([m for m in morphologies for _ in range(runs)], seeds * len(genomes), task, sim)
+        sample.setup_cpu += clock() - t
+        shadows = []
+        for w, world in enumerate(worlds.worlds):
+            start = (worlds.resources[w, :, :3].copy(), worlds.robots[w, :, :3].copy())
+            pair = [Shadow(v, task, *start) for v in bare_sims.values()]
+            record_events(world, pair)
+            shadows.append(pair)
+        kinematic = [kinematic_rows(world.space) for world in worlds.worlds]
+        buffer = pb.Buffer()
+        before = [body_records(world.space, buffer) for world in worlds.worlds]
+        outputs = np.empty((worlds.n_worlds, worlds.n_robots, network.n_outputs), dtype=np.float32)
+        activation = 0.0
+        step = 0
+        while not worlds.done.all():
+            live = np.flatnonzero(~worlds.done)
+            t = clock()
+            observations = worlds.observe()
+            t_act = time.perf_counter()
+            commands = network_commands(network, observations, outputs)
+            activation += time.perf_counter() - t_act
+            worlds.act(commands)
+            worlds.step()
+            spent = clock() - t
+            sample.cpu += spent
+            slot = sample.buckets.setdefault(step // bucket, [0.0, 0])
+            slot[0] += spent
+            slot[1] += len(live)
+            # The shadows take turns going first: whichever runs later finds the caches warmer.
+            order = list(enumerate(bare_sims))
+            order = order[step % len(order) :] + order[: step % len(order)]
+            for w in live:
+                after = body_records(worlds.worlds[w].space, buffer)
+                records = replay_records(before[w], after, kinematic[w])
+                for i, name in order:
+                    t = clock()
+                    shadows[w][i].step(records)
+                    sample.bare[name] += clock() - t
+                before[w] = after
+            step += 1
+        sample.world_steps += int(worlds.steps.sum())
+        sample.episodes += worlds.n_worlds
+        for key in ("physics", "sensing", "control"):
+            sample.phases[key] += worlds.timings[key]
+        sample.phases["activation"] += activation
+    return sample
+
+
+def report_sample(name: str, source: str, sim: SimConfig, sample: Sample, bucket: int) -> None:
+    per_step = sample.per_step
+    wall = sum(sample.phases.values())
+    shares = ", ".join(f"{k} {100 * v / wall:.1f} %" for k, v in sample.phases.items())
+    print(f"world {name} ({source}): {sim.substeps} x 1/{sim.physics_hz:g} s physics steps, "
+          f"{sim.solver_iterations} iterations, slop {sim.collision_slop:g} m")  # fmt: skip
+    print(
+        f"    {sample.episodes} episodes, {sample.world_steps} world-steps: {1e6 * per_step:.0f} us CPU per "
+        f"world-step (set-up {1e3 * sample.setup_cpu / sample.episodes:.1f} ms per episode); "
+        f"bare {1e6 * sample.bare['bare'] / sample.world_steps:.0f} us, "
+        f"floor60 {1e6 * sample.bare['floor60'] / sample.world_steps:.0f} us"
+    )
+    control = 100 * sample.phases["control"] / wall
+    print(f"    time shares (wall, in the loop): {shares}; control phase {control:.1f} %")
+    knobs = [k for k in sample.bare if k not in ("bare", "floor60")]
+    if knobs:
+        base = sample.bare["bare"]
+        print(
+            "    pymunk knobs, bare cost against the world's own: "
+            + ", ".join(
+                f"{k} {sample.bare[k] / base:.2f} ({1e6 * sample.bare[k] / sample.world_steps:.0f} us)"
+                for k in knobs
+            )
+        )
+    slices = sorted(sample.buckets)
+    profile = " ".join(f"{1e6 * sample.buckets[s][0] / sample.buckets[s][1]:.0f}" for s in slices)
+    print(f"    us CPU per world-step over the episode, {bucket}-step slices: {profile}")
+    prefix = [s for s in slices if s * bucket < PREFIX_STEPS]
+    prefix_cpu = sum(sample.buckets[s][0] for s in prefix) / sum(sample.buckets[s][1] for s in prefix)
+    loop_cpu = sample.cpu / sample.world_steps
+    print(
+        f"    first {PREFIX_STEPS} steps {1e6 * prefix_cpu:.0f} us vs the whole episode "
+        f"{1e6 * loop_cpu:.0f} us: a {PREFIX_STEPS}-step prefix would project "
+        f"{100 * (prefix_cpu / loop_cpu - 1):+.0f} %"
+    )
 
 
 def naive_world(genome, seed: int, task: TaskConfig, sim: SimConfig) -> WorldBatch:
@@ -119,25 +367,10 @@ def timed_generation(config: EvaluatorConfig, genomes, task, sim, seed: int):
     return result, wall, cpu, worker_cpu, memory
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--population", type=int, default=100)
-    parser.add_argument("--runs", type=int, default=5)
-    parser.add_argument("--steps", type=int, default=500)
-    parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--naive-genomes", type=int, default=1, help="genomes (x runs) the naive loop runs")
-    parser.add_argument("--seed", type=int, default=0)
-    args = parser.parse_args()
-
-    task, sim = task_for("exp2", max_steps=args.steps), SimConfig()
-    genomes = population(args.population, args.seed)
-    episodes = args.population * args.runs
-    inputs = [g.n_inputs for g in genomes]
-    print(
-        f"exp2 generation: {args.population} genomes x {args.runs} runs x {task.n_robots} robots, "
-        f"{args.steps} steps per episode; genomes with {min(inputs)}-{max(inputs)} inputs"
-    )
-
+def speedup(args, task: TaskConfig, sim: SimConfig) -> tuple[float, float]:
+    """Serial against ``--workers`` processes; returns the wall-clock speedup and the batched serial CPU
+    seconds per world-step."""
+    genomes = population(args.speedup_genomes, args.seed)
     base = EvaluatorConfig(runs=args.runs, progress=False)
     serial, serial_wall, serial_cpu, _, _ = timed_generation(
         replace(base, backend="serial"), genomes, task, sim, args.seed
@@ -147,74 +380,115 @@ def main() -> None:
     )
     world_steps = sum(e.steps for runs in serial.episodes for e in runs)
     same = np.array_equal(serial.fitness, parallel.fitness) and serial.episodes == parallel.episodes
-    speedup = serial_wall / parallel_wall
-    print(f"serial:    {episodes / serial_wall:7.2f} episodes/s ({serial_wall:.1f} s)")
+    ratio = serial_wall / parallel_wall
+    episodes = len(genomes) * args.runs
     print(
-        f"{args.workers} workers: {episodes / parallel_wall:7.2f} episodes/s ({parallel_wall:.1f} s), "
-        f"speedup {speedup:.2f}x; fitness identical to serial: {same}"
+        f"speedup: {len(genomes)} genomes x {args.runs} runs x {task.max_steps} steps: serial "
+        f"{serial_wall:.1f} s, {args.workers} workers {parallel_wall:.1f} s ({episodes / parallel_wall:.2f} "
+        f"episodes/s): {ratio:.2f}x; fitness identical to serial: {same}"
     )
-    # What the wall clock would show with the cores to ourselves: the busiest worker's CPU time.
     print(
         f"    workers' CPU time {' + '.join(f'{c:.1f}' for c in worker_cpu)} s vs serial {serial_cpu:.1f} s: "
-        f"speedup bound by the busiest worker {serial_cpu / max(worker_cpu):.2f}x (wall-clock figures "
-        "above depend on what else runs on the machine)"
+        f"bound by the busiest worker {serial_cpu / max(worker_cpu):.2f}x (the wall-clock figure depends on "
+        f"what else runs on the machine); peak memory per worker: "
+        + ", ".join(f"{m:.0f} MiB" for m in memory)
     )
+    if not same:
+        raise SystemExit("fitness differs between the serial and the process backends")
+    return ratio, serial_cpu / world_steps
 
-    total = sum(serial.timings.values())
-    shares = {key: serial.timings[key] / total for key in TIMING_KEYS}
-    print("time shares (serial): " + ", ".join(f"{k} {100 * v:.1f} %" for k, v in shares.items()))
-    stepping = total - serial.timings["other"]
-    steady = {key: serial.timings[key] / stepping for key in TIMING_KEYS if key != "other"}
-    print(
-        "    per control step, set-up excluded (a report-scale episode's set-up is < 1 % of it): "
-        + ", ".join(f"{k} {100 * v:.1f} %" for k, v in steady.items())
-    )
-    print(
-        f"    per control step of one world: {1e6 * stepping / world_steps:.0f} us stepping, "
-        f"{1e3 * serial.timings['other'] / episodes:.1f} ms per episode for networks and world set-up"
-    )
-    print("peak memory per worker: " + ", ".join(f"{m:.0f} MiB" for m in memory))
 
-    # Report scale: the per-step part grows with the steps, the set-up part with the episodes.
-    serial_report = (stepping * REPORT_STEPS / args.steps + serial.timings["other"]) * (
-        REPORT_EPISODES / episodes
-    )
-    generation_minutes = serial_report / speedup / 60
-    print(
-        f"projected report-scale generation ({REPORT_EPISODES} episodes x {REPORT_STEPS} steps, every "
-        f"episode to the step limit): {serial_report / 60:.1f} min serial, {generation_minutes:.1f} min "
-        f"on {args.workers} workers; {REPORT_GENERATIONS} generations: "
-        f"{REPORT_GENERATIONS * generation_minutes / 60:.1f} h"
-    )
-    # The same from CPU time: what the machine would do with nobody else on it.
-    core_minutes = serial_report * (serial_cpu / serial_wall) / 60
-    print(
-        f"    from CPU time (an idle machine): {core_minutes:.1f} core-minutes per generation, "
-        f"{core_minutes / args.workers:.1f} min on {args.workers} idle cores; {REPORT_GENERATIONS} "
-        f"generations: {REPORT_GENERATIONS * core_minutes / args.workers / 60:.1f} h"
-    )
-
-    # Per core: CPU seconds of this one-threaded process, so that other work on the machine cancels out.
+def naive(args, task: TaskConfig, sim: SimConfig, batched_per_step: float) -> float:
+    """The naive evaluator's CPU per world-step against the batched one's (same episodes' first genome)."""
+    genomes = population(1, args.seed)
     seeds = scenario_seeds(args.seed, 1, args.runs)
-    naive_steps = 0
+    steps = 0
     with single_threaded():
         error = naive_sensing_error(genomes[0], seeds[0], task, sim)
         start = time.process_time()
-        for genome in genomes[: args.naive_genomes]:
-            for seed in seeds:
-                naive_steps += naive_run(genome, seed, task, sim)
+        for seed in seeds:
+            steps += naive_run(genomes[0], seed, task, sim)
         naive_cpu = time.process_time() - start
-    naive_per_step = naive_cpu / naive_steps
-    batched_per_step = serial_cpu / world_steps
-    vs_naive = naive_per_step / batched_per_step
+    per_step = naive_cpu / steps
+    ratio = per_step / batched_per_step
     print(
         f"naive (one world, one network, pymunk queries; readings within {error:.1e} of the kernel's): "
-        f"{1e6 * naive_per_step:.0f} us CPU per world-step vs batched serial {1e6 * batched_per_step:.0f} "
-        f"us: {vs_naive:.1f}x per core"
+        f"{1e6 * per_step:.0f} us CPU per world-step vs batched serial {1e6 * batched_per_step:.0f} us: "
+        f"{ratio:.1f}x per core"
     )
+    return ratio
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--worlds", default="report,original", help="comma-separated world presets")
+    parser.add_argument("--experiment", default="exp2")
+    parser.add_argument("--units", type=int, default=1, help="units of the full-length sample, per world")
+    parser.add_argument("--steps", type=int, default=REPORT_STEPS)
+    parser.add_argument("--bucket", type=int, default=500, help="steps per slice of the cost profile")
+    parser.add_argument("--runs", type=int, default=5)
+    parser.add_argument("--speedup-genomes", type=int, default=20)
+    parser.add_argument("--speedup-steps", type=int, default=300)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--knobs", action="store_true", help="also replay with each pymunk knob changed")
+    args = parser.parse_args()
+
+    chunk = EvaluatorConfig().chunk_genomes
+    decoder = GenomeDecoder.for_run(NEATConfig(), EvaluatorConfig())
+    genomes = population(args.units * chunk, args.seed)
+    seeds = scenario_seeds(args.seed, 1, args.runs)
+    units = [(genomes[i : i + chunk], seeds) for i in range(0, len(genomes), chunk)]
+    task = task_for(args.experiment, max_steps=args.steps)
     print(
-        f"evaluator: speedup_{args.workers}_workers={speedup:.2f} physics_share={shares['physics']:.2f} "
-        f"vs_naive={vs_naive:.1f} generation_minutes={generation_minutes:.1f}"
+        f"{args.experiment}, full-length sample: {args.units} unit(s) of {chunk} genomes x {args.runs} runs "
+        f"x {task.n_robots} robots, {args.steps} steps; genomes of evolved size with random morphologies"
+    )
+    with single_threaded():  # compiled kernels loaded before anything is timed
+        warm = WorldBatch([morphology_of(genomes[0])], seeds[:1], task_for(args.experiment, max_steps=3))
+        network = decoder.decode(genomes[:1]).network
+        while not warm.done.all():
+            warm.act(network_commands(network, warm.observe()))
+            warm.step()
+    figures: dict[str, dict[str, float]] = {}
+    first_sim = None
+    for name in args.worlds.split(","):
+        sim, source = world_config(name)
+        if sim is None:
+            print(f"world {name}: {source}; its columns print as na")
+            continue
+        first_sim = first_sim or sim
+        with single_threaded():
+            sample = run_sample(units, task, sim, decoder, args.bucket, args.knobs)
+        report_sample(name, source, sim, sample, args.bucket)
+        core_minutes = sample.per_step * REPORT_STEPS * REPORT_EPISODES / 60
+        figures[name] = {
+            "core_minutes": core_minutes,
+            "vs_bare": sample.cpu / sample.bare["bare"],
+            "vs_floor60": sample.cpu / sample.bare["floor60"],
+        }
+        print(
+            f"    report-scale generation: {core_minutes:.1f} core-minutes "
+            f"({core_minutes / args.workers:.1f} min on {args.workers} idle cores; {REPORT_GENERATIONS} "
+            f"generations {REPORT_GENERATIONS * core_minutes / args.workers / 60:.1f} h); vs bare "
+            f"{figures[name]['vs_bare']:.2f}, vs floor60 {figures[name]['vs_floor60']:.2f}"
+        )
+
+    short = task_for(args.experiment, max_steps=args.speedup_steps)
+    sim = first_sim or SimConfig()
+    ratio, batched_per_step = speedup(args, short, sim)
+    vs_naive = naive(args, short, sim, batched_per_step)
+
+    def column(world: str, key: str, digits: int) -> str:
+        return f"{figures[world][key]:.{digits}f}" if world in figures else "na"
+
+    print(
+        f"evaluator: speedup_{args.workers}_workers={ratio:.2f} vs_naive={vs_naive:.1f} "
+        + " ".join(
+            f"{w}_core_minutes={column(w, 'core_minutes', 1)} {w}_vs_bare={column(w, 'vs_bare', 2)} "
+            f"{w}_vs_floor60={column(w, 'vs_floor60', 2)}"
+            for w in ("report", "original")
+        )
     )
 
 
