@@ -15,6 +15,7 @@ import pytest
 from omegaconf import OmegaConf
 
 from neatm.evaluate import EvaluatorConfig, GenomeDecoder, make_evaluator, scenario_seeds
+from neatm.evaluate.rollout import network_commands
 from neatm.neat import NEATConfig, Population
 from neatm.sim import KHEPERA, MINIMAL, TaskConfig, WorldBatch
 from neatm.sim.physics import World
@@ -206,3 +207,11 @@ def test_a_decoder_with_a_fixed_morphology_gives_sensorless_genomes_that_robot()
     # A genome carrying Khepera's sensors scores the same either way.
     genome = forward_genome()
     assert _evaluate([genome]).episodes == _evaluate([genome], decoder=fixed).episodes
+
+
+def test_wheel_commands_are_the_network_outputs_mapped_onto_minus_one_to_one(genomes):
+    network, _ = DECODER.decode(genomes[:2])
+    observations = np.random.default_rng(0).uniform(0, 1, (2 * 3, 20, network.max_inputs)).astype(np.float32)
+    outputs = network.activate(observations.reshape(2, -1, network.max_inputs))
+    expected = (2.0 * outputs - 1.0).reshape(6, 20, 2).numpy().astype(np.float64)
+    assert np.array_equal(network_commands(network, observations), expected)

@@ -167,6 +167,36 @@ def test_stateful_carries_state_like_the_reference(shape):
     np.testing.assert_allclose(net.activate(x).numpy(), expected, rtol=0, atol=1e-5)
 
 
+@settings(max_examples=50, deadline=None)
+@given(shape=population_shapes, stateful=st.booleans())
+def test_the_control_loop_form_gives_activate_bit_for_bit(shape, stateful):
+    """activate_into (numpy in, numpy out, buffers kept) is what the evaluator calls every step."""
+    genomes = population(
+        shape["seed"], shape["input_counts"], shape["n_outputs"], shape["steps"], shape["relabel"]
+    )
+    rng = np.random.default_rng(shape["seed"] + 1)
+    loop = compile_genomes(genomes, cycles=shape["cycles"], stateful=stateful)
+    plain = compile_genomes(genomes, cycles=shape["cycles"], stateful=stateful)
+    out = np.empty((len(genomes), shape["agents"], shape["n_outputs"]), dtype=np.float32)
+    for _ in range(3):
+        x = batch_inputs(rng, genomes, shape["agents"])
+        loop.activate_into(x, out)
+        assert np.array_equal(out, plain.activate(x).numpy())
+
+
+def test_buffers_follow_the_agent_count():
+    genomes = population(11, [3, 4], 2, 30)
+    rng = np.random.default_rng(5)
+    net = compile_genomes(genomes)
+    for agents in (4, 7, 4):
+        x = batch_inputs(rng, genomes, agents)
+        out = np.empty((2, agents, 2), dtype=np.float32)
+        net.activate_into(x, out)
+        assert np.array_equal(out, compile_genomes(genomes).activate(x).numpy())
+    with pytest.raises(ValueError, match="out must be shaped"):
+        net.activate_into(x, np.empty((2, agents + 1, 2), dtype=np.float32))
+
+
 def test_stateless_calls_do_not_remember():
     genomes = population(3, [4, 2, 5], 2, 30)
     x = batch_inputs(np.random.default_rng(0), genomes, 4)
