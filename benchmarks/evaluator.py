@@ -209,6 +209,8 @@ class Sample:
     phases: dict[str, float] = field(default_factory=lambda: dict.fromkeys(TIMING_KEYS[:4], 0.0))
     buckets: dict[int, list[float]] = field(default_factory=dict)  # slice -> [cpu, world steps]
     episodes: int = 0
+    activation_calls: int = 0
+    activation_alone: float = 0.0  # seconds per call, the same call repeated back to back
 
     @property
     def per_step(self) -> float:
@@ -267,12 +269,25 @@ def run_sample(
                     sample.bare[name] += clock() - t
                 before[w] = after
             step += 1
+        sample.activation_calls += step
+        sample.activation_alone = activation_alone(network, observations, outputs)
         sample.world_steps += int(worlds.steps.sum())
         sample.episodes += worlds.n_worlds
         for key in ("physics", "sensing", "control"):
             sample.phases[key] += worlds.timings[key]
         sample.phases["activation"] += activation
     return sample
+
+
+def activation_alone(network, observations: np.ndarray, outputs: np.ndarray, calls: int = 200) -> float:
+    """Wall seconds per ``network_commands`` call repeated back to back on the same observations (the
+    caches stay warm): what the call costs alone, against what it costs in the loop."""
+    for _ in range(10):
+        network_commands(network, observations, outputs)
+    start = time.perf_counter()
+    for _ in range(calls):
+        network_commands(network, observations, outputs)
+    return (time.perf_counter() - start) / calls
 
 
 def report_sample(name: str, source: str, sim: SimConfig, sample: Sample, bucket: int) -> None:
@@ -289,6 +304,11 @@ def report_sample(name: str, source: str, sim: SimConfig, sample: Sample, bucket
     )
     control = 100 * sample.phases["control"] / wall
     print(f"    time shares (wall, in the loop): {shares}; control phase {control:.1f} %")
+    in_loop, alone = sample.phases["activation"] / sample.activation_calls, sample.activation_alone
+    print(
+        f"    activation: {1e6 * in_loop:.0f} us per call in the loop vs {1e6 * alone:.0f} us alone "
+        f"({in_loop / alone:.1f}x; the physics between calls evicts torch from the caches)"
+    )
     knobs = [k for k in sample.bare if k not in ("bare", "floor60")]
     if knobs:
         base = sample.bare["bare"]
