@@ -206,16 +206,28 @@ class Sample:
     cpu: float = 0.0  # the evaluator's loop: sensing, activation, act, step (thread CPU seconds)
     setup_cpu: float = 0.0  # networks compiled and worlds built
     bare: dict[str, float] = field(default_factory=dict)  # variant -> thread CPU seconds
+    # Wall seconds, as the WorldBatch measures them.
     phases: dict[str, float] = field(default_factory=lambda: dict.fromkeys(TIMING_KEYS[:4], 0.0))
     buckets: dict[int, list[float]] = field(default_factory=dict)  # slice -> [cpu, world steps]
     episodes: int = 0
     activation_calls: int = 0
+    activation_cpu: float = 0.0  # CPU seconds of those calls
     activation_alone: float = 0.0  # seconds per call, the same call repeated back to back
 
     @property
     def per_step(self) -> float:
         """CPU seconds per world-step, set-up included as it is in a full-length episode."""
         return (self.cpu + self.setup_cpu) / self.world_steps
+
+
+def warm_up(genome, seed: int, experiment: str, sim: SimConfig, decoder: GenomeDecoder) -> None:
+    """A few steps of one world, so that the kernels this world's settings use are compiled (or loaded
+    from numba's cache) before anything is timed."""
+    worlds = WorldBatch([decoder.morphology_of(genome)], [seed], task_for(experiment, max_steps=3), sim)
+    network = decoder.decode([genome]).network
+    while not worlds.done.all():
+        worlds.act(network_commands(network, worlds.observe()))
+        worlds.step()
 
 
 def run_sample(
@@ -247,9 +259,10 @@ def run_sample(
             live = np.flatnonzero(~worlds.done)
             t = clock()
             observations = worlds.observe()
-            t_act = time.perf_counter()
+            t_act, c_act = time.perf_counter(), clock()
             commands = network_commands(network, observations, outputs)
             activation += time.perf_counter() - t_act
+            sample.activation_cpu += clock() - c_act
             worlds.act(commands)
             worlds.step()
             spent = clock() - t
@@ -280,14 +293,14 @@ def run_sample(
 
 
 def activation_alone(network, observations: np.ndarray, outputs: np.ndarray, calls: int = 200) -> float:
-    """Wall seconds per ``network_commands`` call repeated back to back on the same observations (the
+    """CPU seconds per ``network_commands`` call repeated back to back on the same observations (the
     caches stay warm): what the call costs alone, against what it costs in the loop."""
     for _ in range(10):
         network_commands(network, observations, outputs)
-    start = time.perf_counter()
+    start = time.thread_time()
     for _ in range(calls):
         network_commands(network, observations, outputs)
-    return (time.perf_counter() - start) / calls
+    return (time.thread_time() - start) / calls
 
 
 def report_sample(name: str, source: str, sim: SimConfig, sample: Sample, bucket: int) -> None:
@@ -304,7 +317,7 @@ def report_sample(name: str, source: str, sim: SimConfig, sample: Sample, bucket
     )
     control = 100 * sample.phases["control"] / wall
     print(f"    time shares (wall, in the loop): {shares}; control phase {control:.1f} %")
-    in_loop, alone = sample.phases["activation"] / sample.activation_calls, sample.activation_alone
+    in_loop, alone = sample.activation_cpu / sample.activation_calls, sample.activation_alone
     print(
         f"    activation: {1e6 * in_loop:.0f} us per call in the loop vs {1e6 * alone:.0f} us alone "
         f"({in_loop / alone:.1f}x; the physics between calls evicts torch from the caches)"
@@ -464,12 +477,6 @@ def main() -> None:
         f"{args.experiment}, full-length sample: {args.units} unit(s) of {chunk} genomes x {args.runs} runs "
         f"x {task.n_robots} robots, {args.steps} steps; genomes of evolved size with random morphologies"
     )
-    with single_threaded():  # compiled kernels loaded before anything is timed
-        warm = WorldBatch([morphology_of(genomes[0])], seeds[:1], task_for(args.experiment, max_steps=3))
-        network = decoder.decode(genomes[:1]).network
-        while not warm.done.all():
-            warm.act(network_commands(network, warm.observe()))
-            warm.step()
     figures: dict[str, dict[str, float]] = {}
     first_sim = None
     for name in args.worlds.split(","):
@@ -479,6 +486,7 @@ def main() -> None:
             continue
         first_sim = first_sim or sim
         with single_threaded():
+            warm_up(genomes[0], seeds[0], args.experiment, sim, decoder)
             sample = run_sample(units, task, sim, decoder, args.bucket, args.knobs)
         report_sample(name, source, sim, sample, args.bucket)
         core_minutes = sample.per_step * REPORT_STEPS * REPORT_EPISODES / 60
