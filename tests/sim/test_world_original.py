@@ -176,3 +176,23 @@ def test_shuffled_order_is_seeded_and_fair():
         counts += np.bincount(a._acts[0], minlength=3)
     np.testing.assert_array_equal(a.robots, b.robots)
     np.testing.assert_allclose(counts / counts.sum(), [0.25, 0.5, 0.25], atol=0.03)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("world", ["original", "report"])
+def test_full_length_episodes_stay_sound_in_both_worlds(world):
+    """Whole 10,000-step exp3 episodes under wandering commands: no failures, nothing leaves the arena,
+    no robot faster than its world allows (0.5 m/s kinematic; the force drive's about 1 m/s)."""
+    batch = WorldBatch([KHEPERA] * 2, [100, 101], task_for("exp3"), world_config(world))
+    rng = np.random.default_rng(0)
+    k = 0
+    while not batch.done.all():
+        if k % 20 == 0:
+            commands = rng.uniform(-1, 1, (2, 20, 2))
+        batch.act(commands)
+        batch.step()
+        k += 1
+    assert all(r.failure is None for r in batch.results())
+    for positions in (batch.robots[..., :2], batch.resources[..., :2]):
+        assert np.all((positions > -0.05) & (positions < 20.05))
+    assert np.hypot(batch.robots[..., 3], batch.robots[..., 4]).max() <= (0.51 if world == "report" else 1.2)
