@@ -1,6 +1,8 @@
-"""Fixtures for the evaluator tests: random genomes of both methods."""
+"""Fixtures for the evaluator tests: random genomes of both methods, a local Ray."""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import pytest
 
@@ -15,3 +17,14 @@ def genomes() -> list[Genome]:
     neatm = make_population("neatm", NEATConfig(), seed=0).ask()[:3]
     neat = make_population("neat", NEATConfig(), morphology="khepera", seed=0).ask()[:3]
     return neatm + neat
+
+
+@pytest.fixture(scope="module")
+def local_ray():
+    """One local Ray with 2 CPUs per test module, whose workers can import the test helpers (skipped
+    without the `ray` extra)."""
+    ray = pytest.importorskip("ray")
+    here = str(Path(__file__).parent)
+    ray.init(num_cpus=2, include_dashboard=False, runtime_env={"env_vars": {"PYTHONPATH": here}})
+    yield ray
+    ray.shutdown()

@@ -64,11 +64,24 @@ def test_result_shape_and_fitness_is_the_mean_over_runs(genomes, serial):
     assert len(set(serial.fitness)) > 1
 
 
-def test_same_fitness_serial_one_and_two_workers(genomes, serial):
-    for workers in (1, 2):
-        result = _evaluate(genomes, "processes", workers)
-        assert np.array_equal(result.fitness, serial.fitness)
-        assert result.episodes == serial.episodes
+@pytest.mark.parametrize(
+    ("backend", "workers", "expected_workers"),
+    [
+        ("processes", 1, 1),
+        ("processes", 2, 2),
+        # workers=0: one actor per CPU of the cluster (the local Ray has 2).
+        pytest.param("ray", 0, 2, marks=pytest.mark.ray, id="ray"),
+    ],
+)
+def test_every_backend_gives_the_serial_fitness(request, genomes, serial, backend, workers, expected_workers):
+    ray = request.getfixturevalue("local_ray") if backend == "ray" else None
+    config = EvaluatorConfig(backend=backend, workers=workers, runs=RUNS, chunk_genomes=2, progress=False)
+    with make_evaluator(config, TASK, SIM, 7, DECODER) as evaluator:
+        result = evaluator.evaluate(genomes, 0)
+        assert len(evaluator.dispatcher.workers) == expected_workers
+    assert np.array_equal(result.fitness, serial.fitness)
+    assert result.episodes == serial.episodes
+    assert ray is None or ray.is_initialized()  # an evaluator that joined a running Ray leaves it running
 
 
 def test_work_split_is_independent_of_workers_but_results_also_of_chunk_size(genomes, serial):

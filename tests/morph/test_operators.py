@@ -2,9 +2,11 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from neatm.morph.config import MorphConfig, MutationKind, PositionMutation
-from neatm.morph.genes import morphology_of
+from neatm.morph.genes import morphology_of, sensor_nodes
 from neatm.morph.operators import (
     AddSensor,
     SensorPositionMutation,
@@ -12,10 +14,13 @@ from neatm.morph.operators import (
     move_sensor,
     wrap_bearing,
 )
+from neatm.morph.population import neatm_operators
+from neatm.neat import AddLink, AddNode, Crossover, NEATConfig, RemoveLink, WeightMutation
 from neatm.neat.config import WeightMutationSpec, WeightMutator
 from neatm.neat.genome import NodeType
 from neatm.sim.morphology import KHEPERA, MINIMAL, Morphology, Sensor, SensorType
 
+from ..neat.neat_helpers import assert_valid
 from .morph_helpers import context, genome_with
 
 
@@ -190,3 +195,35 @@ def test_new_sensor_links_start_at_zero_and_get_the_weight_mutation_of_their_typ
     w = _new_link_weights(config, 300, seed=12)
     assert np.all(np.abs(w) < 6e-3) and np.all(w != 0)
     assert w.std() == pytest.approx(1e-3, rel=0.1)
+
+
+#: Every operator there is: NEAT's table 7 and NEAT-M's two, as a NEAT-M run builds them (table 10).
+EVERY_OPERATOR = neatm_operators(NEATConfig(max_tries=5), MorphConfig(max_sensors=6))
+
+
+def test_the_sequence_test_covers_every_operator():
+    kinds = {type(op) for _, op in EVERY_OPERATOR}
+    assert kinds == {
+        Crossover,
+        WeightMutation,
+        AddNode,
+        AddLink,
+        RemoveLink,
+        SensorPositionMutation,
+        AddSensor,
+    }
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), steps=st.lists(st.integers(0, len(EVERY_OPERATOR) - 1), max_size=40))
+def test_any_operator_sequence_keeps_genomes_valid(seed, steps):
+    a = genome_with(MINIMAL, n_hidden=1)
+    ctx = context(a, seed, NEATConfig(max_tries=5))
+    b = a.copy(1)
+    for step in steps:
+        op = EVERY_OPERATOR[step][1]
+        if op.n_parents == 2:
+            a.fitness, b.fitness = ctx.rng.random(), ctx.rng.random()
+        a, b = op([a, b][: op.n_parents], ctx), a
+        assert_valid(a, ctx.config)
+        assert len(sensor_nodes(a)) + 1 == a.n_inputs <= 6  # NEAT-M's input layout and its sensor cap

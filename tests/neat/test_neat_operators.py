@@ -3,15 +3,12 @@ remove link, and the innovation table's reuse of the same numbers for the same c
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 from neatm.neat import (
     AddLink,
     AddNode,
     AddNodeWeights,
     Crossover,
-    Genome,
     InnovationTable,
     LinkGene,
     NEATConfig,
@@ -19,7 +16,6 @@ from neatm.neat import (
     NodeType,
     PerturbWeight,
     RemoveLink,
-    ReproductionContext,
     ResetWeight,
     SelectFixed,
     SelectProportion,
@@ -29,7 +25,7 @@ from neatm.neat import (
     weighted_choice,
 )
 
-from .neat_helpers import Ids, assert_valid
+from .neat_helpers import assert_valid
 
 
 def connected(n_in=3, n_out=2, innovations=None, weight=0.5):
@@ -202,31 +198,6 @@ def test_crossover_child_is_not_mutated_and_parents_untouched(make_ctx):
     child = Crossover()([a, b], make_ctx(cfg, innovations=table))
     assert {lk.weight for lk in child.links} <= {0.1, -0.1}
     assert all(lk.weight == 0.1 for lk in a.links) and all(lk.weight == -0.1 for lk in b.links)
-
-
-settings_ = settings(max_examples=40, deadline=None)
-
-
-@settings_
-@given(
-    seed=st.integers(0, 2**32 - 1), steps=st.lists(st.sampled_from(["w", "n", "l", "r", "x"]), max_size=40)
-)
-def test_any_operator_sequence_keeps_genomes_valid(seed, steps):
-    cfg = NEATConfig(max_tries=5)
-    rng = np.random.default_rng(seed)
-    table = InnovationTable(100, 100)
-    a, _ = connected(3, 2, innovations=table)
-    b = a.copy(2)
-    ops = {"w": WeightMutation.from_config(cfg), "n": AddNode(), "l": AddLink(), "r": RemoveLink()}
-    ctx = ReproductionContext(rng, table, cfg, 1, Ids())
-    for step in steps:
-        if step == "x":
-            a.fitness, b.fitness = rng.random(), rng.random()
-            a, b = Crossover()([a, b], ctx), a
-        else:
-            a, b = ops[step]([a], ctx), a
-        assert_valid(a, cfg)
-        assert isinstance(a, Genome)
 
 
 def test_weighted_choice_is_numpys_draw_and_never_picks_a_zero_weight():
