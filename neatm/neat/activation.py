@@ -1,4 +1,4 @@
-"""Reference activation of one genome with Encog's semantics (encog-neat-semantics.md, section 2.2).
+"""Reference activation of one genome with Encog's semantics (docs/encog-semantics.md, section 2).
 
 Slow on purpose and easy to read: it is the ground truth the batched activation in ``neatm.nn`` is
 tested against. Each call: clear the state, post[bias] = 1, post[inputs] = x, then ``cycles`` times

@@ -1,7 +1,7 @@
 """NEATConfig: every probability and constant of the NEAT core, defaults from the report.
 
 Defaults are the report's (tables 6-8, section 4.2.2); where the report is silent they are Encog 3.4's
-(encog-neat-semantics.md, sections 5-7). Every Encog behaviour that differs from Stanley's NEAT is a named
+(docs/encog-semantics.md, sections 5-7). Every Encog behaviour that differs from Stanley's NEAT is a named
 field, and ``NEATConfig.stanley()`` sets them Stanley's way (NEAT 1.2 defaults, as far as the one
 operator per offspring model expresses them).
 """
@@ -84,7 +84,7 @@ class NEATConfig:
     p_remove_link: float = 0.001
     # --- table 8 ---
     weight_mutations: list[WeightMutationSpec] = field(default_factory=_table8)
-    # --- Encog values the report does not give (encog-neat-semantics.md sections 3, 5, 6) ---
+    # --- Encog values the report does not give (docs/encog-semantics.md sections 3, 5, 6) ---
     activation_cycles: int = 4  # synchronous cycles per activation (section 2.2)
     sigmoid_slope: float = 4.924273  # report section 4.2.2 (Stanley's slope)
     max_tries: int = 5  # attempts of add node / add link to find a suitable link or pair

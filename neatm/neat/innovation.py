@@ -2,8 +2,8 @@
 
 Node ids and innovation numbers come from two counters. Link innovations are keyed by (source, target)
 and splits by the split link's (source, target), so the same split anywhere in the run gives the same
-hidden node id and the same three innovation numbers (Encog, encog-neat-semantics.md section 1.4). Unlike
-Encog, initial links are registered here too (the "Decisions for neatm").
+hidden node id and the same three innovation numbers (Encog, docs/encog-semantics.md section 1). Unlike
+Encog, initial links are registered here too (a decision of this project, same section).
 """
 
 from __future__ import annotations

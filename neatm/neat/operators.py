@@ -1,7 +1,7 @@
 """Variation operators: the reproduction context, weight mutation (table 8), add node, add link, remove link.
 
 An operator has ``n_parents`` and is called ``op(parents, ctx) -> child``; it never changes a parent.
-Exactly one operator makes each offspring (Encog, encog-neat-semantics.md section 3.1). A structural
+Exactly one operator makes each offspring (Encog, docs/encog-semantics.md section 3). A structural
 mutation that finds nothing to do returns the unchanged clone, as Encog does.
 
 The link selectors and weight mutators are public so that other operators (NEAT-M's add-sensor) can

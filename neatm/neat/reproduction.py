@@ -1,6 +1,6 @@
 """One generation from the last: the best genome, per-species elites, then one operator per child.
 
-Encog's iteration (encog-neat-semantics.md section 6.2). The global best is always carried; elites come
+Encog's iteration (docs/encog-semantics.md section 6). The global best is always carried; elites come
 from species with at least ``elite_min_species_size`` members; parents are drawn uniformly from the top
 ``survival_rate`` of their species (at least one); an operator needing more parents than the species has
 is not drawn. Encog attempts one child more than fits and drops the last; we simply stop at the size.

@@ -1,6 +1,6 @@
 """Speciation: equation 3, threshold adjustment, first-fit assignment to leaders, species shares.
 
-Encog's OriginalNEATSpeciation (encog-neat-semantics.md section 5) without its optional quirks 10-12:
+Encog's OriginalNEATSpeciation (docs/encog-semantics.md section 5) without three of its quirks:
 the best species is the one that really holds the best genome, a species whose leader died is dropped
 (or, with ``keep_leaderless_species``, kept with the dead leader as its representative, as Stanley's
 species keep a member of the previous generation), and members are sorted in every branch.

@@ -1,7 +1,7 @@
 """Configuration of the foraging world: the physics and robots (`SimConfig`) and the task (`TaskConfig`).
 
 Defaults are the report's values with the table cited; where the report is silent the default is
-documented here (see also ``shared/reference/simulation-notes.md`` for where those figures come from).
+documented here, each field's comment saying where its figure comes from.
 Both are OmegaConf-compatible structured configs: plain scalar fields, range checks in ``__post_init__``.
 """
 
