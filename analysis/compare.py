@@ -37,7 +37,7 @@ from analysis.runs import (
     fetch_morphology,
     find_experiment,
     load_runs,
-    open_store,
+    run_command,
 )
 from analysis.tables import (
     PVALUE_COLUMNS,
@@ -176,19 +176,16 @@ def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, Query]:
     return args, query
 
 
-def main(argv: list[str] | None = None) -> int:
-    args, query = parse_args(argv)
-    client = open_store(args.tracking_uri)
-    try:
-        result = analyse(client, query, args.out, log=not args.no_log)
-    except AnalysisError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 1
-    print(result.notes.markdown())
-    print(f"wrote {', '.join(p.name for p in result.files)} to {args.out}")
+def report(client: MlflowClient, args: argparse.Namespace, query: Query) -> str:
+    result = analyse(client, query, args.out, log=not args.no_log)
+    lines = [result.notes.markdown(), f"wrote {', '.join(p.name for p in result.files)} to {args.out}"]
     if result.run_id:
-        print(f"logged as MLflow run {result.run_id} (kind=analysis)")
-    return 0
+        lines.append(f"logged as MLflow run {result.run_id} (kind=analysis)")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    return run_command(argv, parse_args, report)
 
 
 if __name__ == "__main__":

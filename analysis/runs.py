@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 import tempfile
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -136,6 +137,24 @@ def add_query_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--sweep", action="append", default=[], help="only runs with this sweep tag (repeatable: any of them)"
     )
+
+
+def run_command(
+    argv: list[str] | None,
+    parse_args: Callable[[list[str] | None], tuple[argparse.Namespace, Query]],
+    work: Callable[[MlflowClient, argparse.Namespace, Query], str],
+) -> int:
+    """An analysis command's ``main``: parse, open the store, ``work`` and print its report (exit status
+    0); an AnalysisError is one line on stderr (exit status 1)."""
+    args, query = parse_args(argv)
+    client = open_store(args.tracking_uri)
+    try:
+        report = work(client, args, query)
+    except AnalysisError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    print(report)
+    return 0
 
 
 def find_experiment(client: MlflowClient, name: str) -> str:

@@ -23,11 +23,12 @@ from analysis.runs import (
     add_query_arguments,
     fetch_morphology,
     load_runs,
-    open_store,
+    run_command,
 )
+from neatm.morph.population import Method
 from neatm.sim.morphology import Morphology
 
-NEATM = "neatm"
+NEATM = Method.NEATM.value
 
 
 @dataclass(frozen=True)
@@ -78,22 +79,19 @@ def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, Query]:
     return args, query
 
 
-def main(argv: list[str] | None = None) -> int:
-    args, query = parse_args(argv)
-    client = open_store(args.tracking_uri)
-    try:
-        sel = select(client, args.case, query, args.name)
-    except AnalysisError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 1
+def write_selection(client: MlflowClient, args: argparse.Namespace, query: Query) -> str:
+    sel = select(client, args.case, query, args.name)
     sel.morphology.save(args.out)
     r = sel.run
-    print(
+    return (
         f"wrote {args.out}: morphology {sel.morphology.name!r} with {len(sel.morphology.sensors)} sensors "
-        f"from run {r.run_id} ({r.group.experiment}, seed {r.seed or '?'}, best fitness {r.final_best:.2f})"
+        f"from run {r.run_id} ({r.group.experiment}, seed {r.seed or '?'}, best fitness {r.final_best:.2f})\n"
+        f"{sel.notes.markdown()}"
     )
-    print(sel.notes.markdown())
-    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    return run_command(argv, parse_args, write_selection)
 
 
 if __name__ == "__main__":

@@ -35,10 +35,6 @@ class SelectFixed:
         k = min(self.n, len(links))
         return [links[i] for i in rng.choice(len(links), size=k, replace=False)] if k else []
 
-    @property
-    def name(self) -> str:
-        return f"{self.n} link{'s' if self.n > 1 else ''}"
-
 
 @dataclass(frozen=True)
 class SelectProportion:
@@ -51,10 +47,6 @@ class SelectProportion:
             return []
         chosen = [lk for lk, u in zip(links, rng.random(len(links)), strict=True) if u < self.p]
         return chosen or [links[int(rng.integers(len(links)))]]
-
-    @property
-    def name(self) -> str:
-        return f"{self.p:.0%} of links"
 
 
 # --- weight mutators: change the chosen links in place, never their enabled flag ---

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import yaml
@@ -37,41 +37,17 @@ from .replay import write_replay
 BEST_FILES = ("genome.json", "morphology.json", "individual.png")
 
 
-@dataclass
 class Run:
-    """One run: its settings, where it writes, and how its genomes decode."""
+    """One run: its settings, its name, where it writes (its folder and the files in it), how its genomes
+    decode."""
 
-    config: TrainConfig
-    output_dir: Path
-    sweep: str | None = None
-    decoder: GenomeDecoder = field(init=False)
-
-    def __post_init__(self) -> None:
-        self.decoder = GenomeDecoder.for_run(self.config.neat, self.config.evaluator)
-
-    @property
-    def name(self) -> str:
-        return f"{self.config.experiment}-{self.config.method}-s{self.config.seed}"
-
-    @property
-    def checkpoint_path(self) -> Path:
-        return self.output_dir / FILENAME
-
-    @property
-    def config_path(self) -> Path:
-        return self.output_dir / "config.yaml"
-
-    @property
-    def best_dir(self) -> Path:
-        return self.output_dir / "best"
-
-    @property
-    def curve_path(self) -> Path:
-        return self.output_dir / "fitness_curve.png"
-
-    @property
-    def replay_path(self) -> Path:
-        return self.output_dir / "replay.gif"
+    def __init__(self, config: TrainConfig, output_dir: Path, sweep: str | None = None) -> None:
+        self.config, self.output_dir, self.sweep = config, output_dir, sweep
+        self.name = f"{config.experiment}-{config.method}-s{config.seed}"
+        self.decoder = GenomeDecoder.for_run(config.neat, config.evaluator)
+        self.checkpoint_path, self.config_path = output_dir / FILENAME, output_dir / "config.yaml"
+        self.best_dir = output_dir / "best"
+        self.curve_path, self.replay_path = output_dir / "fitness_curve.png", output_dir / "replay.gif"
 
 
 @dataclass

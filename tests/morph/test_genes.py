@@ -3,15 +3,7 @@ import json
 import pytest
 
 from neatm.morph.genes import SENSOR_CODEC, morphology_of, save_morphology, with_morphology
-from neatm.sim.morphology import (
-    KHEPERA,
-    MINIMAL,
-    Morphology,
-    MorphologyError,
-    Sensor,
-    SensorType,
-    get_morphology,
-)
+from neatm.sim import KHEPERA, MINIMAL, Morphology, MorphologyError, Sensor, SensorType, get_morphology
 
 from .morph_helpers import genome_with
 

@@ -14,16 +14,13 @@ from neatm.neat import (
     NEATConfig,
     NodeGene,
     NodeType,
-    PerturbWeight,
-    RemoveLink,
-    ResetWeight,
-    SelectFixed,
     SelectProportion,
     WeightMutation,
     WeightMutationSpec,
     minimal_genome,
     weighted_choice,
 )
+from neatm.neat.operators import PerturbWeight, RemoveLink, ResetWeight, SelectFixed
 
 from .neat_helpers import assert_valid
 
