@@ -4,7 +4,7 @@ from .config import DEFAULT_EXPERIMENT, DEFAULT_TRACKING_URI, TrackingConfig, tr
 from .metrics import GENERATION_METRICS, episode_summary, generation_metrics
 from .mlflow_tracker import MlflowTracker, flatten
 from .plots import fitness_curve
-from .store import PrepareStore, prepare_store
+from .store import PrepareStore, prepare_store, store_exists, ui_hint, ui_url
 
 __all__ = [
     "DEFAULT_EXPERIMENT",
@@ -18,5 +18,8 @@ __all__ = [
     "episode_summary",
     "generation_metrics",
     "prepare_store",
+    "store_exists",
+    "ui_hint",
+    "ui_url",
     "tracking_uri",
 ]

@@ -10,7 +10,6 @@ from __future__ import annotations
 import dataclasses
 import functools
 import re
-import tempfile
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -18,12 +17,13 @@ from pathlib import Path
 
 import numpy as np
 
-from neatm.checkpoint import FILENAME, Checkpoint, CheckpointError
+from neatm.checkpoint import Checkpoint, CheckpointError
 from neatm.evaluate import BatchedEvaluator, make_evaluator
 from neatm.morph.population import make_population, population_hooks
 from neatm.neat.population import Population
-from neatm.sim.morphology import get_morphology
-from neatm.track import MlflowTracker, episode_summary, generation_metrics
+from neatm.neat.serialization import PopulationFileError
+from neatm.sim.morphology import MorphologyError, get_morphology
+from neatm.track import MlflowTracker, episode_summary, generation_metrics, store_exists, tracking_uri
 
 from .config import ConfigError, TrainConfig, to_container, to_train_config
 from .recorders import GenerationRecord, Recorder, Run, recorders
@@ -52,12 +52,7 @@ def load_resume_checkpoint(resume: str, open_store: Callable[[], MlflowTracker] 
     if _RUN_ID.match(resume):
         if open_store is None:
             raise ConfigError(f"resume={resume} looks like an MLflow run id, but tracking is off")
-        with tempfile.TemporaryDirectory() as tmp:
-            try:
-                local = open_store().download_artifact(resume, f"checkpoint/{FILENAME}", tmp)
-            except Exception as e:
-                raise CheckpointError(f"MLflow run {resume} has no checkpoint artifact: {e}") from None
-            return Checkpoint.load(local)
+        return open_store().load_checkpoint(resume)
     raise ConfigError(f"resume={resume!r} is neither an existing checkpoint path nor an MLflow run id")
 
 
@@ -97,15 +92,25 @@ def train(
     once a generation is fully recorded).
     """
     output_dir = Path(output_dir)
-    output_dir.mkdir(parents=True, exist_ok=True)
-    # The store is opened after every check that can refuse the run, unless the run to resume must be
-    # looked up in it first; either way it is opened once.
+    # Every file the run reads is read before the output folder and the store are made: a bad one
+    # refuses the run with one line (ConfigError, CheckpointError) and leaves nothing behind. The store
+    # is opened after every check that can refuse the run, unless the run to resume must be looked up
+    # in it first; either way it is opened once.
     open_store = functools.cache(functools.partial(MlflowTracker, config.tracking))
     resumed: Checkpoint | None = None
     if config.resume is not None:
+        uri = tracking_uri(config.tracking)
+        if config.tracking.enabled and not Path(config.resume).exists() and not store_exists(uri):
+            raise ConfigError(
+                f"resume={config.resume}: no MLflow store at {uri} (run from the folder the run started "
+                "in, or give its tracking.uri)"
+            )
         resumed = load_resume_checkpoint(config.resume, open_store if config.tracking.enabled else None)
         config = resumed_config(resumed, config)
-    get_morphology(config.morphology.name)  # a missing or malformed file fails before any work
+    try:
+        get_morphology(config.morphology.name)
+    except MorphologyError as e:
+        raise ConfigError(f"morphology.name={config.morphology.name}: {e}") from None
 
     if resumed is None:
         seed = np.random.SeedSequence(config.seed, spawn_key=(EVOLUTION_STREAM,))
@@ -113,9 +118,13 @@ def train(
         state = Checkpoint(0, to_container(config), population.state_dict(include_config=False))
     else:
         hooks = population_hooks(config.method, config.neat, config.morph)
-        population = Population.from_state(resumed.population, config=config.neat, **hooks)
+        try:
+            population = Population.from_state(resumed.population, config=config.neat, **hooks)
+        except PopulationFileError as e:
+            raise CheckpointError(f"resume={config.resume}: its population: {e}") from None
         state = resumed
         state.config = to_container(config)
+    output_dir.mkdir(parents=True, exist_ok=True)
     run = Run(config, output_dir, sweep)
     listeners = [*recorders(open_store() if config.tracking.enabled else None), *extra_recorders]
 

@@ -147,7 +147,7 @@ class MlflowRecorder(Recorder):
             self.tracker.log_artifact(run.best_dir / name, "best")
 
     def generation(self, run: Run, record: GenerationRecord) -> None:
-        self.tracker.log_artifact(run.checkpoint_path, "checkpoint")
+        self.tracker.log_checkpoint(run.checkpoint_path)
         self.tracker.log_metrics(record.metrics, step=record.generation)
 
     def finish(self, run: Run, population: Population, state: Checkpoint, final: Mapping[str, float]) -> None:
@@ -163,12 +163,14 @@ class MlflowRecorder(Recorder):
 class Console(Recorder):
     """One line when the run starts, one per generation, one at the end."""
 
-    def __init__(self, tracking_uri: str | None = None) -> None:
-        self.tracking_uri = tracking_uri
+    def __init__(self, tracker: MlflowTracker | None = None) -> None:
+        self.tracker = tracker  # the start and end lines say where to look in the MLflow UI
 
     def start(self, run: Run, state: Checkpoint, resuming: bool) -> None:
-        config = run.config
-        where = f" (MLflow run {state.run_id} at {self.tracking_uri})" if self.tracking_uri else ""
+        config, tracker = run.config, self.tracker
+        where = ""
+        if tracker is not None:
+            where = f" (MLflow run {state.run_id} at {tracker.uri}; {tracker.ui_hint()})"
         what = (
             f"resuming at generation {state.generation} with its checkpoint settings"
             if resuming
@@ -193,6 +195,7 @@ class Console(Recorder):
         _print(
             f"neatm.train: done after {state.generation} generations; best fitness {state.best_fitness:.2f} "
             f"(generation {state.best_generation}){', converged' if state.converged else ''}"
+            + (f"; {self.tracker.ui_hint(with_run=True)}" if self.tracker is not None else "")
         )
 
 
@@ -201,7 +204,8 @@ def _print(line: str) -> None:
 
 
 def run_tags(config: TrainConfig, sweep: str | None) -> dict[str, str]:
-    """The contract's tags (docs/INTERFACES.md): experiment, method, seed, morphology, scale, world, sweep."""
+    """The contract's tags (docs/INTERFACES.md): experiment, method, seed, morphology, scale, world,
+    protocol, sweep. A config without a ``protocol`` preset ran the report's reading."""
     tags = {
         "experiment": config.experiment,
         "method": config.method,
@@ -209,6 +213,7 @@ def run_tags(config: TrainConfig, sweep: str | None) -> dict[str, str]:
         "morphology": config.morphology.name,
         "scale": config.scale,
         "world": config.world,
+        "protocol": str(getattr(config, "protocol", "report")),
     }
     if sweep:
         tags["sweep"] = sweep
@@ -218,4 +223,4 @@ def run_tags(config: TrainConfig, sweep: str | None) -> dict[str, str]:
 def recorders(tracker: MlflowTracker | None) -> list[Recorder]:
     """A run's recorders, in the order that keeps it resumable (see the module docstring)."""
     mlflow = Recorder() if tracker is None else MlflowRecorder(tracker)
-    return [RunFiles(), CheckpointRecorder(), mlflow, Console(None if tracker is None else tracker.uri)]
+    return [RunFiles(), CheckpointRecorder(), mlflow, Console(tracker)]
