@@ -1,11 +1,21 @@
-"""The MLflow side: the store made once before a sweep, params in batches, generations as steps."""
+"""The MLflow side: the store made once before a sweep, params in batches, generations as steps, and a
+run as the UI shows it (experiment view, tags, description, code version, key metrics, the URL)."""
 
 from __future__ import annotations
+
+import json
+import re
 
 from mlflow.tracking import MlflowClient
 from omegaconf import OmegaConf
 
-from neatm.track import MlflowTracker, PrepareStore, TrackingConfig, flatten, tracking_uri
+import neatm
+from neatm.track import MlflowTracker, PrepareStore, TrackingConfig, flatten, tracking_uri, ui_hint
+from neatm.track.mlflow_tracker import code_version, describe
+from neatm.track.store import VIEW_KEY
+from neatm.train import train
+
+from .helpers import RUN, train_config
 
 
 def test_flatten_nested_config():
@@ -47,3 +57,58 @@ def test_prepare_store_callback_and_tracker(in_tmp):
     run = client.get_run(run_id)
     assert run.info.status == "FINISHED" and len(run.data.params) == 250
     assert run.data.tags["experiment"] == "exp2"
+
+
+def test_a_run_reads_back_as_a_researcher_sees_it(in_tmp, capsys):
+    uri = f"sqlite:///{in_tmp}/store.db"
+    result = train(train_config(*RUN, "generations=2", f"tracking.uri={uri}"), in_tmp / "r", sweep="s1")
+    client = MlflowClient(uri)
+    run = client.get_run(result.run_id)
+    experiment = client.get_experiment(run.info.experiment_id)
+
+    # The experiment opens as training runs, with the key columns, best run first.
+    assert experiment.tags["mlflow.experimentKind"] == "custom_model_development"
+    view = json.loads(experiment.tags[f"mlflow.sharedViewState.{VIEW_KEY}"])
+    assert {"metrics.`best_fitness`", "metrics.`generations`", "metrics.`converged`"} <= set(
+        view["selectedColumns"]
+    )
+    assert view["orderByKey"] == "metrics.`best_so_far`" and view["orderByAsc"] is False
+
+    tags = run.data.tags
+    assert (tags["world"], tags["protocol"]) == ("report", "report")  # no such group in this config
+    assert re.fullmatch(r"[0-9a-f]{40}", tags["git_commit"]) and tags["git_dirty"] in ("true", "false")
+    assert tags["mlflow.source.git.commit"] == tags["git_commit"]  # the UI's Version column
+    assert tags["mlflow.note.content"].startswith(
+        "**exp1 x neatm**, morphology `minimal`, world `report`, protocol `report`, seed 0; scale `tiny`, "
+        "sweep `s1`. Code "
+    )
+    metrics = run.data.metrics
+    assert metrics["best_so_far"] == metrics["final_best_fitness"] == result.best_fitness
+    assert (metrics["generations"], metrics["converged"]) == (2, 0)
+    assert "best_fitness" in metrics
+
+    # The start and end lines say where to look.
+    out = capsys.readouterr().out
+    exp_id = experiment.experiment_id
+    page = (
+        f"http://127.0.0.1:5000/#/experiments/{exp_id}/runs?workflowType=machine_learning"
+        f"&viewStateShareKey={VIEW_KEY}"
+    )
+    start, end = (line for line in out.splitlines() if line.startswith("neatm.train:"))
+    assert f"browse with `python -m neatm.ui --store {uri}`, then {page}" in start
+    assert page in end and f"/#/experiments/{exp_id}/runs/{result.run_id}?workflowType=" in end
+
+
+def test_the_url_of_a_tracking_server_is_its_own():
+    assert ui_hint("http://mlflow-host:5000/", "7") == (
+        "open http://mlflow-host:5000/#/experiments/7/runs?workflowType=machine_learning"
+        f"&viewStateShareKey={VIEW_KEY}"
+    )
+
+
+def test_code_version_outside_a_checkout(tmp_path, monkeypatch):
+    package = tmp_path / "site-packages" / "neatm"
+    package.mkdir(parents=True)
+    monkeypatch.setattr(neatm, "__file__", str(package / "__init__.py"))
+    assert code_version() == {"git_commit": "unknown", "git_dirty": "unknown"}
+    assert "Code unknown." in describe({"git_commit": "unknown", "git_dirty": "unknown"})

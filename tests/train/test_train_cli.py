@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import json
 import os
 import re
@@ -15,6 +16,7 @@ import pytest
 from mlflow.tracking import MlflowClient
 from PIL import Image
 
+from neatm.sim.morphology import KHEPERA
 from neatm.train import ConfigError
 from neatm.train.__main__ import check_choices
 
@@ -174,3 +176,66 @@ def test_sigterm_stops_the_run_and_marks_it_killed(tmp_path):
     run_id = json.loads(checkpoint.read_text())["run_id"]
     # A scheduler's SIGTERM must not leave the run RUNNING for ever in the store.
     assert MlflowClient(f"sqlite:///{tmp_path}/mlflow.db").get_run(run_id).info.status == "KILLED"
+
+
+def _bad_files(tmp_path: Path, checkpoint: dict) -> dict[str, tuple[list[str], str]]:
+    """Every kind of file a run reads, broken: the command line that reads it and the line it must print."""
+    morphology = json.dumps(KHEPERA.to_dict())
+    (tmp_path / "cut.json").write_text(morphology[: len(morphology) // 2])
+    (tmp_path / "cut-checkpoint.json").write_text(json.dumps(checkpoint)[:1000])
+    broken = copy.deepcopy(checkpoint)
+    broken["population"]["genomes"][0]["links"][0][2] = 10**6  # a link to a node the genome lacks
+    (tmp_path / "bad-genome").mkdir()
+    (tmp_path / "bad-genome" / "checkpoint.json").write_text(json.dumps(broken))
+    genome = json.dumps({"format": "neatm.genome", "version": 1, "genome": checkpoint["population"]})
+    (tmp_path / "genome.json").write_text(genome[:-20])
+    return {
+        "morphology": (
+            ["neatm.train", "+experiment=exp1", "morphology=file", "morphology.name=cut.json"],
+            "neatm.train: morphology.name=cut.json: cut.json: not valid JSON, the file may be truncated",
+        ),
+        "checkpoint": (
+            ["neatm.train", "resume=cut-checkpoint.json"],
+            "neatm.train: cut-checkpoint.json: not valid JSON, the file may be truncated",
+        ),
+        "genome in a checkpoint": (
+            ["neatm.train", "resume=bad-genome"],
+            "neatm.train: resume=bad-genome: its population: genome ",
+        ),
+        "genome to replay": (
+            ["neatm.replay", "--genome", "genome.json"],
+            "python -m neatm.replay: error: genome.json: not valid JSON, the file may be truncated",
+        ),
+        "run id without a store": (
+            ["neatm.train", f"resume={'0' * 32}"],
+            f"neatm.train: resume={'0' * 32}: no MLflow store at sqlite:///mlflow.db",
+        ),
+    }
+
+
+@pytest.mark.parametrize(
+    "kind",
+    ["morphology", "checkpoint", "genome in a checkpoint", "genome to replay", "run id without a store"],
+)
+def test_a_bad_file_is_refused_with_one_line_before_anything_is_made(tmp_path, uninterrupted, kind):
+    args, line = _bad_files(tmp_path, uninterrupted)[kind]
+    before = set(tmp_path.iterdir())
+    env = {k: v for k, v in os.environ.items() if k != "MLFLOW_TRACKING_URI"}
+    done = subprocess.run(
+        [sys.executable, "-m", *args, "hydra.run.dir=out"][: None if args[0] == "neatm.train" else -1],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert "Traceback" not in done.stdout + done.stderr
+    assert done.stderr.strip().splitlines()[-1].startswith(line), done.stderr
+    # No store, no run folder beyond Hydra's own job log, no checkpoint.
+    made = set(tmp_path.iterdir()) - before
+    assert made <= {tmp_path / "out"}, made
+    assert not (tmp_path / "out").exists() or {p.name for p in (tmp_path / "out").iterdir()} <= {
+        ".hydra",
+        "train.log",
+    }

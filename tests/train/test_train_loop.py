@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
+from urllib.parse import urlparse
 
 import pytest
 from mlflow.tracking import MlflowClient
 
+from neatm.checkpoint import CheckpointError
 from neatm.train import Recorder, train
 
 from .helpers import RUN, train_config, without_timing
@@ -67,3 +70,35 @@ def test_a_morphology_above_the_sensor_cap_is_refused_before_any_work(in_tmp):
     with pytest.raises(ValueError, match="max_sensors"):
         train(train_config(*RUN, "morphology=khepera", "morph.max_sensors=5"), in_tmp / "run")
     assert not (in_tmp / "mlflow.db").exists()
+
+
+def _artifact_file(client: MlflowClient, run_id: str, path: str) -> Path:
+    root = client.get_run(run_id).info.artifact_uri
+    return Path(urlparse(root).path if root.startswith("file:") else root) / path
+
+
+def test_a_checkpoint_copy_cut_short_is_skipped_on_resume(in_tmp, uninterrupted, capsys):
+    uri = f"sqlite:///{in_tmp}/mlflow.db"
+    with pytest.raises(Interrupt):
+        train(train_config(*RUN, f"tracking.uri={uri}"), in_tmp / "first", extra_recorders=[StopAfter(1)])
+    run_id = json.loads((in_tmp / "first" / "checkpoint.json").read_text())["run_id"]
+    client = MlflowClient(uri)
+    # What a kill in the middle of MLflow's copy leaves: the first half of the file.
+    main = _artifact_file(client, run_id, "checkpoint/checkpoint.json")
+    main.write_text(main.read_text()[: main.stat().st_size // 2])
+
+    invocation = train_config(
+        "+experiment=exp1", "evaluator=serial", f"tracking.uri={uri}", f"resume={run_id}"
+    )
+    resumed = train(invocation, in_tmp / "rest")
+    assert "resuming at generation 2" in capsys.readouterr().out  # from the whole backup copy
+    state = json.loads(resumed.checkpoint.read_text())
+    assert state["population"] == uninterrupted["population"]
+    assert without_timing(state["history"]) == without_timing(uninterrupted["history"])
+
+    # With no whole copy left, the resume is refused with one line naming the run.
+    for path in ("checkpoint/checkpoint.json", "checkpoint/backup/checkpoint.json"):
+        _artifact_file(client, run_id, path).write_text('{"format": "neatm.checkpoint", "vers')
+    with pytest.raises(CheckpointError, match=f"MLflow run {run_id} has no readable checkpoint artifact"):
+        train(invocation, in_tmp / "again")
+    assert not (in_tmp / "again").exists()
