@@ -13,7 +13,7 @@ import neatm
 from neatm.track import MlflowTracker, PrepareStore, TrackingConfig, flatten, tracking_uri, ui_hint
 from neatm.track.mlflow_tracker import code_version, describe
 from neatm.track.store import VIEW_KEY
-from neatm.train import train
+from neatm.train import run_tags, train
 
 from .helpers import RUN, train_config
 
@@ -112,3 +112,8 @@ def test_code_version_outside_a_checkout(tmp_path, monkeypatch):
     monkeypatch.setattr(neatm, "__file__", str(package / "__init__.py"))
     assert code_version() == {"git_commit": "unknown", "git_dirty": "unknown"}
     assert "Code unknown." in describe({"git_commit": "unknown", "git_dirty": "unknown"})
+
+
+def test_the_presets_a_run_was_composed_from_are_tags():
+    tags = run_tags(train_config(*RUN, "world=original"), "s")
+    assert (tags["world"], tags["protocol"], tags["sweep"]) == ("original", "report", "s")
