@@ -109,44 +109,75 @@ def _sides(size: float) -> pymunk.Space:
     return space
 
 
-def field_reading(space, apex, axis: float, half: float, reach: float, own, sim: SimConfig) -> float:
-    """The distance a field reports (inf: nothing), by pymunk queries, under ``sim``'s sensor switches."""
+@functools.cache
+def _outside(size: float) -> list[pymunk.Poly]:
+    """The half-planes beyond the arena's four sides, as boxes 1 km deep, numbered as the kernel's."""
+    deep = 1000.0
+    boxes = [
+        [(-deep, -deep), (0, -deep), (0, size + deep), (-deep, size + deep)],
+        [(size, -deep), (size + deep, -deep), (size + deep, size + deep), (size, size + deep)],
+        [(-deep, -deep), (size + deep, -deep), (size + deep, 0), (-deep, 0)],
+        [(-deep, size), (size + deep, size), (size + deep, size + deep), (-deep, size + deep)],
+    ]
+    shapes = [pymunk.Poly(None, box) for box in boxes]
+    for shape in shapes:
+        shape.update(pymunk.Transform.identity())
+    return shapes
+
+
+def field_reading(
+    space, apex, axis: float, half: float, reach: float, own, sim: SimConfig, before=None
+) -> float:
+    """The distance a field reports (inf: nothing), by pymunk queries, under ``sim``'s sensor switches.
+
+    ``before``: (space, apex, axis, twin) of the world before the last step, which then decides what is in
+    the field (``stale_contacts``); ``twin`` maps its shapes to this world's.
+    """
     ax, ay = apex
+    member_space, (bx, by), member_axis, twin = before or (space, apex, axis, {})
     triangle = sim.sensor_field is FieldShape.triangle
     if triangle:
-        outline = [(ax, ay)] + [
-            (ax + reach * math.cos(axis + a), ay + reach * math.sin(axis + a)) for a in (half, -half)
+        outline = [(bx, by)] + [
+            (bx + reach * math.cos(member_axis + a), by + reach * math.sin(member_axis + a))
+            for a in (half, -half)
         ]
     else:  # a kite that covers the cone: the edges' tangents to the arc meet on the axis
         tip = reach / math.cos(half)
-        outline = [(ax, ay)] + [
-            (ax + d * math.cos(axis + a), ay + d * math.sin(axis + a))
+        outline = [(bx, by)] + [
+            (bx + d * math.cos(member_axis + a), by + d * math.sin(member_axis + a))
             for d, a in ((reach, -half), (tip, 0.0), (reach, half))
         ]
     query = pymunk.Poly(None, outline)
     query.filter = own
     query.update(pymunk.Transform.identity())
+
+    def member(shape) -> bool:
+        return exact_distance(shape, (bx, by), member_axis, half, reach, triangle) < math.inf
+
     nearest = math.inf
     original_walls = sim.wall_sensing is Sensing.original
-    if original_walls:  # the original's walls are the arena's sides as thin segments, not thick ones
+    sides_decide = original_walls or before is not None
+    if sides_decide:  # the walls in a field are the arena's sides (thin segments), as the original's are
         sides = _sides(sim.arena_size)
         for info in sides.shape_query(query):
-            if exact_distance(info.shape, apex, axis, half, reach, triangle) == math.inf:
-                continue  # in the cone's kite only
+            if not member(info.shape):  # in the cone's kite only
+                continue
             k = _SIDE_INDEX[info.shape]
-            d = _wall_original(ax, ay, math.cos(axis), math.sin(axis), math.tan(half), k, sim.arena_size)
+            if original_walls:
+                d = _wall_original(ax, ay, math.cos(axis), math.sin(axis), math.tan(half), k, sim.arena_size)
+            else:  # measured now: the nearest point in the field of the outside beyond that side
+                d = exact_distance(_outside(sim.arena_size)[k], apex, axis, half, reach, triangle)
             nearest = min(nearest, d)
-    for info in space.shape_query(query):
-        shape = info.shape
-        if original_walls and isinstance(shape, pymunk.Segment):
+    for info in member_space.shape_query(query):
+        if (sides_decide and isinstance(info.shape, pymunk.Segment)) or not member(info.shape):
             continue
-        d = exact_distance(shape, apex, axis, half, reach, triangle)
-        if d == math.inf:
-            continue
+        shape = twin.get(info.shape, info.shape)  # walls stand still: their own shapes serve
         if isinstance(shape, pymunk.Poly) and sim.resource_sensing is Sensing.original:
             d = ray_distance(shape, apex, axis, half, reach)
         elif isinstance(shape, pymunk.Circle) and sim.robot_sensing is Sensing.original:
             d = circle_original(shape, apex, axis, half)
+        else:
+            d = exact_distance(shape, apex, axis, half, reach, triangle)
         nearest = min(nearest, d)
     return nearest
 
@@ -162,13 +193,21 @@ def response(kind: Response, d: float, reach: float, blind: float) -> float:
     return min(6.64 * gamma.pdf(d * 1000.0, 2.5, scale=2.0), 1.0)
 
 
-def bottom_reading(x: float, y: float, heading: float, sim: SimConfig) -> float:
+def _area_gaps(pose, sim: SimConfig) -> tuple[float, float]:
+    x, y, heading = pose
     px, py = x + sim.bottom_offset * math.cos(heading), y + sim.bottom_offset * math.sin(heading)
+    return max(-px, px - sim.arena_size, 0.0), max(-py, py - sim.target_depth, 0.0)
+
+
+def bottom_reading(pose, sim: SimConfig, before=None) -> float:
+    """The bottom sensor of a robot at ``pose``; ``before``: its pose before the last step, which decides
+    whether the area is in its field (stale_contacts)."""
+    x, y, heading = pose
     if sim.bottom_response is BottomResponse.step:
-        return 1.0 if py <= sim.target_depth else 0.0
-    gx, gy = max(-px, px - sim.arena_size, 0.0), max(-py, py - sim.target_depth, 0.0)
-    if math.hypot(gx, gy) > sim.bottom_radius:
-        return 0.0
+        return 1.0 if y + sim.bottom_offset * math.sin(heading) <= sim.target_depth else 0.0
+    if math.hypot(*_area_gaps(before if before is not None else pose, sim)) > sim.bottom_radius:
+        return 0.0  # the area is not in its field
+    gx, gy = _area_gaps(pose, sim)
     return response(Response.gamma, (gx if gx > 0 else gy) + sim.bottom_height, 1.0, 0.0)
 
 
@@ -179,17 +218,25 @@ def isolate_robots(world) -> None:
             shape.filter = pymunk.ShapeFilter(group=r + 1)
 
 
-def pymunk_observe(space, poses, morphology: Morphology, sim: SimConfig) -> np.ndarray:
+def twins(world_before, world) -> dict:
+    """Each robot's and resource's shape in ``world_before`` -> the same body's shape in ``world``."""
+    bodies = zip(world_before.robots + world_before.resources, world.robots + world.resources, strict=True)
+    return {a: b for body_a, body_b in bodies for a, b in zip(body_a.shapes, body_b.shapes, strict=True)}
+
+
+def pymunk_observe(space, poses, morphology: Morphology, sim: SimConfig, before=None) -> np.ndarray:
     """One world's observations, each field read by pymunk queries robot by robot.
 
     ``poses`` holds each robot's (x, y, heading) in its first three columns; the robots' shapes must
-    have been put in their own groups by ``isolate_robots``.
+    have been put in their own groups by ``isolate_robots``. ``before``: (space, poses, twins) of the
+    world before the last step, which decides what is in a field (``stale_contacts``).
     """
     obs = np.zeros((len(poses), morphology.n_inputs), dtype=np.float32)
     rim = sim.robot_radius
     for r in range(len(poses)):
         x, y, heading = poses[r][:3]
-        obs[r, 0] = bottom_reading(x, y, heading, sim)
+        old = tuple(before[1][r][:3]) if before is not None else None
+        obs[r, 0] = bottom_reading((x, y, heading), sim, old)
         own = pymunk.ShapeFilter(group=r + 1)
         for s, sensor in enumerate(morphology.sensors, start=1):
             ir = sensor.type is SensorType.IR
@@ -199,6 +246,11 @@ def pymunk_observe(space, poses, morphology: Morphology, sim: SimConfig) -> np.n
             kind = sim.ir_response if ir else sim.ultrasonic_response
             a = heading + sensor.bearing
             apex = (x + rim * math.cos(a), y + rim * math.sin(a))
-            nearest = field_reading(space, apex, a + sensor.orientation, half, reach, own, sim)
+            member = None
+            if before is not None:
+                b = old[2] + sensor.bearing
+                old_apex = (old[0] + rim * math.cos(b), old[1] + rim * math.sin(b))
+                member = (before[0], old_apex, b + sensor.orientation, before[2])
+            nearest = field_reading(space, apex, a + sensor.orientation, half, reach, own, sim, member)
             obs[r, s] = response(kind, nearest, reach, blind)
     return obs

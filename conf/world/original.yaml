@@ -67,6 +67,7 @@ sim:
   resource_sensing: original
   robot_sensing: original
   wall_sensing: original
+  stale_contacts: true
   bottom_offset: 0.1425
   bottom_response: gamma
   bottom_radius: 0.05

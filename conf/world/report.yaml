@@ -35,6 +35,7 @@ sim:
   resource_sensing: exact
   robot_sensing: exact
   wall_sensing: exact
+  stale_contacts: false
   bottom_offset: 0.1425
   bottom_response: gamma
   bottom_radius: 0.05

@@ -250,6 +250,15 @@ class SimConfig:
     #: ahead at a 0.1 rad slant, a negative ultrasonic reading beyond 4 m). Facts sheet (c), "Distance
     #: computation" ("walls have their own line maths"; AgentSensor.senseEdgeFixture at the report's commit).
     wall_sensing: Sensing = Sensing.exact
+    #: What decides which objects are in a field. False (today, report preset): the current poses. True
+    #: (the original): the poses one control step earlier, while distances use the current ones. JBox2D
+    #: finds a sensor's fixtures at the start of a physics step and the robot reads them after it, so with
+    #: the original's single 0.1 s physics step per control step what a sensor sees lags by one step: an
+    #: object entering the field is missed for a step, one leaving is measured (by the reading rule, at its
+    #: current place) for one more, and a robot spinning at up to pi/2 per step reads only what was in its
+    #: field before the turn. Not in the facts sheet (JBox2D's World.step: contacts are updated before the
+    #: solver moves the bodies); a world's first observation uses the current poses.
+    stale_contacts: bool = False
     #: Bottom sensor: how far ahead of the robot's centre it looks at the floor, m. Today 0 (the centre); the
     #: original (both presets) 0.95 r = 0.1425 m. Facts sheet (c), "Bottom sensor".
     bottom_offset: float = 0.0

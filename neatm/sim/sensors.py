@@ -11,10 +11,10 @@ point on the far edge; no sampled rays. ``SimConfig.resource_sensing``, ``robot_
 ``wall_sensing`` switch each kind of object to the original's rule instead (facts sheet section (c)).
 Column 0 is the bottom sensor (``SimConfig.bottom_offset``, ``bottom_response``).
 
-Where the original's sensing is not reproduced (all small): JBox2D counts a fixture as in the field when
-it comes within its shapes' skins (0.01 m per polygon), so its fields are up to 2 cm wider; its set of
-fixtures in a field is the one found at the start of the last physics step (one 0.1 s step stale, up to
-6 cm of travel) while distances use the current poses, here both are current; it computes in float32.
+With ``SimConfig.stale_contacts`` what is in a field is decided at the poses before the last step and
+measured at the current ones, as JBox2D's sensor contacts were. Not reproduced (small): JBox2D counts a
+fixture as in a field when it comes within the shapes' skins (0.01 m per polygon), so its fields are up
+to 2 cm wider; it computes in float32.
 """
 
 from __future__ import annotations
@@ -349,15 +349,51 @@ def sense_options(sim: SimConfig) -> tuple:
     return (
         sim.robot_radius, sim.arena_size, sim.target_depth, sim.sensor_field is FieldShape.triangle,
         sim.resource_sensing is Sensing.original, sim.robot_sensing is Sensing.original,
-        sim.wall_sensing is Sensing.original, sim.bottom_offset, sim.bottom_response is BottomResponse.gamma,
-        sim.bottom_radius, sim.bottom_height,
+        sim.wall_sensing is Sensing.original, sim.stale_contacts, sim.bottom_offset,
+        sim.bottom_response is BottomResponse.gamma, sim.bottom_radius, sim.bottom_height,
     )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _field(x, y, ch, sh, row, radius):
+    """A field's apex, axis and edge directions in the world, for a robot at (x, y) whose heading has
+    cosine ch and sine sh; ``row`` is the sensor's cone_table row."""
+    return (
+        x + radius * (ch * row[0] - sh * row[1]), y + radius * (sh * row[0] + ch * row[1]),
+        ch * row[2] - sh * row[3], sh * row[2] + ch * row[3],
+        ch * row[4] - sh * row[5], sh * row[4] + ch * row[5],
+        ch * row[6] - sh * row[7], sh * row[6] + ch * row[7],
+    )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _exact(f, row, far, wide, k, robots, squares, cos_res, sin_res, half_sides, radius, bound):
+    """Exact distance in field ``f`` of object k (robot k, else resource k - R), or ``bound`` if not below."""
+    ax, ay, dx, dy, e1x, e1y, e2x, e2y = f
+    cos_half, rng, n_robots = row[8], row[9], robots.shape[0]
+    if k < n_robots:
+        cx, cy = robots[k, 0], robots[k, 1]
+        return _circle(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, cx, cy, radius, bound)
+    m = k - n_robots
+    return _square(
+        ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide,
+        squares[m, 0], squares[m, 1], cos_res[m], sin_res[m], half_sides[m], bound,
+    )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _area_gaps(x, y, ch, sh, offset, arena, depth):
+    """How far the bottom sensor's point, ``offset`` ahead of (x, y), is outside the target area (x, y)."""
+    px, py = x + offset * ch, y + offset * sh
+    return max(-px, px - arena, 0.0), max(-py, py - depth, 0.0)
 
 
 @njit(cache=True)
 def sense(
     robots,  # (W, R, >=3) x, y, heading
     squares,  # (W, M, >=3) resource x, y, angle
+    contact_robots,  # (W, R, >=3) the poses that decide what is in a field: the robots' or earlier ones
+    contact_squares,  # (W, M, >=3)
     half_sides,  # (M,)
     cones,  # (W, S, CONE_COLUMNS) each world's morphology, see cone_table
     n_sensors,  # (W,)
@@ -368,6 +404,7 @@ def sense(
     ray_resources,  # resources read by the original's three rays, else exactly
     original_robots,  # robots read by the original's circle rule, else exactly
     original_walls,  # walls read by the original's line rule, else exactly
+    stale,  # what is in a field is decided at the contact poses, else at the current ones
     bottom_offset,
     bottom_gamma,  # the bottom sensor reads the Gamma curve, else a step
     bottom_radius,
@@ -375,50 +412,56 @@ def sense(
     active,  # (W,) bool
     out,  # (W, R, >= 1 + S) float32
 ):
-    """Fill ``out`` with every active world's observations: column 0 the bottom sensor, then the fields."""
+    """Fill ``out`` with every active world's observations: column 0 the bottom sensor, then the fields.
+
+    An object counts when it is in a field at the contact poses (its exact distance there below the
+    range); its distance is then measured at the current poses, exactly or by the original's rule. When
+    both are the same and every object is read exactly, the nearest distance so far bounds the search.
+    """
     n_worlds, n_robots = robots.shape[0], robots.shape[1]
     n_res = squares.shape[1]
-    exact = not (ray_resources or original_robots or original_walls)
-    # This robot's neighbours (other robots, then resources as index n_robots + m), sorted by a lower
-    # bound on their distance from any point of its rim: a field stops at the first one beyond its bound.
+    prune = not (ray_resources or original_robots or original_walls or stale)
+    # This robot's neighbours at the contact poses (other robots, then resources as index n_robots + m),
+    # sorted by a lower bound on their distance from any point of its rim: a field stops at the first one
+    # beyond its bound.
     near = np.empty(n_robots + n_res, dtype=np.int64)
     near_bound = np.empty(n_robots + n_res)
     cos_res, sin_res = np.empty(n_res), np.empty(n_res)
+    cos_old, sin_old = np.empty(n_res), np.empty(n_res)
     bounds = half_sides * math.sqrt(2.0)
     for w in range(n_worlds):
         if not active[w]:
             continue
+        now_r, now_s, old_r, old_s = robots[w], squares[w], contact_robots[w], contact_squares[w]
         for m in range(n_res):
-            cos_res[m], sin_res[m] = math.cos(squares[w, m, 2]), math.sin(squares[w, m, 2])
+            cos_res[m], sin_res[m] = math.cos(now_s[m, 2]), math.sin(now_s[m, 2])
+            cos_old[m], sin_old[m] = math.cos(old_s[m, 2]), math.sin(old_s[m, 2])
         reach = 0.0
         for s in range(n_sensors[w]):
             reach = max(reach, cones[w, s, 9])
         for r in range(n_robots):
-            x, y, h = robots[w, r, 0], robots[w, r, 1], robots[w, r, 2]
+            x, y, h = now_r[r, 0], now_r[r, 1], now_r[r, 2]
             ch, sh = math.cos(h), math.sin(h)
-            px, py = x + bottom_offset * ch, y + bottom_offset * sh
+            ox, oy = old_r[r, 0], old_r[r, 1]
+            och, osh = math.cos(old_r[r, 2]), math.sin(old_r[r, 2])
             if not bottom_gamma:
-                out[w, r, 0] = 1.0 if py <= target_depth else 0.0
+                out[w, r, 0] = 1.0 if y + bottom_offset * sh <= target_depth else 0.0
             else:
-                gx, gy = max(-px, px - arena, 0.0), max(-py, py - target_depth, 0.0)
-                if gx == 0.0 and gy == 0.0:
-                    out[w, r, 0] = gamma_curve(bottom_height)
-                elif gx * gx + gy * gy <= bottom_radius * bottom_radius:
-                    out[w, r, 0] = gamma_curve((gx if gx > 0.0 else gy) + bottom_height)
-                else:
-                    out[w, r, 0] = 0.0
+                # The area is in the bottom sensor's field when within its radius at the contact pose; the
+                # reading is taken at the current one.
+                gx, gy = _area_gaps(ox, oy, och, osh, bottom_offset, arena, target_depth)
+                touching = gx * gx + gy * gy <= bottom_radius * bottom_radius
+                gx, gy = _area_gaps(x, y, ch, sh, bottom_offset, arena, target_depth)
+                out[w, r, 0] = gamma_curve((gx if gx > 0.0 else gy) + bottom_height) if touching else 0.0
             n_near = 0
             for k in range(n_robots + n_res):
                 if k < n_robots:
                     if k == r:
                         continue
-                    vx, vy, size = robots[w, k, 0] - x, robots[w, k, 1] - y, radius
+                    vx, vy, size = old_r[k, 0] - ox, old_r[k, 1] - oy, radius
                 else:
-                    vx, vy, size = (
-                        squares[w, k - n_robots, 0] - x,
-                        squares[w, k - n_robots, 1] - y,
-                        bounds[k - n_robots],
-                    )
+                    m = k - n_robots
+                    vx, vy, size = old_s[m, 0] - ox, old_s[m, 1] - oy, bounds[m]
                 if vx * vx + vy * vy >= (reach + radius + size) ** 2:
                     continue
                 lower = math.sqrt(vx * vx + vy * vy) - size - radius
@@ -429,88 +472,78 @@ def sense(
                 near[i], near_bound[i] = k, lower
                 n_near += 1
             for s in range(n_sensors[w]):
-                bx, by = cones[w, s, 0], cones[w, s, 1]
-                ax, ay = x + radius * (ch * bx - sh * by), y + radius * (sh * bx + ch * by)
-                lx, ly = cones[w, s, 2], cones[w, s, 3]
-                dx, dy = ch * lx - sh * ly, sh * lx + ch * ly
-                lx, ly = cones[w, s, 4], cones[w, s, 5]
-                e1x, e1y = ch * lx - sh * ly, sh * lx + ch * ly
-                lx, ly = cones[w, s, 6], cones[w, s, 7]
-                e2x, e2y = ch * lx - sh * ly, sh * lx + ch * ly
-                cos_half, rng, blind, code, tan_half = (
-                    cones[w, s, 8], cones[w, s, 9], cones[w, s, 10], cones[w, s, 11], cones[w, s, 12],
-                )  # fmt: skip
+                row = cones[w, s]
+                cos_half, rng, blind, code, tan_half = row[8], row[9], row[10], row[11], row[12]
                 far = rng * cos_half if triangle else np.inf
                 wide = rng * tan_half * cos_half if triangle else 0.0
-                # An object is in the field when its exact distance is below ``bound``: the range, or, when
-                # every object is read exactly, the nearest distance so far (the reading is the minimum).
-                bound = rng * (1.0 + 1e-12)
-                nearest = np.inf
+                now = _field(x, y, ch, sh, row, radius)
+                old = _field(ox, oy, och, osh, row, radius)
+                nax, nay, ndx, ndy, ne1x, ne1y, ne2x, ne2y = now
+                ax, ay, dx, dy, e1x, e1y, e2x, e2y = old
+                # An object is in the field when its exact distance there is below ``bound``: the range,
+                # or, when pruning, the nearest distance so far (the reading is the minimum).
+                limit = rng * (1.0 + 1e-12)
+                bound, nearest = limit, np.inf
                 # Inward normals of the two edge lines: an object wholly outside either is not seen.
                 n1x, n1y, n2x, n2y = e1y, -e1x, -e2y, e2x
                 for k in range(4):
-                    if original_walls:
-                        if _wall_in_field(ax, ay, dx, dy, n1x, n1y, n2x, n2y, rng, far, k, arena):
-                            nearest = min(nearest, _wall_original(ax, ay, dx, dy, tan_half, k, arena))
+                    if original_walls or stale:
+                        # Which walls are in the field is decided for the walls themselves, the arena's
+                        # sides, as the original's fixtures are; then each is measured now.
+                        if not _wall_in_field(ax, ay, dx, dy, n1x, n1y, n2x, n2y, rng, far, k, arena):
+                            continue
+                        if original_walls:
+                            d = _wall_original(nax, nay, ndx, ndy, tan_half, k, arena)
+                        else:
+                            d = _wall(
+                                nax, nay, ndx, ndy, cos_half, ne1x, ne1y, ne2x, ne2y,
+                                rng, far, wide, k, arena, limit,
+                            )  # fmt: skip
+                            if d >= limit:
+                                continue
+                        nearest = min(nearest, d)
                         continue
                     d = _wall(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, k, arena, bound)
                     if d < bound:
                         nearest = min(nearest, d)
-                        if exact:
+                        if prune:
                             bound = d
                 for i in range(n_near):
                     if near_bound[i] >= bound:
                         break
                     k = near[i]
                     if k < n_robots:
-                        cx, cy, size = robots[w, k, 0], robots[w, k, 1], radius
+                        vx, vy, size = old_r[k, 0] - ax, old_r[k, 1] - ay, radius
                     else:
                         m = k - n_robots
-                        cx, cy, size = squares[w, m, 0], squares[w, m, 1], bounds[m]
-                    vx, vy = cx - ax, cy - ay
+                        vx, vy, size = old_s[m, 0] - ax, old_s[m, 1] - ay, bounds[m]
                     if (
                         vx * dx + vy * dy - size >= bound
                         or vx * n1x + vy * n1y < -size
                         or vx * n2x + vy * n2y < -size
                     ):
                         continue
-                    if k < n_robots:
-                        d = _circle(
-                            ax,
-                            ay,
-                            dx,
-                            dy,
-                            cos_half,
-                            e1x,
-                            e1y,
-                            e2x,
-                            e2y,
-                            rng,
-                            far,
-                            wide,
-                            cx,
-                            cy,
-                            radius,
-                            bound,
-                        )
-                        if d >= bound:
-                            continue
-                        if original_robots:
-                            d = _circle_original(ax, ay, dx, dy, tan_half, cx, cy, radius)
-                    else:
-                        d = _square(
-                            ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide,
-                            cx, cy, cos_res[m], sin_res[m], half_sides[m], bound,
+                    d = _exact(
+                        old, row, far, wide, k, old_r, old_s, cos_old, sin_old, half_sides, radius, bound
+                    )
+                    if d >= bound:
+                        continue
+                    if k < n_robots and original_robots:
+                        d = _circle_original(nax, nay, ndx, ndy, tan_half, now_r[k, 0], now_r[k, 1], radius)
+                    elif k >= n_robots and ray_resources:
+                        m = k - n_robots
+                        d = _rays_square(
+                            nax, nay, ndx, ndy, cos_half, ne1x, ne1y, ne2x, ne2y, rng,
+                            now_s[m, 0], now_s[m, 1], cos_res[m], sin_res[m], half_sides[m],
                         )  # fmt: skip
-                        if d >= bound:
-                            continue
-                        if ray_resources:
-                            d = _rays_square(
-                                ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng,
-                                cx, cy, cos_res[m], sin_res[m], half_sides[m],
-                            )  # fmt: skip
+                    elif stale:
+                        d = _exact(
+                            now, row, far, wide, k, now_r, now_s, cos_res, sin_res, half_sides, radius, limit
+                        )
+                        if d >= limit:
+                            continue  # it has left the field
                     nearest = min(nearest, d)
-                    if exact:
+                    if prune:
                         bound = d
                 out[w, r, 1 + s] = _response(code, nearest, rng, blind) if nearest < np.inf else 0.0
             for s in range(1 + n_sensors[w], out.shape[2]):

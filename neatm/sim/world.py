@@ -131,6 +131,7 @@ class WorldBatch:
         for w, world in enumerate(self.worlds):
             world.read(self._raw[w])
         np.take(self._raw, STATE_COLUMNS, axis=2, out=self._state)
+        self._contacts = self._state[..., :3].copy()  # the poses before the last step (stale_contacts)
         self._obs = np.zeros((n_worlds, n_robots, self.max_inputs), dtype=np.float32)
         self._commands = np.zeros((n_worlds, n_robots, 2))
         self._wheels = np.zeros((n_worlds, n_robots, 2))
@@ -185,10 +186,14 @@ class WorldBatch:
     def observe(self) -> np.ndarray:
         """Sensor readings of every robot: float32 (W, R, max_inputs); a finished world's rows are stale."""
         t = time.perf_counter()
-        resources = self.resources
+        robots, resources = self.robots, self.resources
+        if self.sim.stale_contacts:  # what is in a field is decided at the poses before the last step
+            contacts = (self._contacts[:, : self.n_robots], self._contacts[:, self.n_robots :])
+        else:
+            contacts = (robots, resources)
         sense(
-            self.robots, resources, self._half_sides, self._cones, self._n_sensors, *self._sense_options,
-            ~self._done, self._obs,
+            robots, resources, *contacts, self._half_sides, self._cones, self._n_sensors,
+            *self._sense_options, ~self._done, self._obs,
         )  # fmt: skip
         self.timings["sensing"] += time.perf_counter() - t
         return self._obs.copy()
@@ -221,6 +226,8 @@ class WorldBatch:
             world.step(substeps, dt)
             physics += clock() - t1
             world.read(self._raw[w])
+        if sim.stale_contacts:
+            self._contacts[live] = self._state[live, :, :3]
         self._state[live] = self._raw[live][..., STATE_COLUMNS]
         self.steps[live] += 1
         self._check_finite(live)

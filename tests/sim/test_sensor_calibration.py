@@ -7,6 +7,7 @@ shape (the report's exact cones, the original's triangles) and in how objects in
 
 import math
 
+import numpy as np
 import pytest
 
 from neatm.sim import Morphology, Sensor, SensorType, SimConfig
@@ -157,3 +158,22 @@ def test_report_preset_reads_exactly():
     )  # fmt: skip
     original = preset("original")
     assert (original.sensor_field, original.resource_sensing) == ("triangle", "original")
+
+
+@pytest.mark.parametrize("stale", [False, True])
+def test_stale_contacts_see_an_entering_robot_a_step_late(stale):
+    """With stale_contacts (the original's JBox2D contacts, found before its physics step moves the bodies)
+    a robot that drives into the field is first seen one control step after it got there."""
+    sim = preset("report", stale_contacts=stale)
+    half = sim.ultrasonic_fov / 2
+    # Robot 1 is 2 cm outside the left edge line, 2 m out, and drives square toward the axis.
+    outside = math.asin((0.15 + 0.02) / 2.0)
+    x, y, _ = ahead(2.0, half + outside)
+    batch = scene([[10.0, 10.0, 0.0], [x, y, half - math.pi / 2]], [FAR], sim=sim, morphology=US)
+    commands = np.array([[[0.0, 0.0], [1.0, 1.0]]])
+    seen = []
+    for _ in range(3):
+        seen.append(float(batch.observe()[0, 0, 1]) > 0.0)
+        batch.act(commands)
+        batch.step()
+    assert seen == ([False, False, True] if stale else [False, True, True])

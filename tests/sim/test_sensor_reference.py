@@ -6,7 +6,7 @@ import math
 from pathlib import Path
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from neatm.sim import KHEPERA, Morphology, Sensor, SensorType, SimConfig
@@ -65,4 +65,45 @@ def test_kernel_matches_the_naive_reference(name, centre, robots, resources):
     kernel = batch.observe()[0]
     naive.isolate_robots(batch.worlds[0])
     reference = naive.pymunk_observe(batch.worlds[0].space, batch.robots[0], WIDE, sim)
+    np.testing.assert_allclose(kernel, reference, atol=2e-4)
+
+
+STALE = {
+    "original": CONFIGS["original"],
+    "report-stale": preset("report", stale_contacts=True),
+    "today-stale": SimConfig(stale_contacts=True),
+}
+
+
+@settings(max_examples=20, deadline=None)
+@given(
+    st.sampled_from(sorted(STALE)),
+    st.tuples(st.floats(0.4, 19.6), st.floats(0.4, 19.6)),
+    st.lists(poses, min_size=2, max_size=7),
+    st.lists(poses, min_size=1, max_size=5),
+    st.integers(0, 2**32 - 1),
+)
+def test_stale_contacts_match_the_naive_reference(name, centre, robots, resources, seed):
+    """With stale_contacts, what is in a field is decided before the last step and measured after it,
+    here by the kernel and by the reference reading the world as it was (an unstepped copy)."""
+    sim = STALE[name]
+    assert sim.stale_contacts
+    c = np.array([*centre, 0.0])
+    spread = np.array([0.0131, 0.0077, 0.0])
+    robots = np.array(robots) + c + spread * np.arange(len(robots))[:, None]
+    robots = np.clip(robots, [0.16, 0.16, -math.pi], [19.84, 19.84, math.pi]).tolist()
+    squares = np.clip(
+        np.array(resources) + c - spread * np.arange(len(resources))[:, None], 0.3, 19.7
+    ).tolist()
+    sizes = sorted(((i % 3) for i in range(len(squares))), reverse=True)
+    batch = scene(robots, squares, sizes=sizes, sim=sim, morphology=WIDE)
+    before = scene(robots, squares, sizes=sizes, sim=sim, morphology=WIDE)
+    batch.act(np.random.default_rng(seed).uniform(-1, 1, (1, len(robots), 2)))
+    batch.step()
+    assume(not batch.done[0])  # a finished world is not sensed (every resource collected at once)
+    kernel = batch.observe()[0]
+    for world in (batch.worlds[0], before.worlds[0]):
+        naive.isolate_robots(world)
+    then = (before.worlds[0].space, before.robots[0], naive.twins(before.worlds[0], batch.worlds[0]))
+    reference = naive.pymunk_observe(batch.worlds[0].space, batch.robots[0], WIDE, sim, then)
     np.testing.assert_allclose(kernel, reference, atol=2e-4)
