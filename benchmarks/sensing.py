@@ -12,18 +12,9 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
-from pathlib import Path
-
-from omegaconf import OmegaConf
 
 from neatm.sim import KHEPERA, SimConfig, WorldBatch, task_for
-
-CONF = Path(__file__).resolve().parents[1] / "conf" / "world"
-
-
-def preset(name: str) -> SimConfig:
-    node = OmegaConf.merge(OmegaConf.structured(SimConfig), OmegaConf.load(CONF / f"{name}.yaml"))
-    return OmegaConf.to_object(node)
+from neatm.sim.presets import world_config
 
 
 def main() -> None:
@@ -34,7 +25,7 @@ def main() -> None:
     parser.add_argument("--calls", type=int, default=40, help="observe() calls per timed round")
     parser.add_argument("--rounds", type=int, default=5)
     args = parser.parse_args()
-    sims = {"today": SimConfig(), "report": preset("report"), "original": preset("original")}
+    sims = {"today": SimConfig(), "report": world_config("report"), "original": world_config("original")}
     task = task_for("exp2")
     batches = {
         k: WorldBatch([KHEPERA] * args.worlds, list(range(args.worlds)), task, s) for k, s in sims.items()

@@ -55,7 +55,7 @@ sim:
   steering: quadrant
   # --- sensors [(c)]: the original's ranges, fields of view and response curves; triangular fields;
   # resources read by three rays, robots and walls by the original's own arithmetic; the bottom sensor
-  # 0.1425 m ahead of the centre, reading the IR curve
+  # 0.1425 m ahead of the centre, reading the IR curve; what is in a field decided before the step
   ir_range: 0.2
   ir_fov: 0.2
   ir_response: gamma

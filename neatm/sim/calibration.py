@@ -4,7 +4,8 @@ Scripted one-world scenes (given start poses), the measurements the calibration 
 by heading, turning, how many robots move a resource) and a table of them for ``world=report`` and
 ``world=original`` beside the facts sheet's figures (original-implementation.md, sections (a)-(b)). The
 original's figures are given with the fixed update order, as the facts sheet emulated it, and with
-MASON's shuffled order, the preset's.
+MASON's shuffled order, the preset's. A second table gives the sensors' figures (section (c)), read at
+the scenes' start.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from dataclasses import replace
 import numpy as np
 
 from .config import SimConfig, TaskConfig
-from .morphology import KHEPERA, Morphology
+from .morphology import KHEPERA, Morphology, Sensor, SensorType
 from .pickup import TOP
 from .presets import world_config
 from .world import WorldBatch
@@ -139,10 +140,76 @@ def figures() -> list[tuple[str, str, str, str]]:
     return rows
 
 
+US = Morphology((Sensor(SensorType.ULTRASONIC, 0.0),), name="us")
+IR = Morphology((Sensor(SensorType.IR, 0.0),), name="ir")
+APEX = (10.15, 10.0)  # the forward apex of a robot at (10, 10) facing +x
+
+
+def reading(sim: SimConfig, robots, resources=(FAR,), morphology: Morphology = US, column: int = 1) -> float:
+    """Robot 0's reading in one observation column (0: the bottom sensor) at the scene's start."""
+    return float(scene(robots, list(resources), sim=sim, morphology=morphology).observe()[0, 0, column])
+
+
+def us_metres(value: float, sim: SimConfig) -> float:
+    """The distance an ultrasonic reading beyond its blind distance stands for (span curve); NaN for 0."""
+    if value == 0.0:
+        return math.nan
+    return sim.ultrasonic_blind + (1 - value) * (sim.ultrasonic_range - sim.ultrasonic_blind)
+
+
+def ahead(distance: float, angle: float = 0.0, turn: float = 0.0) -> list[float]:
+    """A pose ``distance`` from APEX, ``angle`` off its axis, turned by ``turn``."""
+    return [APEX[0] + distance * math.cos(angle), APEX[1] + distance * math.sin(angle), turn]
+
+
+def sensor_figures() -> list[tuple[str, str, str, str]]:
+    """Rows of (figure, facts sheet (c), world=original, world=report); metres: NaN = not seen."""
+    me, south = [10.0, 10.0, 0.0], -math.pi / 2
+    #: Facts sheet (c), "IR proximity": the reading at a gap of so many mm.
+    ir_facts = {0: "0", 1: "0.54", 2: "0.92", 3: "1.0", 5: "0.81", 10: "0.19", 15: "0.03", 20: "0.004"}
+
+    def ir_gap(mm):
+        return lambda s: reading(s, [me, [10.3 + mm / 1000, 10.0, 0.0]], morphology=IR)
+
+    measures = [(f"IR, robot {mm} mm ahead", fact, ir_gap(mm)) for mm, fact in ir_facts.items()]
+    measures += [
+        ("IR, wall 2 mm ahead at a 0.05 rad slant", "-",
+         lambda s: reading(s, [[19.998 - 0.15 * math.cos(0.05), 10.0, 0.05]], morphology=IR)),
+        ("US, robot 0.1 m ahead", "1.0", lambda s: reading(s, [me, ahead(0.25)])),
+        ("US, robot 0.2 m ahead", "1.0", lambda s: reading(s, [me, ahead(0.35)])),
+        ("US, robot 1.2 m ahead", "1 - 1.0/3.8 = 0.737", lambda s: reading(s, [me, ahead(1.35)])),
+        ("US, nothing in the field", "0", lambda s: reading(s, [me])),
+        ("bottom, centre 10 cm outside the area, facing it", "1.0 (over the area)",
+         lambda s: reading(s, [[10.0, 4.1, south]], column=0)),
+        ("bottom, its point 5 mm outside", "0.43", lambda s: reading(s, [[10.0, 4.1475, south]], column=0)),
+        ("bottom, its point 10 mm outside", "0.08", lambda s: reading(s, [[10.0, 4.1525, south]], column=0)),
+        ("US m, robot whose near side is 3.35 m ahead", "triangle reach 3.28",
+         lambda s: us_metres(reading(s, [me, ahead(3.5)]), s)),
+        ("US m, 40 cm square 2 m out, 20 degrees off the axis", "missed by 3 rays",
+         lambda s: us_metres(reading(s, [me], [ahead(2.0, math.radians(20))]), s)),
+        ("US m, square face 1.8 m along the edge ray", "x cos(fov/2) = 1.475",
+         lambda s: us_metres(reading(s, [me], [ahead(2.0, s.ultrasonic_fov / 2, s.ultrasonic_fov / 2)]), s)),
+        ("US m, robot straddling the edge line (near side 1.890)", "-",
+         lambda s: us_metres(reading(s, [me, ahead(2.0, s.ultrasonic_fov / 2 + math.radians(3))]), s)),
+        ("US m, wall 0.351 m ahead at a 0.1 rad slant", "-",
+         lambda s: us_metres(reading(s, [[19.5, 10.0, 0.1]]), s)),
+    ]  # fmt: skip
+    original, report = world_config("original"), world_config("report")
+    return [
+        (label, fact, f"{measure(original):.4f}", f"{measure(report):.4f}")
+        for label, fact, measure in measures
+    ]
+
+
 def main() -> None:
     print("| figure | facts sheet | world=original: fixed order (shuffled) | world=report |")
     print("| --- | --- | --- | --- |")
     for row in figures():
+        print("| " + " | ".join(row) + " |")
+    print()
+    print("| sensor figure (m: NaN = not seen) | facts sheet (c) | world=original | world=report |")
+    print("| --- | --- | --- | --- |")
+    for row in sensor_figures():
         print("| " + " | ".join(row) + " |")
 
 

@@ -10,30 +10,13 @@ import math
 import numpy as np
 import pytest
 
-from neatm.sim import Morphology, Sensor, SensorType, SimConfig
+from neatm.sim import SimConfig
+from neatm.sim.calibration import APEX, FAR, IR, US, ahead, reading
+from neatm.sim.calibration import us_metres as us_distance
 
 from ._sim_scenes import preset, scene
 
-US = Morphology((Sensor(SensorType.ULTRASONIC, 0.0),), name="us")
-IR = Morphology((Sensor(SensorType.IR, 0.0),), name="ir")
-FAR = [2.0, 18.0, 0.0]  # a resource out of every field's way
-APEX = (10.15, 10.0)  # the forward sensor's apex of a robot at (10, 10) facing +x
 PRESETS = ["report", "original"]
-
-
-def reading(sim, robots, resources=(FAR,), morphology=US, column=1):
-    """Robot 0's reading in one column (0: the bottom sensor)."""
-    return float(scene(robots, list(resources), sim=sim, morphology=morphology).observe()[0, 0, column])
-
-
-def us_distance(value: float, sim: SimConfig) -> float:
-    """The distance an ultrasonic reading beyond 20 cm stands for (the span curve, inverted)."""
-    return sim.ultrasonic_blind + (1 - value) * (sim.ultrasonic_range - sim.ultrasonic_blind)
-
-
-def ahead(distance: float, angle: float = 0.0) -> list[float]:
-    """A pose ``distance`` from the forward apex, ``angle`` off its axis."""
-    return [APEX[0] + distance * math.cos(angle), APEX[1] + distance * math.sin(angle), 0.0]
 
 
 @pytest.mark.parametrize("name", PRESETS)
