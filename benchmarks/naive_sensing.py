@@ -233,6 +233,8 @@ def pymunk_observe(space, poses, morphology: Morphology, sim: SimConfig, before=
     """
     obs = np.zeros((len(poses), morphology.n_inputs), dtype=np.float32)
     rim = sim.robot_radius
+    for shape in space.shapes:  # a body placed by hand (a weld's snap) has stale shape caches until a step
+        shape.cache_bb()
     for r in range(len(poses)):
         x, y, heading = poses[r][:3]
         old = tuple(before[1][r][:3]) if before is not None else None
