@@ -330,8 +330,8 @@ class World:
             self._forces[: self.n_robots, :2] = velocity
             self._forces[: self.n_robots, 2] = spin
             pb.set_space_bodies(self.space, _FORCE_FIELDS, self._force_buffer)
-            if self._spin_cap is None:
-                return
+            if self._spin_cap is None or np.abs(v[:, 2]).max() <= self._spin_cap:
+                return  # the velocities stand as they are
         else:
             v[self._controls, :2] = velocity
             v[self._controls, 2] = spin

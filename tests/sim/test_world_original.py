@@ -59,6 +59,13 @@ def test_robots_needed_to_move_a_resource(size, n, low, high):
     assert low <= carry(sim, size, n) <= high
 
 
+def test_full_static_friction_would_hold_a_small_resource_against_one_robot():
+    # Why static_friction_scale: with pymunk's whole-step static limit (0.6 g = 5.9 N) one robot's 5 N
+    # never breaks a small resource loose, which JBox2D's per-iteration test does (facts sheet (a)).
+    sim = world_config("original", shuffled_order=False, static_friction_scale=1.0)
+    assert carry(sim, 0, 1) < 0.01
+
+
 def test_shuffled_order_lets_three_robots_move_a_large_resource():
     # The report's experiment-3 scores suggest large resources did move (facts sheet (a)); with MASON's
     # order three welded robots move one at about 0.14 m/s, two hardly (0.008).
