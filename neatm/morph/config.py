@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import StrEnum
+from typing import Optional
 
 from neatm.checks import check_number
 from neatm.neat.config import WeightMutationSpec, WeightMutator
@@ -128,6 +129,33 @@ class MorphConfig:
     #: Table 9: equation-4 weights of the mean bearing and orientation differences.
     c4: float = 0.4
     c5: float = 0.1
+    # --- the report's runs (``original``) beside the report's text; facts sheet (f) unless noted ---
+    #: The start morphology's positioned sensors (the minimal one's IR and ultrasonic) at a uniformly
+    #: random bearing and orientation drawn for each initial genome, as the original did ("Start
+    #: morphology"); False: every genome starts with the same, ``start_morphology``'s positions (the
+    #: report's "identical and minimal").
+    random_start_positions: bool = False
+    #: Remove link also deletes a positioned sensor whose last link it removed, as the original's NEAT-M
+    #: remove link did (facts sheet (e), "Add node / add link / remove link"); False: sensors are never
+    #: lost (the report names no such effect). The original could delete the bottom sensor too; neatm
+    #: keeps it, since every robot's observation column 0 is the bottom sensor (docs/INTERFACES.md).
+    remove_orphaned_sensors: bool = False
+    #: Equation 4's bearing difference taken around the circle (in [0, 1] after dividing by pi), so
+    #: sensors either side of the back are close; False: the plain difference in [0, 2], as the original
+    #: computed it ("Equation 4").
+    wrap_bearing_difference: bool = True
+    #: Equation 4's means also count the bottom sensor as a matched pair (difference 0), as the original
+    #: did ("Equation 4"); False: only positioned sensors are compared (neatm's reading).
+    count_bottom_sensor: bool = False
+    #: Table 11's small perturbation (its first two rows, sigma_bearing 0.005, sigma_orientation 0.01 as
+    #: the report prints them) applied with the two sigmas swapped, as the original's code passed them
+    #: (bearing 0.01, orientation 0.005; "Sensor position operator"); False: as the table says.
+    swap_small_sigmas: bool = False
+    #: The proportion of links NEAT-M's 4th link-weight sub-operator (table 8's perturbation of a
+    #: proportion of links with the small sigma, ``NEATConfig.weight_mutations[3]``) selects. None: NEAT's
+    #: (0.02, table 8, as the report gives it); the original's NEAT-M had 0.004, a typo (facts sheet (e),
+    #: "Table 8 weight sub-operators").
+    link_weight_proportion: Optional[float] = None  # noqa: UP045  # OmegaConf reads Optional[...]
 
     def __post_init__(self) -> None:
         known = {t.value for t in SensorType}
@@ -167,3 +195,5 @@ class MorphConfig:
         check_number("max_sensors", self.max_sensors, low=1, integer=True)  # the bottom sensor counts
         for name in ("c4", "c5"):
             check_number(name, getattr(self, name), low=0)
+        if self.link_weight_proportion is not None:
+            check_number("link_weight_proportion", self.link_weight_proportion, low=0, high=1, low_open=True)

@@ -14,6 +14,10 @@ or how a vector becomes a number. neatm's reading, chosen to mirror how equation
   the bearing-wrapping mutation treats them; it is in [0, 1]. The orientation difference is in [0, 2].
 - B and O are the mean absolute differences over matching sensors (as equation 3's W is the mean
   absolute weight difference over matching links); 0 when no sensor matches.
+
+The report's runs did it differently (facts sheet (f), "Equation 4"): unwrapped bearing differences
+(in [0, 2]) and the bottom sensor counted as a matched pair; ``MorphConfig.wrap_bearing_difference`` and
+``MorphConfig.count_bottom_sensor`` select that.
 """
 
 from __future__ import annotations
@@ -29,8 +33,14 @@ from .config import MorphConfig
 from .operators import wrap_bearing
 
 
-def sensor_differences(a: Genome, b: Genome) -> tuple[float, float]:
-    """(B, O): mean normalised |bearing| and |orientation| differences of matching sensors."""
+def sensor_differences(
+    a: Genome, b: Genome, wrap: bool = True, count_bottom: bool = False
+) -> tuple[float, float]:
+    """(B, O): mean normalised |bearing| and |orientation| differences of matching sensors.
+
+    ``wrap``: bearing differences around the circle; ``count_bottom``: the bottom sensors (input 0 of
+    both) are one more matched pair, with no difference.
+    """
     sensors_b = {n.id: n.payload for n in b.input_nodes if isinstance(n.payload, Sensor)}
     db = do = 0.0
     matched = 0
@@ -38,9 +48,11 @@ def sensor_differences(a: Genome, b: Genome) -> tuple[float, float]:
         other = sensors_b.get(node.id)
         if other is None or not isinstance(node.payload, Sensor):
             continue
-        db += abs(wrap_bearing(node.payload.bearing - other.bearing)) / math.pi
+        diff = node.payload.bearing - other.bearing
+        db += abs(wrap_bearing(diff) if wrap else diff) / math.pi
         do += abs(node.payload.orientation - other.orientation) / (math.pi / 2)
         matched += 1
+    matched += count_bottom
     if matched == 0:
         return 0.0, 0.0
     return db / matched, do / matched
@@ -52,10 +64,11 @@ class SensorDistance:
     def __init__(self, neat_config: NEATConfig, morph_config: MorphConfig) -> None:
         self.neat_config = neat_config
         self.c4, self.c5 = morph_config.c4, morph_config.c5
+        self.wrap, self.count_bottom = morph_config.wrap_bearing_difference, morph_config.count_bottom_sensor
 
     def __call__(self, a: Genome, b: Genome) -> float:
         delta_n = neat_distance(a, b, self.neat_config)
         if math.isinf(delta_n):  # incompatible by equation 3's rule already
             return delta_n
-        bearing, orientation = sensor_differences(a, b)
+        bearing, orientation = sensor_differences(a, b, self.wrap, self.count_bottom)
         return delta_n + self.c4 * bearing + self.c5 * orientation

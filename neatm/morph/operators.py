@@ -7,6 +7,7 @@ is nothing to do (no positioned sensor to move; the sensor cap reached).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 
@@ -14,7 +15,7 @@ import numpy as np
 
 from neatm.neat.context import ReproductionContext, weighted_choice
 from neatm.neat.genome import Genome, LinkGene, NodeGene, NodeType
-from neatm.neat.operators import WeightMutation, sort_links
+from neatm.neat.operators import RemoveLink, WeightMutation, sort_links
 from neatm.sim.morphology import Sensor, SensorType
 
 from .config import MorphConfig, MutationKind, PositionMutation
@@ -58,7 +59,13 @@ class SensorPositionMutation:
     n_parents = 1
 
     def __init__(self, config: MorphConfig) -> None:
-        self.mutations = [m for m in config.position_mutations if m.probability > 0]
+        rows = list(config.position_mutations)
+        if config.swap_small_sigmas:  # the original's argument order for table 11's first two rows
+            rows[:2] = [
+                dataclasses.replace(m, sigma_bearing=m.sigma_orientation, sigma_orientation=m.sigma_bearing)
+                for m in rows[:2]
+            ]
+        self.mutations = [m for m in rows if m.probability > 0]
 
     def choose(self, rng: np.random.Generator) -> PositionMutation:
         return weighted_choice(self.mutations, [m.probability for m in self.mutations], rng)
@@ -116,3 +123,20 @@ class AddSensor:
         child.links.extend(links)
         sort_links(child)
         return child
+
+
+class RemoveLinkAndSensors(RemoveLink):
+    """The original NEAT-M's remove link: a positioned sensor left without links goes with the link.
+
+    The bottom sensor stays (every robot's observation column 0), unlike the original's
+    (``MorphConfig.remove_orphaned_sensors``).
+    """
+
+    def prunable(self, node: NodeGene) -> bool:
+        return super().prunable(node) or (node.type == NodeType.INPUT and isinstance(node.payload, Sensor))
+
+
+def randomise_positions(genome: Genome, rng: np.random.Generator) -> None:
+    """Every positioned sensor of ``genome`` at a uniformly random place (the original's start genomes)."""
+    for node in sensor_nodes(genome):
+        node.payload = Sensor(node.payload.type, *random_sensor_position(rng))

@@ -8,6 +8,7 @@ table 7's operators and equation 3, so its morphology never changes.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from enum import StrEnum
 from pathlib import Path
@@ -18,14 +19,14 @@ import numpy as np
 from neatm.neat.config import NEATConfig
 from neatm.neat.context import Operator
 from neatm.neat.genome import Genome
-from neatm.neat.operators import neat_operators
+from neatm.neat.operators import RemoveLink, WeightMutation, neat_operators
 from neatm.neat.population import Population, minimal_genome
 from neatm.sim.morphology import Morphology, get_morphology
 
 from .config import MorphConfig
 from .distance import SensorDistance
 from .genes import N_OUTPUTS, SENSOR_CODEC, with_morphology
-from .operators import AddSensor, SensorPositionMutation
+from .operators import AddSensor, RemoveLinkAndSensors, SensorPositionMutation, randomise_positions
 
 
 class Method(StrEnum):
@@ -45,7 +46,23 @@ def neatm_operators(neat_config: NEATConfig, morph_config: MorphConfig) -> list[
         p.remove_link,
         (p.sensor_position, functools.partial(SensorPositionMutation, morph_config)),
         (p.add_sensor, functools.partial(AddSensor, morph_config)),
+        weight_mutation=functools.partial(link_weight_mutation, neat_config, morph_config),
+        remove_link_operator=RemoveLinkAndSensors if morph_config.remove_orphaned_sensors else RemoveLink,
     )
+
+
+def link_weight_mutation(neat_config: NEATConfig, morph_config: MorphConfig) -> WeightMutation:
+    """Table 8's sub-operators, the 4th selecting ``morph_config.link_weight_proportion`` of links if set."""
+    specs = list(neat_config.weight_mutations)
+    proportion = morph_config.link_weight_proportion
+    if proportion is not None:
+        if len(specs) < 4 or specs[3].links != 0:
+            raise ValueError(
+                "MorphConfig.link_weight_proportion needs NEATConfig.weight_mutations[3] to select a "
+                "proportion of links (links: 0), as table 8's 4th sub-operator does"
+            )
+        specs[3] = dataclasses.replace(specs[3], proportion=proportion)
+    return WeightMutation(specs)
 
 
 def population_hooks(
@@ -106,12 +123,14 @@ def make_population(
             f"start morphology {start.name!r} has {start.n_inputs} sensors (bottom included), more than "
             f"max_sensors = {morph_config.max_sensors}"
         )
+    random_start = method == Method.NEATM and morph_config.random_start_positions
     return Population(
         neat_config,
         start.n_inputs,
         n_outputs,
         seed,
         seed_genome=seed_genome(start, n_outputs),
+        on_initial_genome=randomise_positions if random_start else None,
         **population_hooks(method, neat_config, morph_config),
     )
 

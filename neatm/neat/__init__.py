@@ -1,7 +1,14 @@
 """NEAT, task-agnostic: genes, operators, crossover, speciation, the ask/tell Population."""
 
 from .activation import STEEPENED_SLOPE, activate, steepened_sigmoid
-from .config import AddNodeWeights, NEATConfig, WeightMutationSpec, WeightMutator
+from .config import (
+    AddNodeWeights,
+    DistanceN,
+    InitialInnovations,
+    NEATConfig,
+    WeightMutationSpec,
+    WeightMutator,
+)
 from .context import Operator, ReproductionContext, weighted_choice
 from .crossover import Crossover
 from .genome import Genome, LinkGene, NodeGene, NodeType
@@ -34,7 +41,9 @@ __all__ = [
     "AddNode",
     "AddNodeWeights",
     "Crossover",
+    "DistanceN",
     "Genome",
+    "InitialInnovations",
     "InnovationTable",
     "LinkGene",
     "NEATConfig",

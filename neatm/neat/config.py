@@ -22,6 +22,21 @@ class WeightMutator(StrEnum):
     reset = "reset"  # w ~ Uniform[-range, range)
 
 
+class InitialInnovations(StrEnum):
+    """How the links of the initial genomes are numbered (facts sheet (e), "Innovation numbers")."""
+
+    shared = "shared"  # the run-wide innovation table: one connection, one number (neatm, the report)
+    per_genome = "per_genome"  # Encog 3.3: consecutive in each genome's creation order, not in the table
+
+
+class DistanceN(StrEnum):
+    """Equation 3's N, the divisor of the excess and disjoint counts."""
+
+    one = "one"  # Encog (the report's runs, NEAT 1.2's code): raw counts
+    larger = "larger"  # the report's text: the number of genes of the larger genome
+    larger_from_20 = "larger_from_20"  # Stanley's paper: the larger genome's, 1 below 20 genes
+
+
 class AddNodeWeights(StrEnum):
     encog = "encog"  # in-link: the split link's weight; out-link: +weight_range
     stanley = "stanley"  # in-link: 1.0; out-link: the split link's weight
@@ -86,7 +101,9 @@ class NEATConfig:
     weight_mutations: list[WeightMutationSpec] = field(default_factory=_table8)
     # --- Encog values the report does not give (docs/encog-semantics.md sections 3, 5, 6) ---
     activation_cycles: int = 4  # synchronous cycles per activation (section 2.2)
-    sigmoid_slope: float = 4.924273  # report section 4.2.2 (Stanley's slope)
+    #: Report section 4.2.2 (Stanley's slope). The report's runs used Encog's ActivationSteepenedSigmoid
+    #: with slope 4.9 (facts sheet (e), "Activation").
+    sigmoid_slope: float = 4.924273
     max_tries: int = 5  # attempts of add node / add link to find a suitable link or pair
     min_links_remove: int = 5  # remove link leaves genomes with fewer links alone
     elite_min_species_size: int = 6  # elitism only in species with at least this many members (> 5)
@@ -101,11 +118,25 @@ class NEATConfig:
     add_node_weights: AddNodeWeights = AddNodeWeights.encog
     allow_recurrent: bool = True  # Encog adds recurrent links and self-loops; Stanley's XOR does not
     guarantee_input_link: bool = True  # Encog 3.4: an initial genome has at least one input -> output link
+    #: Encog 3.3's initial genome (the report's NEAT runs, facts sheet (e), "Initial genome, NEAT control"):
+    #: the first candidate link, bias -> output 0, is always created, and there is no input-link
+    #: guarantee (set ``guarantee_input_link`` False with it). False: neatm's and Encog 3.4's way, and the
+    #: original NEAT-M's (its MMNEATGenome guarantees an input link instead).
+    first_link_always: bool = False
+    #: Innovation numbers of the initial links. ``shared`` (neatm, the report's reading): registered in
+    #: the run-wide table, so one connection has one number in every genome. ``per_genome`` (Encog 3.3,
+    #: the report's runs, facts sheet (e), "Innovation numbers of initial links"): each genome numbers its
+    #: links consecutively in creation order from its first free number, so one number labels different
+    #: connections in different genomes; the table's counter starts above all of them.
+    initial_innovations: InitialInnovations = InitialInnovations.shared
     crossover_mutation_prob: float = 0.0  # Stanley: a crossover child is also mutated (1 - mate_only)
     crossover_disable_prob: float = 0.0  # Stanley: 0.75, a gene disabled in either parent is disabled
     crossover_tie_both: bool = False  # Stanley's paper: equal fitness takes unmatched genes from both
     interspecies_mate_rate: float = 0.0  # Stanley: 0.001, the second parent from another species
-    normalize_distance: bool = False  # Stanley's paper: N = larger genome size (1 below 20 genes)
+    #: Equation 3's N. The report's runs used Encog's raw counts (``one``, facts sheet (e), "Speciation
+    #: distance"); the report writes N = the number of genes of the larger genome (``larger``, report
+    #: equation 3); Stanley's paper uses that from 20 genes on (``larger_from_20``).
+    distance_n: DistanceN = DistanceN.one
     no_match_incompatible: bool = True  # Encog: no matching gene means incompatible; Stanley: W = 0
     stagnation_penalty: float = 0.0  # 0: Encog drops stagnant species; > 0: Stanley's share x 0.01
     keep_leaderless_species: bool = False  # Stanley: a species outlives its representative
@@ -115,6 +146,8 @@ class NEATConfig:
 
     def __post_init__(self) -> None:
         self.add_node_weights = AddNodeWeights(self.add_node_weights)
+        self.distance_n = DistanceN(self.distance_n)
+        self.initial_innovations = InitialInnovations(self.initial_innovations)
         self.weight_mutations = [
             w if isinstance(w, WeightMutationSpec) else WeightMutationSpec(**w) for w in self.weight_mutations
         ]
@@ -190,7 +223,7 @@ class NEATConfig:
             crossover_disable_prob=0.75,
             crossover_tie_both=False,  # NEAT 1.2's code favours the smaller genome on a tie, as Encog
             interspecies_mate_rate=0.001,
-            normalize_distance=False,  # NEAT 1.2's code divides by 1.0
+            distance_n=DistanceN.one,  # NEAT 1.2's code divides by 1.0
             no_match_incompatible=False,
             add_node_weights=AddNodeWeights.stanley,
             allow_recurrent=False,

@@ -217,9 +217,15 @@ class AddLink:
 
 
 class RemoveLink:
-    """Delete one link (not below ``min_links_remove``), then hidden endpoints left without links."""
+    """Delete one link (not below ``min_links_remove``), then hidden endpoints left without links.
+
+    ``prunable`` says which orphaned endpoints go; NEAT-M's original also drops sensors (a subclass).
+    """
 
     n_parents = 1
+
+    def prunable(self, node: NodeGene) -> bool:
+        return node.type == NodeType.HIDDEN
 
     def __call__(self, parents: Sequence[Genome], ctx: ReproductionContext) -> Genome:
         child = parents[0].copy(ctx.new_genome_id())
@@ -228,7 +234,7 @@ class RemoveLink:
         gone = child.links.pop(int(ctx.rng.integers(len(child.links))))
         used = {lk.source for lk in child.links} | {lk.target for lk in child.links}
         orphans = {gone.source, gone.target} - used
-        child.nodes = [nd for nd in child.nodes if not (nd.type == NodeType.HIDDEN and nd.id in orphans)]
+        child.nodes = [nd for nd in child.nodes if not (nd.id in orphans and self.prunable(nd))]
         return child
 
 
@@ -240,15 +246,19 @@ def neat_operators(
     add_link: float,
     remove_link: float,
     *more: tuple[float, Callable[[], Operator]],
+    weight_mutation: Callable[[], Operator] | None = None,
+    remove_link_operator: Callable[[], Operator] = RemoveLink,
 ) -> list[tuple[float, Operator]]:
     """Table 7's operators with these probabilities, then ``more`` as (probability, factory); operators at
-    probability 0 are left out (and never built: a weight mutation needs a sub-operator above 0)."""
+    probability 0 are left out (and never built: a weight mutation needs a sub-operator above 0).
+    ``weight_mutation`` and ``remove_link_operator`` build those two instead of table 8's and Encog's
+    (NEAT-M's original variants)."""
     makers: list[tuple[float, Callable[[], Operator]]] = [
         (crossover, Crossover),
-        (weights, functools.partial(WeightMutation.from_config, config)),
+        (weights, weight_mutation or functools.partial(WeightMutation.from_config, config)),
         (add_node, AddNode),
         (add_link, AddLink),
-        (remove_link, RemoveLink),
+        (remove_link, remove_link_operator),
         *more,
     ]
     return [(p, make()) for p, make in makers if p > 0]

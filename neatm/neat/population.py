@@ -19,7 +19,7 @@ import numpy as np
 
 from neatm.jsonio import read_versioned, write_json
 
-from .config import NEATConfig
+from .config import InitialInnovations, NEATConfig
 from .context import Operator, ReproductionContext
 from .genome import Genome, LinkGene, NodeGene, NodeType
 from .innovation import InnovationTable
@@ -56,7 +56,10 @@ class Population:
         distance: Distance | None = None,
         seed_genome: Genome | None = None,
         payload_codec: PayloadCodec | None = None,
+        on_initial_genome: Callable[[Genome, np.random.Generator], None] | None = None,
     ) -> None:
+        """``on_initial_genome(genome, rng)`` may change each initial genome's node payloads before its
+        links are drawn, with the evolution generator (NEAT-M's random start positions)."""
         if not isinstance(config, NEATConfig):
             raise TypeError(f"config must be a NEATConfig, got {type(config).__name__}")
         if seed_genome is None:
@@ -83,35 +86,57 @@ class Population:
             raise ValueError("seed: a Generator must use PCG64 (its state is saved with the population)")
         template = Genome(-1, seed_genome.nodes, [])
         self.innovations = InnovationTable.for_genome(template)
+        first_local = self.innovations.next_innovation
+        if config.initial_innovations == InitialInnovations.per_genome:
+            # every genome-local number lies below the table's: later links never reuse one
+            self.innovations.next_innovation += (n_inputs + 1) * n_outputs
         self.generation = 0
         self.best: Genome | None = None
         self._evaluated = False
         self._next_genome_id = 0
-        self.genomes = [self._initial_genome(template) for _ in range(config.population_size)]
+        self.genomes = [
+            self._initial_genome(template, first_local, on_initial_genome)
+            for _ in range(config.population_size)
+        ]
 
     def _new_genome_id(self) -> int:
         self._next_genome_id += 1
         return self._next_genome_id - 1
 
-    def _initial_genome(self, template: Genome) -> Genome:
-        """Each bias/input -> output link with probability ``initial_density`` (Encog, section 1.3)."""
+    def _initial_genome(
+        self,
+        template: Genome,
+        first_local: int,
+        on_initial_genome: Callable[[Genome, np.random.Generator], None] | None,
+    ) -> Genome:
+        """Each bias/input -> output link with probability ``initial_density`` (Encog, section 1.3).
+
+        Sources in node order (bias first), for each the outputs in order: that is also the creation
+        order that numbers the links with ``initial_innovations`` = ``per_genome``.
+        """
         cfg, rng = self.config, self.rng
         g = template.copy(self._new_genome_id())
+        if on_initial_genome is not None:
+            on_initial_genome(g, rng)
         sources = [nd for nd in g.nodes if nd.type in (NodeType.BIAS, NodeType.INPUT)]
         inputs = [nd for nd in sources if nd.type == NodeType.INPUT]
         outputs = g.output_nodes
+        per_genome = cfg.initial_innovations == InitialInnovations.per_genome
+
+        def add(src: NodeGene, dst: NodeGene) -> None:
+            w = random_weight(rng, cfg.init_weight_range)
+            number = first_local + len(g.links) if per_genome else self.innovations.link(src.id, dst.id)
+            g.links.append(LinkGene(number, src.id, dst.id, w))
+
         from_input = False
         for src in sources:
             for dst in outputs:
-                if rng.random() < cfg.initial_density:
-                    w = random_weight(rng, cfg.init_weight_range)
-                    g.links.append(LinkGene(self.innovations.link(src.id, dst.id), src.id, dst.id, w))
+                # Encog 3.3 creates its first candidate (bias -> output 0) without a draw
+                if (cfg.first_link_always and not g.links) or rng.random() < cfg.initial_density:
+                    add(src, dst)
                     from_input |= src.type == NodeType.INPUT
         if cfg.guarantee_input_link and inputs and not from_input:
-            src = inputs[int(rng.integers(len(inputs)))]
-            dst = outputs[int(rng.integers(len(outputs)))]
-            w = random_weight(rng, cfg.init_weight_range)
-            g.links.append(LinkGene(self.innovations.link(src.id, dst.id), src.id, dst.id, w))
+            add(inputs[int(rng.integers(len(inputs)))], outputs[int(rng.integers(len(outputs)))])
         g.links.sort(key=lambda lk: lk.innovation)
         return g
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .allocation import allocate_offspring
-from .config import NEATConfig
+from .config import DistanceN, NEATConfig
 from .genome import Genome
 
 Distance = Callable[[Genome, Genome], float]
@@ -23,8 +23,9 @@ Distance = Callable[[Genome, Genome], float]
 def neat_distance(a: Genome, b: Genome, config: NEATConfig) -> float:
     """Equation 3: c1 E / N + c2 D / N + c3 W, over all link genes (disabled ones too).
 
-    W is the mean absolute weight difference of matching genes. N is 1 (Encog, NEAT 1.2's code) or,
-    with ``normalize_distance``, the larger genome's link count when it has 20 or more (Stanley's paper).
+    W is the mean absolute weight difference of matching genes. N (``distance_n``) is 1 (Encog, NEAT
+    1.2's code), the larger genome's link count (the report's text), or that from 20 links on (Stanley's
+    paper); at least 1.
     No matching gene: incompatible (``inf``) with ``no_match_incompatible`` (Encog), else W = 0.
     """
     la, lb = a.links, b.links
@@ -43,9 +44,9 @@ def neat_distance(a: Genome, b: Genome, config: NEATConfig) -> float:
     excess = (len(la) - i) + (len(lb) - j)
     if matched == 0 and config.no_match_incompatible:
         return math.inf
-    n = 1.0
-    if config.normalize_distance and max(len(la), len(lb)) >= 20:
-        n = float(max(len(la), len(lb)))
+    mode, larger = config.distance_n, max(len(la), len(lb), 1)
+    normalise = mode == DistanceN.larger or (mode == DistanceN.larger_from_20 and larger >= 20)
+    n = float(larger) if normalise else 1.0
     mean_w = w / matched if matched else 0.0
     return config.c1 * excess / n + config.c2 * disjoint / n + config.c3 * mean_w
 

@@ -34,7 +34,7 @@ def test_distance_without_matching_genes():
 
 
 def test_distance_normalisation_for_large_genomes():
-    cfg = NEATConfig(normalize_distance=True)
+    cfg = NEATConfig(distance_n="larger_from_20")
     a = g([(i, 0.0) for i in range(20)])
     b = g([(i, 0.0) for i in range(10)])
     assert neat_distance(a, b, cfg) == pytest.approx(10 / 20)
