@@ -5,11 +5,17 @@
 defaults:
   - train_schema
   - morphology: khepera
+  - protocol: report
+  - world: report
+  # a named set-up that chooses several groups at once (conf/setup/original.yaml): after the groups it
+  # chooses, before `method`, so method=neatm's start morphology wins over the set-up's fixed one
+  - setup: null
   - method: neat
   - evaluator: processes
   - tracking: mlflow
   - scale: paper
-  - world: report
+  # what a protocol sets for one method only (conf/protocol_method/<protocol>_<method>.yaml, if any)
+  - optional protocol_method: ${protocol}_${method}
   - _self_
 
 hydra:

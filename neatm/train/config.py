@@ -75,6 +75,8 @@ class TrainConfig:
     #: Name of the world preset (conf/world: ``report``, the report's text, or ``original``, the report's
     #: own simulator as it ran); the preset sets ``sim.*`` fields only.
     world: str = "report"
+    #: Name of the protocol preset (conf/protocol: ``report`` or ``original``), the run's ``protocol`` tag.
+    protocol: str = "report"
     #: The run seed: every random draw of the run descends from it (docs/INTERFACES.md, Randomness).
     seed: int = 0
     #: Table 12: at most 250 generations.
