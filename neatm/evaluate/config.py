@@ -10,6 +10,7 @@ from neatm.checks import check_number
 #: actors, locally or on a cluster (the optional `ray` extra). Plain strings so Hydra overrides read well.
 BACKENDS = ("serial", "processes", "ray")
 START_METHODS = ("spawn", "forkserver")
+LAYOUTS = ("per_generation", "fixed")
 
 
 @dataclass
@@ -28,6 +29,21 @@ class EvaluatorConfig:
     chunk_genomes: int = 5
     #: Times a unit of work may kill its worker before the generation fails (documented default).
     max_retries: int = 2
+    #: Where the runs start. ``per_generation`` (neatm, the report's reading): each generation draws
+    #: ``runs`` fresh layouts, the same for every genome of it (common random numbers; elites keep the
+    #: score of their own generation's layouts). ``fixed`` (the report's runs, facts sheet (a) "Same start
+    #: every run?" and (d) "Averaging over runs"): one layout drawn from the run seed, where every run of
+    #: every genome in every generation starts; the runs then differ only through the world's own noise
+    #: (each run's seed still seeds it, e.g. world=original's shuffled update order).
+    layouts: str = "per_generation"
+    #: Held-out layouts the run's best genome is scored on, at the end and every ``heldout_every``
+    #: generations (``heldout_fitness``): drawn from their own stream of the run seed, so evolution never
+    #: saw them. 0: no held-out scoring. neatm's addition (documented default); neither the original nor
+    #: the report scores held-out layouts.
+    heldout_layouts: int = 20
+    #: Score the best genome on the held-out layouts after every this many generations (and always after
+    #: the last); 0: only after the last.
+    heldout_every: int = 10
     #: Carry the network state between control steps (Encog resets it at every call: off).
     stateful: bool = False
     #: Show a progress bar with an ETA per generation (only when stderr is a terminal).
@@ -45,7 +61,11 @@ class EvaluatorConfig:
             ("runs", 1),
             ("chunk_genomes", 1),
             ("max_retries", 0),
+            ("heldout_layouts", 0),
+            ("heldout_every", 0),
         ):
             check_number(name, getattr(self, name), low=low, integer=True)
+        if self.layouts not in LAYOUTS:
+            raise ValueError(f"layouts must be one of {LAYOUTS}, got {self.layouts!r}")
         if self.start_method not in START_METHODS:
             raise ValueError(f"start_method must be one of {START_METHODS}, got {self.start_method!r}")

@@ -1,7 +1,9 @@
 """The evaluator: a generation's genomes -> units of work -> a backend -> fitness per genome.
 
 Build one with :func:`make_evaluator`. The generation's scenario seeds come from the run seed and the
-generation number (``seeding.py``), the same for every genome. The genomes are cut into units of
+generation number (``seeding.py``), the same for every genome; with ``layouts`` = ``fixed`` every run
+starts from the run's one layout instead, and ``evaluate_heldout`` scores genomes on the run's held-out
+layouts. The genomes are cut into units of
 ``chunk_genomes`` genomes (each with all its runs) in population order; the cut depends on the config
 alone, each unit runs whole on one single-threaded worker, so fitness is bit-for-bit the same with the
 serial backend, any number of worker processes, or Ray.
@@ -29,7 +31,7 @@ from .decoder import GenomeDecoder
 from .dispatch import Dispatcher
 from .processes import ProcessGroup
 from .rollout import TIMING_KEYS, Unit, UnitResult, run_unit
-from .seeding import scenario_seeds
+from .seeding import heldout_seeds, layout_seed, scenario_seeds
 
 
 def usable_cores() -> int:
@@ -67,24 +69,40 @@ class BatchedEvaluator:
         return [w.pid for w in self._dispatcher.workers]
 
     def units(self, genomes: Sequence[Genome], generation: int) -> list[Unit]:
+        """A generation's units: its scenario seeds, and the run's fixed layout if ``layouts`` is fixed."""
         seeds = scenario_seeds(self.seed, generation, self.config.runs)
+        layout = layout_seed(self.seed) if self.config.layouts == "fixed" else None
+        return self._units(genomes, seeds, layout)
+
+    def _units(self, genomes: Sequence[Genome], seeds: list[int], layout: int | None) -> list[Unit]:
         size = self.config.chunk_genomes
         return [
-            Unit(list(genomes[i : i + size]), seeds, self.task, self.sim, self.decoder)
+            Unit(list(genomes[i : i + size]), seeds, self.task, self.sim, self.decoder, layout)
             for i in range(0, len(genomes), size)
         ]
 
     def evaluate(self, genomes: list[Genome], generation: int) -> GenerationResult:
+        self._check(genomes, generation)
+        return self._evaluate(genomes, self.units(genomes, generation), f"generation {generation}")
+
+    def evaluate_heldout(self, genomes: list[Genome]) -> GenerationResult:
+        """``genomes`` on the run's ``heldout_layouts`` held-out layouts (``seeding.heldout_seeds``), which
+        no generation is scored on; fitness is the mean over them, episodes one per layout."""
+        if self.config.heldout_layouts < 1:
+            raise ValueError("evaluate_heldout needs EvaluatorConfig.heldout_layouts >= 1")
+        self._check(genomes, 0)
+        units = self._units(genomes, heldout_seeds(self.seed, self.config.heldout_layouts), None)
+        return self._evaluate(genomes, units, "held-out")
+
+    def _evaluate(self, genomes: list[Genome], units: list[Unit], desc: str) -> GenerationResult:
         if self._closed:
             raise RuntimeError("this evaluator is closed")
-        self._check(genomes, generation)
         start = time.perf_counter()
-        units = self.units(genomes, generation)
         episodes: list[list[EpisodeResult] | None] = [None] * len(genomes)
         timings = dict.fromkeys(TIMING_KEYS, 0.0)
         bar = tqdm(
-            total=len(genomes) * self.config.runs,
-            desc=f"generation {generation}",
+            total=sum(len(unit.genomes) * len(unit.seeds) for unit in units),
+            desc=desc,
             unit="episode",
             leave=False,
             disable=not (self.config.progress and sys.stderr.isatty()),

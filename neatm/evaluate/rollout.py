@@ -22,6 +22,7 @@ import torch
 from neatm.neat.genome import Genome
 from neatm.nn import BatchedNetwork
 from neatm.sim import EpisodeResult, Morphology, SimConfig, TaskConfig, WorldBatch
+from neatm.sim.physics import place
 
 from .decoder import GenomeDecoder
 
@@ -38,6 +39,9 @@ class Unit:
     task: TaskConfig
     sim: SimConfig
     decoder: GenomeDecoder
+    #: None: each run starts where its seed places it. A seed: every run starts from the one layout this
+    #: seed places (EvaluatorConfig.layouts = fixed), its own seed drawing only the world's noise.
+    layout: int | None = None
 
 
 @dataclass
@@ -120,14 +124,29 @@ def drive(worlds: WorldBatch, network: BatchedNetwork, on_step: Callable[[], Non
     return activation
 
 
+def unit_worlds(unit: Unit, morphologies: list[Morphology]) -> WorldBatch:
+    """The unit's worlds, genome-major: world g * runs + r is genome g's run r."""
+    n_worlds = len(unit.seeds) * len(unit.genomes)
+    starts = None
+    if unit.layout is not None:
+        # the placement a world seeded with the layout's seed gets (WorldBatch draws it the same way)
+        layout = place(np.random.default_rng(np.random.SeedSequence(unit.layout)), unit.sim, unit.task)
+        starts = [layout] * n_worlds
+    return WorldBatch(
+        [m for m in morphologies for _ in unit.seeds],
+        unit.seeds * len(unit.genomes),
+        unit.task,
+        unit.sim,
+        starts=starts,
+    )
+
+
 def run_unit(unit: Unit) -> UnitResult:
     with single_threaded():
         start = time.perf_counter()
         runs, n_genomes = len(unit.seeds), len(unit.genomes)
         network, morphologies = unit.decoder.decode(unit.genomes)
-        worlds = WorldBatch(
-            [m for m in morphologies for _ in range(runs)], unit.seeds * n_genomes, unit.task, unit.sim
-        )
+        worlds = unit_worlds(unit, morphologies)
         activation = drive(worlds, network)
         results = worlds.results()
         total = time.perf_counter() - start

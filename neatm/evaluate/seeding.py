@@ -1,23 +1,47 @@
-"""Common random numbers: the scenario seeds of a generation, the same for every genome.
+"""Where every scenario comes from: the run seed's SeedSequence tree (INTERFACES.md, Randomness).
 
-The run seed's SeedSequence tree (INTERFACES.md, Randomness): spawn key (EVALUATION_STREAM,) is the
-evaluation stream, (EVALUATION_STREAM, generation) one generation, (EVALUATION_STREAM, generation, run)
-one scenario. The evolution stream (the Population's generator) sits elsewhere in the tree, so drawing
-scenarios never shifts evolution's draws and vice versa.
+Spawn key (EVALUATION_STREAM,) is the evaluation stream, (EVALUATION_STREAM, generation) one generation,
+(EVALUATION_STREAM, generation, run) one scenario: common random numbers, the same for every genome of a
+generation. (LAYOUT_STREAM,) is the one start layout of ``EvaluatorConfig.layouts`` = ``fixed``, and
+(HELDOUT_STREAM, k) the k-th held-out layout, which no evolution run ever scores on. The evolution stream
+(the Population's generator, child 0) sits elsewhere in the tree, so drawing scenarios never shifts
+evolution's draws and vice versa.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-#: Child index of the evaluation stream under the run seed (0 is left to evolution).
+#: Children of the run seed: 0 is evolution's (neatm.train.loop.EVOLUTION_STREAM).
 EVALUATION_STREAM = 1
+LAYOUT_STREAM = 2
+HELDOUT_STREAM = 3
+
+
+def _check(**values: tuple[object, int]) -> None:
+    for name, (value, low) in values.items():
+        if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or value < low:
+            raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+
+
+def _seeds(seed: int, key: tuple[int, ...], n: int) -> list[int]:
+    sequence = np.random.SeedSequence(int(seed), spawn_key=key)
+    return [int(child.generate_state(1, np.uint64)[0]) for child in sequence.spawn(n)]
 
 
 def scenario_seeds(seed: int, generation: int, runs: int) -> list[int]:
     """One seed per run of ``generation``: every genome meets the same ``runs`` scenarios."""
-    for name, value, low in (("seed", seed, 0), ("generation", generation, 0), ("runs", runs, 1)):
-        if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or value < low:
-            raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
-    sequence = np.random.SeedSequence(int(seed), spawn_key=(EVALUATION_STREAM, int(generation)))
-    return [int(child.generate_state(1, np.uint64)[0]) for child in sequence.spawn(runs)]
+    _check(seed=(seed, 0), generation=(generation, 0), runs=(runs, 1))
+    return _seeds(seed, (EVALUATION_STREAM, int(generation)), runs)
+
+
+def layout_seed(seed: int) -> int:
+    """The seed of the run's one fixed start layout (``layouts`` = ``fixed``)."""
+    _check(seed=(seed, 0))
+    return _seeds(seed, (LAYOUT_STREAM,), 1)[0]
+
+
+def heldout_seeds(seed: int, n: int) -> list[int]:
+    """The run's ``n`` held-out layouts: the first ``n`` of one sequence, so 20 extend 10."""
+    _check(seed=(seed, 0), n=(n, 1))
+    return _seeds(seed, (HELDOUT_STREAM,), n)
