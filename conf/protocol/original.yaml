@@ -13,3 +13,5 @@ morph:
   count_bottom_sensor: true  # (f) equation 4
   swap_small_sigmas: true  # (f) table 11's small sigmas as coded
   link_weight_proportion: 0.004  # (e) the NEAT-M typo in table 8's 4th sub-operator
+evaluator:
+  layouts: fixed  # (a) "Same start every run?": one layout for the whole evolutionary run

@@ -23,7 +23,14 @@ from neatm.morph.population import make_population, population_hooks
 from neatm.neat.population import Population
 from neatm.neat.serialization import PopulationFileError
 from neatm.sim.morphology import MorphologyError, get_morphology
-from neatm.track import MlflowTracker, episode_summary, generation_metrics, store_exists, tracking_uri
+from neatm.track import (
+    MlflowTracker,
+    episode_summary,
+    generation_metrics,
+    mean_leader_distance,
+    store_exists,
+    tracking_uri,
+)
 
 from .config import ConfigError, TrainConfig, to_container, to_train_config
 from .recorders import GenerationRecord, Recorder, Run, recorders
@@ -187,6 +194,7 @@ def run_generation(
         best_so_far=state.best_fitness,
         species_count=len(population.species),
         compat_threshold=population.threshold,
+        mean_distance=mean_leader_distance(population.species, population.distance),
     )
     improved = population.best.fitness > state.best_fitness
     if improved:

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
 from neatm.evaluate.base import GenerationResult
 from neatm.neat.genome import Genome, LinkGene, NodeGene, NodeType
+from neatm.neat.speciation import Species
 from neatm.sim import EpisodeResult
-from neatm.track import GENERATION_METRICS, episode_summary, generation_metrics
+from neatm.track import GENERATION_METRICS, episode_summary, generation_metrics, mean_leader_distance
 
 
 def _genome(gid: int, fitness: float, n_inputs: int, hidden: int, links: int) -> Genome:
@@ -44,9 +47,13 @@ def test_generation_metrics():
         seconds=4.5,
     )
     elite = {"value_collected": 9.0, "steps": 700.0, "coop_share": 0.25}
-    m = generation_metrics(genomes, result, elite, best_so_far=60.0, species_count=3, compat_threshold=2.9)
+    m = generation_metrics(
+        genomes, result, elite, best_so_far=60.0, species_count=3, compat_threshold=2.9, mean_distance=1.5
+    )
     assert set(m) == set(GENERATION_METRICS)
     assert m["best_fitness"] == 50.0 and m["mean_fitness"] == 30.0 and m["median_fitness"] == 30.0
+    # the report's curve: the best of the genomes evaluated this generation, the elite's 50 left out
+    assert m["best_new_child"] == 30.0 and m["mean_distance"] == 1.5
     assert m["best_so_far"] == 60.0
     assert (m["best_value_collected"], m["best_steps"], m["best_coop_share"]) == (9.0, 700.0, 0.25)
     assert m["mean_value_collected"] == pytest.approx(2.5)
@@ -73,4 +80,14 @@ def test_unscored_population_is_refused():
             best_so_far=0.0,
             species_count=1,
             compat_threshold=3.0,
+            mean_distance=0.0,
         )
+
+
+def test_mean_leader_distance():
+    leader, near, far, alien = (_genome(i, 1.0, 1, 0, 1) for i in range(4))
+    gaps = {(1, 0): 1.0, (2, 0): 3.0, (3, 0): float("inf"), (0, 0): 0.0}
+    species = [Species(0, leader, [leader, near, far, alien])]
+    # the leader's own 0 counts, the incompatible member does not
+    assert mean_leader_distance(species, lambda a, b: gaps[a.id, b.id]) == pytest.approx(4.0 / 3)
+    assert math.isnan(mean_leader_distance([Species(0, leader, [alien])], lambda a, b: gaps[a.id, b.id]))

@@ -26,6 +26,7 @@ ORIGINAL = {
         "swap_small_sigmas": True,
         "link_weight_proportion": 0.004,
     },
+    "evaluator": {"layouts": "fixed"},
 }
 ORIGINAL_NEAT_ONLY = {"first_link_always": True, "guarantee_input_link": False}
 DEFAULTS = {"neat": NEATConfig(), "morph": MorphConfig(), "evaluator": EvaluatorConfig()}
@@ -45,6 +46,8 @@ def test_report_is_the_default_and_differs_from_today_only_in_equation_3s_n():
     assert config.protocol == "report"
     assert differences(config, "neat") == {"distance_n": "larger"}
     assert differences(config, "morph") == {}
+    assert differences(config, "evaluator") == {}
+    assert config.evaluator.layouts == "per_generation"
     assert train_config("+experiment=exp1", "protocol=report") == config
 
 
@@ -57,6 +60,7 @@ def test_original_sets_the_facts_sheets_values(method: str):
     morph = differences(config, "morph")
     morph.pop("start_morphology", None)  # method=neatm's own choice
     assert morph == ORIGINAL["morph"]
+    assert config.evaluator.layouts == "fixed"
     assert to_train_config(to_container(config)) == config
 
 
