@@ -6,6 +6,7 @@ neat:
   population_size: 6
 evaluator:
   runs: 1
+  heldout_layouts: 2
 task:
   max_steps: 20
 replay:

@@ -20,6 +20,7 @@ import numpy as np
 from neatm.checkpoint import Checkpoint, CheckpointError
 from neatm.evaluate import BatchedEvaluator, make_evaluator
 from neatm.morph.population import make_population, population_hooks
+from neatm.neat.genome import Genome
 from neatm.neat.population import Population
 from neatm.neat.serialization import PopulationFileError
 from neatm.sim.morphology import MorphologyError, get_morphology
@@ -200,7 +201,22 @@ def run_generation(
     if improved:
         state.best_fitness, state.best_generation = float(population.best.fitness), generation
     state.converged = config.stop_fitness is not None and metrics["best_fitness"] >= config.stop_fitness
+    if heldout_due(config, generation, state.converged):
+        metrics.update(heldout_metrics(evaluator, population.best))
     state.history.append(metrics)
     state.generation = generation + 1
     state.population = population.state_dict(include_config=False)  # the NEAT config is in state.config
     return GenerationRecord(generation, population, result, metrics, improved, state, started)
+
+
+def heldout_due(config: TrainConfig, generation: int, converged: bool) -> bool:
+    """Held-out scoring after every ``heldout_every``-th generation and after the run's last."""
+    every, last = config.evaluator.heldout_every, converged or generation + 1 >= config.generations
+    return config.evaluator.heldout_layouts > 0 and (last or (every > 0 and (generation + 1) % every == 0))
+
+
+def heldout_metrics(evaluator: BatchedEvaluator, best: Genome) -> dict[str, float]:
+    """The best genome on the run's held-out layouts: ``heldout_fitness`` (mean) and its spread."""
+    (runs,) = evaluator.evaluate_heldout([best]).episodes
+    scores = np.array([e.fitness for e in runs])
+    return {"heldout_fitness": float(scores.mean()), "heldout_fitness_std": float(scores.std())}

@@ -189,6 +189,7 @@ class Console(Recorder):
             f"species {int(m['species_count'])} sensors {m['mean_sensors']:.1f} "
             f"coop {m['coop_share']:.2f} eval {record.result.seconds:.1f}s "
             f"total {time.perf_counter() - record.started:.1f}s"
+            + (f" held-out {m['heldout_fitness']:.2f}" if "heldout_fitness" in m else "")
         )
 
     def finish(self, run: Run, population: Population, state: Checkpoint, final: Mapping[str, float]) -> None:
@@ -205,7 +206,7 @@ def _print(line: str) -> None:
 
 def run_tags(config: TrainConfig, sweep: str | None) -> dict[str, str]:
     """The contract's tags (docs/INTERFACES.md): experiment, method, seed, morphology, scale, world,
-    protocol, sweep. A config without a ``protocol`` preset ran the report's reading."""
+    protocol, sweep."""
     tags = {
         "experiment": config.experiment,
         "method": config.method,
@@ -213,7 +214,7 @@ def run_tags(config: TrainConfig, sweep: str | None) -> dict[str, str]:
         "morphology": config.morphology.name,
         "scale": config.scale,
         "world": config.world,
-        "protocol": str(getattr(config, "protocol", "report")),
+        "protocol": config.protocol,
     }
     if sweep:
         tags["sweep"] = sweep
