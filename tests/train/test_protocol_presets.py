@@ -66,7 +66,7 @@ def test_original_sets_the_facts_sheets_values(method: str):
 
 def test_setup_original_is_protocol_original_on_the_reports_khepera():
     setup = train_config("+experiment=exp1", "setup=original")
-    assert setup == train_config("+experiment=exp1", "protocol=original")
-    assert setup.morphology.name == "khepera" and setup.method == "neat"
+    assert setup == train_config("+experiment=exp1", "protocol=original", "morphology=khepera-original")
+    assert setup.morphology.name == "khepera-original" and setup.method == "neat"
     # NEAT-M keeps its minimal start under the set-up
     assert train_config("+experiment=exp1", "setup=original", "method=neatm").morphology.name == "minimal"
