@@ -2,7 +2,10 @@
 
 Reads the training runs of one MLflow experiment (optionally some sweeps or methods), groups them by
 (experiment, method, morphology) and writes to --out: ``summary.csv`` (table 13/15), ``pvalues.csv``
-(table 14/16: every pair of groups within an experiment), ``tables.md`` (both, Markdown, with the notes),
+(table 14/16: every pair of groups within an experiment), both on each run's training score as the
+report has them, and ``summary_heldout.csv``, ``pvalues_heldout.csv`` on its held-out score (the final
+best genome on layouts evolution never saw, ``heldout_fitness``; when the runs logged one, so that a
+lucky mean or an overfitted layout shows), ``tables.md`` (all of them, Markdown, with the notes),
 ``fitness.png`` (figures 15-17/19), ``cooperation.png``, ``gallery.png`` (figure 18 style) and
 ``notes.md`` (every run left out and every statistic that could not be computed). The same files are
 logged as an MLflow run of their own (tag ``kind=analysis``) with the p-values as metrics, so the
@@ -18,7 +21,7 @@ import argparse
 import math
 import re
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from mlflow.entities import Metric, Param
@@ -26,6 +29,7 @@ from mlflow.tracking import MlflowClient
 
 from analysis.figures import curve_figure, gallery_figure
 from analysis.runs import (
+    HELDOUT,
     AnalysisError,
     Group,
     Notes,
@@ -64,6 +68,9 @@ class Analysis:
     notes: Notes
     files: list[Path]
     run_id: str | None = None
+    #: Tables 13/14 again on the held-out scores; empty when no run logged one.
+    heldout_summary: list[Row] = field(default_factory=list)
+    heldout_pvalues: list[Row] = field(default_factory=list)
 
 
 def metric_key(kind: str, experiment: str, a: str, b: str) -> str:
@@ -96,10 +103,28 @@ def analyse(client: MlflowClient, query: Query, out: Path, log: bool = True) -> 
         raise AnalysisError(f"no usable training runs in {query}; see {out / 'notes.md'}")
     groups = by_group(records)
     summary, pvalues = summary_rows(groups, notes), pvalue_rows(groups, notes)
+    heldout_summary: list[Row] = []
+    heldout_pvalues: list[Row] = []
+    if any(not math.isnan(r.final_heldout) for r in records):
+        heldout_summary = summary_rows(groups, notes, HELDOUT)
+        heldout_pvalues = pvalue_rows(groups, notes, HELDOUT)
+    else:
+        notes.add("no run logged a held-out score (heldout_fitness): tables 13/14 on the training score only")
 
-    files = [out / name for name in ("summary.csv", "pvalues.csv")]
-    write_csv(summary, SUMMARY_COLUMNS, files[0])
-    write_csv(pvalues, PVALUE_COLUMNS, files[1])
+    held = "Held-out fitness per run, the final best genome on layouts evolution never saw"
+    tables = [
+        ("summary.csv", summary, SUMMARY_COLUMNS, "Best fitness per run (tables 13/15)"),
+        ("pvalues.csv", pvalues, PVALUE_COLUMNS, "Two-sided t-test p-values (tables 14/16)"),
+    ]
+    if heldout_summary:
+        tables += [
+            ("summary_heldout.csv", heldout_summary, SUMMARY_COLUMNS, f"{held} (tables 13/15)"),
+            ("pvalues_heldout.csv", heldout_pvalues, PVALUE_COLUMNS, f"{held}: t-tests (tables 14/16)"),
+        ]
+    files = []
+    for name, rows, columns, _ in tables:
+        write_csv(rows, columns, out / name)
+        files.append(out / name)
     figures = {"fitness.png": FITNESS_METRICS, "cooperation.png": COOPERATION_METRICS}
     for name, metrics in figures.items():
         curve_figure(groups, metrics, out / name)
@@ -109,16 +134,13 @@ def analyse(client: MlflowClient, query: Query, out: Path, log: bool = True) -> 
     # Written last so that they carry every note, the gallery's included.
     (out / "tables.md").write_text(
         f"# Analysis of {query}\n\n"
-        + markdown(summary, SUMMARY_COLUMNS, "Best fitness per run (tables 13/15)")
-        + "\n"
-        + markdown(pvalues, PVALUE_COLUMNS, "Two-sided t-test p-values (tables 14/16)")
-        + "\n"
+        + "".join(markdown(rows, columns, title) + "\n" for _, rows, columns, title in tables)
         + notes.markdown().replace("# Notes", "## Notes", 1)
     )
     (out / "notes.md").write_text(notes.markdown())
     files += [out / "tables.md", out / "notes.md"]
 
-    result = Analysis(summary, pvalues, notes, files)
+    result = Analysis(summary, pvalues, notes, files, None, heldout_summary, heldout_pvalues)
     if log:
         result.run_id = log_analysis(client, query, result, len(records))
     return result
@@ -133,8 +155,9 @@ def log_analysis(client: MlflowClient, query: Query, result: Analysis, n_runs: i
     run_id = client.create_run(find_experiment(client, query.experiment), tags=tags).info.run_id
     # A dict: two morphology files with the same stem give the same key, and MLflow refuses repeats.
     pvalues = {
-        metric_key(kind, r["experiment"], r["a"], r["b"]): r[f"{kind}_p"]
-        for r in result.pvalues
+        metric_key(prefix + kind, r["experiment"], r["a"], r["b"]): r[f"{kind}_p"]
+        for prefix, rows in (("", result.pvalues), ("heldout_", result.heldout_pvalues))
+        for r in rows
         for kind in ("student", "welch")
         if not math.isnan(r[f"{kind}_p"])
     }

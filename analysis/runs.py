@@ -7,6 +7,7 @@ left out with a note saying why, so a partly finished study is summarised rather
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 import tempfile
@@ -23,6 +24,8 @@ from neatm.sim.morphology import Morphology, MorphologyError
 from neatm.track.config import DEFAULT_EXPERIMENT, TrackingConfig
 from neatm.track.config import tracking_uri as configured_uri
 
+#: The two scores tables 13/14 can be made of: the run's best training score, its held-out score.
+TRAINING, HELDOUT = "training", "heldout"
 #: Per-generation metrics the analysis reads (contract: step = generation, 0-based).
 CURVE_METRICS = ("best_fitness", "coop_share", "best_coop_share")
 MORPHOLOGY_ARTIFACT = "best/morphology.json"
@@ -78,6 +81,13 @@ class RunRecord:
     curves: dict[str, np.ndarray]
     #: The run's configuration as logged (MLflow params), less what differs between seeds by design.
     config: dict[str, str] = field(default_factory=dict)
+    #: The run's last ``heldout_fitness`` (its final best genome on layouts evolution never saw); NaN
+    #: for a run that logged none.
+    final_heldout: float = math.nan
+
+    def score(self, name: str) -> float:
+        """``final_best`` (the training score, as the report's tables) or ``final_heldout``."""
+        return self.final_heldout if name == HELDOUT else self.final_best
 
     def __str__(self) -> str:
         g = self.group
@@ -245,6 +255,7 @@ def load_runs(client: MlflowClient, query: Query, notes: Notes | None = None) ->
                 final_best=float(final),
                 curves=curves,
                 config={k: v for k, v in run.data.params.items() if not k.startswith(PER_RUN_PARAMS)},
+                final_heldout=float(run.data.metrics.get("heldout_fitness", math.nan)),
             )
         )
     records = _latest_per_seed(records, notes)

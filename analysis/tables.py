@@ -1,5 +1,7 @@
 """Tables 13/15 (summary of each group's best fitness per run) and 14/16 (t-test p-values between every
-pair of groups within an experiment), as rows that are written to CSV and Markdown."""
+pair of groups within an experiment), as rows that are written to CSV and Markdown. Each is made of a
+score per run: the training score (its best fitness, as the report's tables) or the held-out score (its
+final best genome on layouts evolution never saw)."""
 
 from __future__ import annotations
 
@@ -8,7 +10,7 @@ import itertools
 import math
 from pathlib import Path
 
-from analysis.runs import Group, Notes, RunRecord
+from analysis.runs import TRAINING, Group, Notes, RunRecord
 from analysis.stats import summarise, t_tests
 
 SUMMARY_COLUMNS = ("experiment", "method", "morphology", "runs", "max", "min", "mean", "std", "shapiro_p")
@@ -17,12 +19,28 @@ PVALUE_COLUMNS = ("experiment", "a", "b", "runs_a", "runs_b", "mean_a", "mean_b"
 Row = dict[str, object]
 
 
-def summary_rows(groups: dict[Group, list[RunRecord]], notes: Notes) -> list[Row]:
-    rows = []
+def _on(score: str) -> str:
+    return "" if score == TRAINING else " on held-out layouts"
+
+
+def scored(groups: dict[Group, list[RunRecord]], score: str, notes: Notes) -> dict[Group, list[float]]:
+    """Each group's sample of ``score`` (``training`` or ``heldout``); runs without one are noted."""
+    out = {}
     for g, runs in groups.items():
-        s = summarise([r.final_best for r in runs])
+        values = [r.score(score) for r in runs if not math.isnan(r.score(score))]
+        if len(values) < len(runs):
+            notes.add(f"{g.experiment}/{g.label}: {len(runs) - len(values)} run(s) logged no held-out score")
+        if values:
+            out[g] = values
+    return out
+
+
+def summary_rows(groups: dict[Group, list[RunRecord]], notes: Notes, score: str = TRAINING) -> list[Row]:
+    rows = []
+    for g, values in scored(groups, score, notes).items():
+        s = summarise(values)
         if s.caveat:
-            notes.add(f"{g.experiment}/{g.label}: {s.caveat}")
+            notes.add(f"{g.experiment}/{g.label}{_on(score)}: {s.caveat}")
         rows.append(
             {
                 "experiment": g.experiment,
@@ -39,18 +57,19 @@ def summary_rows(groups: dict[Group, list[RunRecord]], notes: Notes) -> list[Row
     return rows
 
 
-def pvalue_rows(groups: dict[Group, list[RunRecord]], notes: Notes) -> list[Row]:
+def pvalue_rows(groups: dict[Group, list[RunRecord]], notes: Notes, score: str = TRAINING) -> list[Row]:
     rows = []
-    experiments = sorted({g.experiment for g in groups})
+    samples = scored(groups, score, notes)
+    experiments = sorted({g.experiment for g in samples})
     for exp in experiments:
-        members = [g for g in groups if g.experiment == exp]
+        members = [g for g in samples if g.experiment == exp]
         if len(members) < 2:
-            notes.add(f"{exp}: only one group ({members[0].label}), no t-test")
+            notes.add(f"{exp}: only one group ({members[0].label}){_on(score)}, no t-test")
         for a, b in itertools.combinations(members, 2):
-            xa, xb = [r.final_best for r in groups[a]], [r.final_best for r in groups[b]]
+            xa, xb = samples[a], samples[b]
             t = t_tests(xa, xb)
             if t.caveat:
-                notes.add(f"{exp}: {a.label} vs {b.label}: {t.caveat}")
+                notes.add(f"{exp}: {a.label} vs {b.label}{_on(score)}: {t.caveat}")
             rows.append(
                 {
                     "experiment": exp,

@@ -74,6 +74,7 @@ def log_run(
     morphology_tag: str | None = None,
     params: dict[str, str] | None = None,
     start_time: int | None = None,
+    heldout: float | None = None,
 ) -> str:
     tags = {"method": method, "seed": seed, "sweep": sweep, "scale": "quick"}
     tags["morphology"] = morphology_tag or ("minimal" if method == "neatm" else "khepera")
@@ -89,6 +90,11 @@ def log_run(
                 Metric("best_so_far", max(curve[: g + 1]), 0, g),
                 Metric("coop_share", share, 0, g),
                 Metric("best_coop_share", share / 2, 0, g),
+            ]
+        if heldout is not None:  # an earlier held-out score, then the final one (the one that counts)
+            metrics += [
+                Metric("heldout_fitness", 0.0, 0, 0),
+                Metric("heldout_fitness", heldout, 0, len(curve) - 1),
             ]
         if final:
             metrics += [

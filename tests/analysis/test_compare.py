@@ -12,6 +12,8 @@ from analysis.compare import analyse, main
 from analysis.runs import AnalysisError, Group, Notes, Query, RunRecord, load_runs
 from analysis.tables import pvalue_rows
 
+from .conftest import log_run
+
 OUTPUTS = (
     "summary.csv",
     "pvalues.csv",
@@ -194,3 +196,33 @@ def test_table_15_khepera_beside_the_fixed_morphology_sweep(store, tmp_path):
     }
     (pair,) = read_csv(out / "pvalues.csv")
     assert {pair["a"], pair["b"]} == {"neat (khepera)", "neat (exp2-best)"}
+
+
+#: (method, seed) -> (best-fitness curve, final held-out score or None) of a study that scored held-out
+HELDOUT_RUNS = {
+    ("neat", "0"): ([60, 100.0], 70.0),
+    ("neat", "1"): ([50, 98.0], 66.5),
+    ("neat", "2"): ([70, 99.0], 72.25),
+    ("neatm", "0"): ([40, 90.0], 88.0),
+    ("neatm", "1"): ([45, 91.0], 85.0),
+    ("neatm", "2"): ([30, 89.0], 90.5),
+    ("neatm", "3"): ([35, 95.0], None),  # an older run that logged no held-out score
+}
+
+
+def test_tables_13_and_14_on_the_held_out_score(store, tmp_path):
+    exp_id = store.client.create_experiment("heldout", artifact_location=(tmp_path / "art").as_uri())
+    for (method, seed), (curve, heldout) in HELDOUT_RUNS.items():
+        log_run(store.client, exp_id, "exp2", method, seed, curve, heldout=heldout)
+    result = analyse(store.client, Query(experiment="heldout"), tmp_path / "out", log=False)
+    training = {r["method"]: r for r in read_csv(tmp_path / "out" / "summary.csv")}
+    heldout = {r["method"]: r for r in read_csv(tmp_path / "out" / "summary_heldout.csv")}
+    assert float(training["neat"]["mean"]) == pytest.approx(99.0)  # the report's table: training scores
+    assert float(heldout["neat"]["mean"]) == pytest.approx(np.mean([70.0, 66.5, 72.25]))
+    assert (int(training["neatm"]["runs"]), int(heldout["neatm"]["runs"])) == (4, 3)
+    (pair,) = read_csv(tmp_path / "out" / "pvalues_heldout.csv")
+    expected = stats.ttest_ind([70.0, 66.5, 72.25], [88.0, 85.0, 90.5]).pvalue
+    assert float(pair["student_p"]) == pytest.approx(expected)
+    assert "exp2/neatm (minimal): 1 run(s) logged no held-out score" in result.notes.lines
+    tables = (tmp_path / "out" / "tables.md").read_text()
+    assert "Held-out fitness per run" in tables and "Best fitness per run" in tables
