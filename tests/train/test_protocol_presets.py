@@ -64,9 +64,11 @@ def test_original_sets_the_facts_sheets_values(method: str):
     assert to_train_config(to_container(config)) == config
 
 
-def test_setup_original_is_protocol_original_on_the_reports_khepera():
+def test_setup_original_is_the_reports_set_up_as_it_ran():
     setup = train_config("+experiment=exp1", "setup=original")
-    assert setup == train_config("+experiment=exp1", "protocol=original", "morphology=khepera-original")
-    assert setup.morphology.name == "khepera-original" and setup.method == "neat"
+    spelled = ("world=original", "protocol=original", "morphology=khepera-original")
+    assert setup == train_config("+experiment=exp1", *spelled)
+    assert (setup.world, setup.protocol, setup.method) == ("original", "original", "neat")
+    assert setup.morphology.name == "khepera-original"
     # NEAT-M keeps its minimal start under the set-up
     assert train_config("+experiment=exp1", "setup=original", "method=neatm").morphology.name == "minimal"
