@@ -31,7 +31,7 @@ from neatm.neat.serialization import load_genome
 from neatm.sim import Morphology, SimConfig, TaskConfig, WorldBatch, get_morphology, task_for
 from neatm.sim.presets import WORLDS, world_config
 from neatm.sim.render import beside, render_frame, save_gif, save_png
-from neatm.sim.world import Snapshot
+from neatm.sim.world import COLLECTED, Snapshot
 
 CommandSource = Callable[[np.ndarray], np.ndarray]
 #: name -> factory(argument, seed, morphology) -> CommandSource; ``argument`` is what follows ``name:``.
@@ -120,10 +120,21 @@ def run_episode(
 
 
 def render(
-    snapshots: list[Snapshot], sim: SimConfig, out: str | Path, scale: float = 30.0, sensors: bool = True
+    snapshots: list[Snapshot],
+    sim: SimConfig,
+    out: str | Path,
+    scale: float = 30.0,
+    sensors: bool = True,
+    label: str = "",
 ):
     """``.gif``: every snapshot, animated; ``.png``: the last one. Returns the path written."""
-    return render_worlds([(snapshots, sim)], out, scale, sensors)
+    return render_worlds([(snapshots, sim)], out, scale, sensors, [label])
+
+
+def clock(snapshot: Snapshot, sim: SimConfig) -> str:
+    """What a frame shows of the episode: simulated time and resources collected so far."""
+    collected = int(np.count_nonzero(snapshot.status == COLLECTED))
+    return f"t {snapshot.step / sim.control_hz:.0f} s, {collected}/{len(snapshot.status)} collected"
 
 
 def render_worlds(
@@ -134,18 +145,20 @@ def render_worlds(
     labels: Sequence[str] = (),
 ):
     """Episodes side by side, left to right (one world each, e.g. one seed in two worlds), each under
-    its label; a run that ended early holds its last frame. ``.gif``: animated; ``.png``: the last
-    frames."""
+    its label and its ``clock``; a run that ended early holds its last frame. ``.gif``: animated;
+    ``.png``: the last frames."""
     out = Path(out)
     suffix = out.suffix.lower()
     if suffix not in (".gif", ".png"):
         raise ValueError(f"output {out} must end in .gif or .png")
     length = max(len(snapshots) for snapshots, _ in runs)
     steps = range(length) if suffix == ".gif" else [length - 1]
-    frames = [
-        beside([render_frame(s[min(k, len(s) - 1)], sim, scale, sensors) for s, sim in runs], labels)
-        for k in steps
-    ]
+    names = [*labels, *[""] * (len(runs) - len(labels))]
+    frames = []
+    for k in steps:
+        shown = [(s[min(k, len(s) - 1)], sim) for s, sim in runs]
+        texts = [f"{n}\n{clock(snap, sim)}".strip() for n, (snap, sim) in zip(names, shown, strict=True)]
+        frames.append(beside([render_frame(snap, sim, scale, sensors) for snap, sim in shown], texts))
     return save_gif(frames, out) if suffix == ".gif" else save_png(frames[0], out)
 
 

@@ -21,7 +21,7 @@ from neatm.sim.config import SimConfig
 from neatm.sim.morphology import Morphology, SensorType
 from neatm.sim.sensors import field_outline
 
-from .genes import morphology_of
+from .genes import N_OUTPUTS, morphology_of
 
 FIELD_COLOURS = {SensorType.IR: "tab:red", SensorType.ULTRASONIC: "tab:blue"}
 
@@ -74,7 +74,10 @@ def _node_label(genome: Genome, node_id: int) -> str:
         kind = "IR" if node.payload.type == SensorType.IR else "US"
         return f"{kind} {math.degrees(node.payload.bearing):.0f}\u00b0"
     if node.type == NodeType.OUTPUT:
-        return f"out {genome.output_nodes.index(node)}"
+        index = genome.output_nodes.index(node)
+        if len(genome.output_nodes) == N_OUTPUTS:  # a robot's: its wheel commands, left then right
+            return ("left wheel", "right wheel")[index]
+        return f"out {index}"
     return ""
 
 

@@ -25,8 +25,8 @@ from .config import DEFAULT_EXPERIMENT, TrackingConfig, tracking_uri
 UI_HOST, UI_PORT = "127.0.0.1", 5000
 
 #: The saved runs-table view every neatm experiment carries (``mlflow.sharedViewState.<key>``, the form
-#: the UI's "Share" button stores): the columns a researcher compares runs by, best run first. A fresh
-#: browser shows only source, model and dataset columns, none of which a neatm run has.
+#: the UI's "Share" button stores): the columns a researcher compares runs by, in this order, best run
+#: first. A fresh browser shows only source, model and dataset columns, none of which a neatm run has.
 VIEW_KEY = "neatm-runs"
 VIEW_COLUMNS = (
     "tags.`experiment`",
@@ -38,7 +38,10 @@ VIEW_COLUMNS = (
     "metrics.`heldout_fitness`",
     "metrics.`generations`",
     "metrics.`converged`",
+    "tags.`world`",
+    "tags.`protocol`",
     "attributes.`Version`",
+    "tags.`git_dirty`",
 )
 VIEW_ORDER = "metrics.`best_so_far`"
 
@@ -46,6 +49,7 @@ VIEW_ORDER = "metrics.`best_so_far`"
 def _experiment_tags(name: str) -> dict[str, str]:
     view = {
         "selectedColumns": list(VIEW_COLUMNS),
+        "columnOrder": list(VIEW_COLUMNS),
         "orderByKey": VIEW_ORDER,
         "orderByAsc": False,
         "runsHiddenMode": "SHOW_ALL",
@@ -55,9 +59,7 @@ def _experiment_tags(name: str) -> dict[str, str]:
         # 3.18 decides from the URL's workflowType, see ui_url).
         "mlflow.experimentKind": "custom_model_development",
         "mlflow.note.content": (
-            f"neatm study `{name}`: one run per (experiment, method, morphology, world, protocol, seed); "
-            "metrics per generation (step = generation), `best_so_far` the run's best. "
-            "See the neatm README, 'Training runs'."
+            f"neatm study `{name}`: one run per experiment, method, morphology and seed; step = generation."
         ),
         f"mlflow.sharedViewState.{VIEW_KEY}": json.dumps(view),
     }

@@ -27,4 +27,5 @@ def write_replay(
     snapshots, _ = replay.run_episode(
         morphology, seed, commands, config.task, config.sim, shown.steps, shown.every
     )
-    return replay.render(snapshots, config.sim, Path(path), shown.scale)
+    label = f"{config.experiment} x {config.method}, seed {config.seed}: generation {generation} best"
+    return replay.render(snapshots, config.sim, Path(path), shown.scale, label=label)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from neatm.replay import command_source, main, render, run_episode
+from neatm.replay import clock, command_source, main, render, run_episode
 from neatm.sim import KHEPERA, MINIMAL, SimConfig, task_for
 from neatm.sim.render import RESOURCE, ROBOT, render_frame
 
@@ -106,3 +106,13 @@ def test_replay_renders_both_worlds_side_by_side(tmp_path, capsys):
     assert not np.array_equal(left, right)  # the same seed, two worlds
     printed = capsys.readouterr().out
     assert "world report" in printed and "world original" in printed
+
+
+def test_each_frame_says_when_it_is_and_what_is_collected():
+    sim = SimConfig()
+    still = command_source("0,0", 1, MINIMAL)
+    snapshots, _ = run_episode(MINIMAL, 1, still, task_for("exp2"), sim, steps=120)
+    snap = snapshots[-1]
+    snap.status[:] = 0
+    snap.status[:2] = 1
+    assert clock(snap, sim) == f"t 12 s, 2/{len(snap.status)} collected"  # 120 steps at 10 Hz
