@@ -3,10 +3,11 @@
 Three measurements, all printed with their ratios (the machine may be shared: only ratios taken side by
 side in one run mean anything, and CPU times, not wall times, are what a core would spend).
 
-1. Full-length sample, per world (``--worlds``, each ``conf/world/NAME.yaml`` when the file exists,
-   ``today`` = ``SimConfig()``): the evaluator's first ``--units`` units of one generation (a unit is
-   ``chunk_genomes`` genomes x ``runs`` worlds, as the evaluator cuts it) run for ``--steps`` control
-   steps (the report's 10,000), driven exactly as the evaluator drives them (``rollout.drive``'s loop).
+1. Full-length sample, per world (``--worlds``: presets of ``conf/world``, or ``today`` for
+   ``SimConfig()``, neatm's values before the two worlds): the evaluator's first ``--units`` units of
+   one generation (a unit is ``chunk_genomes`` genomes x ``runs`` worlds, as the evaluator cuts it) run
+   for ``--steps`` control steps (the report's 10,000), driven exactly as the evaluator drives them
+   (``rollout.drive``'s loop).
    Beside every world run two bare shadows, pymunk only: each control step they take the real world's
    bodies as they were before the step (one bulk write: positions, angles, velocities, the kinematic
    bodies' new velocities), replay its joint events and step, with no sensing, drive law, heuristic or
@@ -46,7 +47,6 @@ import pymunk
 import pymunk.batch as pb
 from activation import evolved_genome  # the sibling benchmark's genomes of evolved size
 from naive_sensing import isolate_robots, pymunk_observe
-from omegaconf import OmegaConf
 
 from neatm.evaluate import EvaluatorConfig, GenomeDecoder, make_evaluator, scenario_seeds
 from neatm.evaluate.rollout import TIMING_KEYS, network_commands, single_threaded
@@ -55,12 +55,12 @@ from neatm.neat import InnovationTable, NEATConfig, ReproductionContext
 from neatm.neat.activation import activate
 from neatm.sim import Morphology, Sensor, SensorType, SimConfig, TaskConfig, WorldBatch, task_for
 from neatm.sim.physics import World
+from neatm.sim.presets import world_config
 
 REPORT_STEPS = 10_000  # table 12
 REPORT_EPISODES = 500  # 100 genomes x 5 runs (section 4.3)
 REPORT_GENERATIONS = 250  # table 12
 PREFIX_STEPS = 500  # what the benchmark used to extrapolate from
-CONF_WORLD = Path(__file__).resolve().parent.parent / "conf" / "world"
 _STATE_FIELDS = (
     pb.BodyFields.POSITION | pb.BodyFields.ANGLE | pb.BodyFields.VELOCITY | pb.BodyFields.ANGULAR_VELOCITY
 )
@@ -94,25 +94,19 @@ def population(n: int, seed: int) -> list:
     return genomes
 
 
-def world_config(name: str) -> tuple[SimConfig | None, str]:
-    """The SimConfig of a world preset (conf/world/NAME.yaml) and where it came from; None if absent."""
+def preset(name: str) -> tuple[SimConfig, str]:
+    """A world preset's SimConfig (``today``: ``SimConfig()``, neatm's values before the two worlds)."""
     if name == "today":
         return SimConfig(), "SimConfig() defaults"
-    path = CONF_WORLD / f"{name}.yaml"
-    if not path.exists():
-        return None, f"{path.relative_to(CONF_WORLD.parent.parent)} is not on this branch"
-    node = OmegaConf.load(path)
-    node = node.get("sim", node)  # a `_global_` package file nests its values under `sim:`
-    merged = OmegaConf.merge(OmegaConf.structured(SimConfig), node)
-    return OmegaConf.to_object(merged), str(path.relative_to(CONF_WORLD.parent.parent))
+    return world_config(name), f"conf/world/{name}.yaml"
 
 
 def floor60(sim: SimConfig) -> SimConfig:
     """The same world stepped as today: six 1/60 s steps per control step, 10 iterations, 5 mm slop,
     and pymunk's defaults for every other knob."""
     today = SimConfig()
-    knobs = ("physics_hz", "solver_iterations", "collision_slop", "spatial_hash_cell", "sleep_time")
-    return replace(sim, **{k: getattr(today, k) for k in knobs if hasattr(today, k)})
+    knobs = ("physics_hz", "solver_iterations", "collision_slop")
+    return replace(sim, **{k: getattr(today, k) for k in knobs})
 
 
 #: A bare shadow's physics: its SimConfig and, for a knob SimConfig has no field for, a change to its space.
@@ -220,11 +214,14 @@ class Sample:
         return (self.cpu + self.setup_cpu) / self.world_steps
 
 
-def warm_up(genome, seed: int, experiment: str, sim: SimConfig, decoder: GenomeDecoder) -> None:
-    """A few steps of one world, so that the kernels this world's settings use are compiled (or loaded
-    from numba's cache) before anything is timed."""
-    worlds = WorldBatch([decoder.morphology_of(genome)], [seed], task_for(experiment, max_steps=3), sim)
-    network = decoder.decode([genome]).network
+def warm_up(units, experiment: str, sim: SimConfig, decoder: GenomeDecoder) -> None:
+    """A few steps of the first unit, so that every kernel this world's settings use is compiled (or
+    loaded from numba's cache) before anything is timed."""
+    genomes, seeds = units[0]
+    network, morphologies = decoder.decode(genomes)
+    worlds = WorldBatch(
+        [m for m in morphologies for _ in seeds], seeds * len(genomes), task_for(experiment, max_steps=3), sim
+    )
     while not worlds.done.all():
         worlds.act(network_commands(network, worlds.observe()))
         worlds.step()
@@ -480,13 +477,10 @@ def main() -> None:
     figures: dict[str, dict[str, float]] = {}
     first_sim = None
     for name in args.worlds.split(","):
-        sim, source = world_config(name)
-        if sim is None:
-            print(f"world {name}: {source}; its columns print as na")
-            continue
+        sim, source = preset(name)
         first_sim = first_sim or sim
         with single_threaded():
-            warm_up(genomes[0], seeds[0], args.experiment, sim, decoder)
+            warm_up(units, args.experiment, sim, decoder)
             sample = run_sample(units, task, sim, decoder, args.bucket, args.knobs)
         report_sample(name, source, sim, sample, args.bucket)
         core_minutes = sample.per_step * REPORT_STEPS * REPORT_EPISODES / 60
