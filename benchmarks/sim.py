@@ -61,19 +61,24 @@ def full(n_worlds: int, steps: int, sim: SimConfig, rng: np.random.Generator):
 
 def bare(n_worlds: int, sim: SimConfig, motion) -> float:
     """Fresh copies of the same worlds replaying the full run's control-body motion: per step only the
-    bulk velocity write (with the bulk read it needs) and the pymunk steps; no sensing, no drive law, no
-    heuristic, no bookkeeping. With ``motion`` None nothing is driven and the robots stand."""
+    bulk velocity write (with the bulk read it needs) and the pymunk steps, all worlds in one native call
+    as the batch makes it; no sensing, no drive law, no heuristic, no bookkeeping. With ``motion`` None
+    nothing is driven and the robots stand."""
     batch = make_batch(n_worlds, sim)
     dt, substeps = 1.0 / sim.physics_hz, sim.substeps
-    raw = np.zeros((batch.n_robots + batch.n_resources, 6))
+    worlds = np.arange(n_worlds)
+    force = sim.drive is Drive.force
     steps = len(motion) if motion else 100
     start = time.process_time()
     for k in range(steps):
-        for w, world in enumerate(batch.worlds):
-            if motion:
-                world.read(raw)
-                world.drive(motion[k][0][w], motion[k][1][w])
-            world.step(substeps, dt)
+        if motion:
+            velocity, spin = motion[k]
+            batch._physics.advance(
+                worlds, velocity, spin, batch._driven_row, force, batch._spin_cap, substeps, dt
+            )
+        else:
+            for world in batch.worlds:
+                world.step(substeps, dt)
     return n_worlds * steps / (time.process_time() - start)
 
 

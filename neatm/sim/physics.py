@@ -4,11 +4,12 @@ Seen from above there is no gravity. Ground friction is the pivot/gear idiom of 
 ARGoS's 2D engine): a body is tied to the static body by a PivotJoint and a GearJoint with ``max_bias`` 0
 and ``max_force`` the Coulomb limit, which gives exact static friction and kinetic friction above it; where
 static and kinetic limits differ (the original's TopDownFrictionJoint) the limits are switched between
-control steps (``World.set_friction``). With the kinematic drive each robot is tied the same way to a
+control steps (``NativeWorlds.set_friction``). With the kinematic drive each robot is tied the same way to a
 kinematic control body whose velocity the drive sets once per control step (the joints' limits are the
 wheels' force and torque); with the force drive the drive sets the robot's own velocity (its impulses and
 the wheels' force over the step) and the robot has its own ground friction. State goes in and out through
-``pymunk.batch``, never one attribute at a time.
+``pymunk.batch``'s record iterators, for all worlds of a batch in one compiled call (``native.py``),
+never one attribute at a time.
 """
 
 from __future__ import annotations
@@ -169,7 +170,8 @@ def _set_restitution(value: float):
 
 
 class World:
-    """The pymunk space of one episode and the bulk read/write of its bodies.
+    """The pymunk space of one episode: its bodies, shapes and joints (a batch reads and drives them in
+    bulk through ``native.NativeWorlds``).
 
     Body rows (``pymunk.batch`` order) are robots, then resources, then (kinematic drive) the control
     bodies, then the static body; the order is checked at construction. Sleeping is off, so the order
@@ -256,22 +258,8 @@ class World:
         limits = [[[fs * k, ts * k], [fk, tk]] for _, fs, fk, ts, tk in ground]
         self.friction_limits = np.array(limits).reshape(-1, 2, 2)  # (bodies, static/kinetic, force/torque)
         self.ground = [self._tie(space.static_body, g[0], *limits[i][0]) for i, g in enumerate(ground)]
-        self._ground_c = [(pivot._constraint, gear._constraint) for pivot, gear in self.ground]
-        self._limits = self.friction_limits.tolist()  # plain floats for set_friction
 
-        self._state = pb.Buffer()
-        n_bodies = self._check_order()
-        # What drive() writes: every body's (vx, vy, spin) as read() found it, the driven ones changed.
-        self._velocities = np.zeros((n_bodies, 3))
-        self._velocity_buffer = pb.Buffer()
-        self._velocity_buffer.set_float_buf(self._velocities.reshape(-1))
-        # Force drive: every body's (fx, fy, torque), the robots' set by drive().
-        self._force_drive = force_drive
-        self._forces = np.zeros((n_bodies, 3))
-        self._force_buffer = pb.Buffer()
-        self._force_buffer.set_float_buf(self._forces.reshape(-1))
-        self._controls = slice(self.n_robots + self.n_resources, 2 * self.n_robots + self.n_resources)
-        self._spin_cap = None if sim.max_rotation is None else sim.max_rotation * sim.physics_hz
+        self.n_bodies = self._check_order()
         self.joints: dict[tuple[int, int], list[pymunk.Constraint]] = {}
 
     def _tie(self, anchor: pymunk.Body, body: pymunk.Body, max_force: float, max_torque: float):
@@ -283,66 +271,24 @@ class World:
         self.space.add(pivot, gear)
         return pivot, gear
 
-    def set_friction(self, bodies: np.ndarray, kinetic: np.ndarray) -> None:
-        """Switch ground-tied bodies (indices into ``ground``) to their kinetic (True) or static limits.
-
-        Called every step for the bodies whose state changed; Chipmunk's setter is called directly, as
-        pymunk's property costs several times more per joint.
-        """
-        set_max_force, limits, joints = (
-            _chipmunk.cpConstraintSetMaxForce,
-            self._limits,
-            self._ground_c,
-        )
-        for body, moving in zip(bodies.tolist(), kinetic.tolist(), strict=True):
-            (force, torque), (pivot, gear) = limits[body][moving], joints[body]
-            set_max_force(pivot, force)
-            set_max_force(gear, torque)
-
     def _check_order(self) -> int:
-        self._state.clear()
-        pb.get_space_bodies(self.space, pb.BodyFields.BODY_ID, self._state)
-        ids = np.frombuffer(self._state.int_buf(), dtype=np.uintp)
+        buffer = pb.Buffer()
+        pb.get_space_bodies(self.space, pb.BodyFields.BODY_ID, buffer)
+        ids = np.frombuffer(buffer.int_buf(), dtype=np.uintp)
         expected = [b.id for b in self.robots + self.resources + self.controls]
         if list(ids[: len(expected)]) != expected:
             raise RuntimeError("pymunk.batch body order is not robots, resources, controls")
         return len(ids)
 
-    def read(self, out: np.ndarray) -> None:
-        """Copy the robots' then the resources' records into ``out`` ((R + M, 6), columns in
-        ``STATE_COLUMNS`` order), and keep every body's velocity for the next ``drive``."""
-        self._state.clear()
-        pb.get_space_bodies(self.space, _STATE_FIELDS, self._state)
-        rows = np.frombuffer(self._state.float_buf()).reshape(-1, _STRIDE)
-        out[:] = rows[: self.n_robots + self.n_resources]
-        self._velocities[:] = rows[:, _VEL : _VEL + 3]
-
-    def drive(self, velocity: np.ndarray, spin: np.ndarray) -> None:
-        """Kinematic drive: set the control bodies' velocity ((R, 2)) and spin ((R,)). Force drive: set
-        the robots' force ((R, 2)) and torque ((R,)) for the next physics step (pymunk clears them after
-        it). Valid right after ``read``.
-
-        pymunk.batch writes every body, so the others get back the velocities ``read`` found, capped at
-        ``max_rotation`` as JBox2D caps every body's rotation per step before moving it.
-        """
-        v = self._velocities
-        if self._force_drive:
-            self._forces[: self.n_robots, :2] = velocity
-            self._forces[: self.n_robots, 2] = spin
-            pb.set_space_bodies(self.space, _FORCE_FIELDS, self._force_buffer)
-            if self._spin_cap is None or np.abs(v[:, 2]).max() <= self._spin_cap:
-                return  # the velocities stand as they are
-        else:
-            v[self._controls, :2] = velocity
-            v[self._controls, 2] = spin
-        if self._spin_cap is not None:
-            np.clip(v[:, 2], -self._spin_cap, self._spin_cap, out=v[:, 2])
-        pb.set_space_bodies(self.space, _VELOCITY_FIELDS, self._velocity_buffer)
-
     def step(self, substeps: int, dt: float) -> None:
-        step = self.space.step
+        """``substeps`` physics steps of this space alone (a batch steps all its worlds natively).
+
+        Chipmunk's step is called directly: pymunk's ``Space.step`` adds only bookkeeping for bodies and
+        shapes added or removed from callbacks, which neatm's callbacks never do.
+        """
+        space = self.space._space
         for _ in range(substeps):
-            step(dt)
+            _chipmunk.cpSpaceStep(space, dt)
 
     def attach(self, robot: int, resource: int, anchor: tuple[float, float], side_angle: float) -> None:
         """Join a robot to a resource (the pickup heuristic's joint, ``sim.joint``).

@@ -20,7 +20,8 @@ from .config import Drive, SimConfig, Steering, TaskConfig
 from .drive import QUADRANT, TURN_TO_TARGET, force_drive, ground_states, kinematic_drive, wheel_commands
 from .episode import EpisodeResult
 from .morphology import Morphology
-from .physics import STATE_COLUMNS, World, place
+from .native import NativeWorlds
+from .physics import World, place
 from .pickup import SIDE_ANGLES, anchor, pickups
 from .sensors import CONE_COLUMNS, cone_table, sense, sense_options, sensor_model
 
@@ -127,10 +128,8 @@ class WorldBatch:
 
         self._sense_options = sense_options(sim)
         self._state = np.zeros((n_worlds, n_robots + n_res, 6))  # x, y, angle, vx, vy, spin
-        self._raw = np.zeros_like(self._state)  # the same in pymunk's record order
-        for w, world in enumerate(self.worlds):
-            world.read(self._raw[w])
-        np.take(self._raw, STATE_COLUMNS, axis=2, out=self._state)
+        self._physics = NativeWorlds(self.worlds)  # every world's bodies written, stepped and read in bulk
+        self._physics.state(np.arange(n_worlds), self._state)
         self._contacts = self._state[..., :3].copy()  # the poses before the last step (stale_contacts)
         self._obs = np.zeros((n_worlds, n_robots, self.max_inputs), dtype=np.float32)
         self._commands = np.zeros((n_worlds, n_robots, 2))
@@ -145,7 +144,7 @@ class WorldBatch:
         self._after = np.zeros((n_worlds, n_robots), dtype=np.int64)
         self._pickup = np.full((n_worlds, n_robots, 3), -1, dtype=np.int64)
         # Ground friction that switches between static and kinetic limits (the original's joint).
-        limits = self.worlds[0].friction_limits
+        limits = self._friction_limits = self.worlds[0].friction_limits
         self._switching = bool(np.any(limits[:, 0] != limits[:, 1]))
         self._kinetic = np.zeros((n_worlds, len(limits)), dtype=bool)
         self._changed = np.zeros_like(self._kinetic)
@@ -166,6 +165,10 @@ class WorldBatch:
         self._control_dt = 1.0 / sim.control_hz
         self._physics_dt = 1.0 / sim.physics_hz
         self._decay = self.worlds[0].space.damping ** self._physics_dt  # damping of one physics step
+        # What the native step writes: the drive into the robots' rows (force) or the control bodies'
+        # (kinematic; they follow the robots and resources), every body's spin capped (JBox2D's cap).
+        self._driven_row = 0 if sim.drive is Drive.force else n_robots + n_res
+        self._spin_cap = math.inf if sim.max_rotation is None else sim.max_rotation * sim.physics_hz
 
     # ----------------------------------------------------------------- views of the state
     @property
@@ -214,21 +217,16 @@ class WorldBatch:
         if len(live) == 0:
             return
         self._drive(live)
-        sim, velocity, spin = self.sim, self._velocity, self._spin
-        substeps, dt, clock = sim.substeps, self._physics_dt, time.perf_counter
-        physics = 0.0
         if self._switching:
             self._switch_friction(live)
-        for w in live:
-            world = self.worlds[w]
-            world.drive(velocity[w], spin[w])
-            t1 = clock()
-            world.step(substeps, dt)
-            physics += clock() - t1
-            world.read(self._raw[w])
+        sim = self.sim
+        physics = self._physics.advance(
+            live, self._velocity, self._spin, self._driven_row, sim.drive is Drive.force, self._spin_cap,
+            sim.substeps, self._physics_dt,
+        )  # fmt: skip
         if sim.stale_contacts:
             self._contacts[live] = self._state[live, :, :3]
-        self._state[live] = self._raw[live][..., STATE_COLUMNS]
+        self._physics.state(live, self._state)
         self.steps[live] += 1
         self._check_finite(live)
         self._bookkeep()
@@ -328,9 +326,7 @@ class WorldBatch:
         ground_states(
             g, decay, self.sim.static_speed, self.sim.static_spin, self._done, self._kinetic, self._changed
         )
-        for w in np.flatnonzero(self._changed.any(axis=1)):
-            bodies = np.flatnonzero(self._changed[w])
-            self.worlds[w].set_friction(bodies, self._kinetic[w, bodies])
+        self._physics.set_friction(self._changed, self._kinetic, self._friction_limits)
 
     def _check_finite(self, live: np.ndarray) -> None:
         bad = live[~np.isfinite(self._state[live]).all(axis=(1, 2))]
@@ -401,5 +397,5 @@ class WorldBatch:
 
     def _reread(self, w: int) -> None:
         """A weld snaps the robot square: observe() must see where it is now."""
-        self.worlds[w].read(self._raw[w])
-        self._state[w] = self._raw[w][..., STATE_COLUMNS]
+        self._physics.read(np.array([w]))
+        self._physics.state(np.array([w]), self._state)

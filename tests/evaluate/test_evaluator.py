@@ -18,7 +18,7 @@ from neatm.evaluate import EvaluatorConfig, GenomeDecoder, make_evaluator, scena
 from neatm.evaluate.rollout import network_commands
 from neatm.neat import NEATConfig, Population
 from neatm.sim import KHEPERA, MINIMAL, TaskConfig, WorldBatch
-from neatm.sim.physics import World
+from neatm.sim.native import NativeWorlds
 
 from .evaluate_scene import DECODER, RUNS, SIM, TASK, forward_genome
 
@@ -149,16 +149,17 @@ def test_scripted_team_cooperation_figures():
 
 
 def test_non_finite_physics_ends_that_episode_with_a_recorded_failure(monkeypatch, genomes, serial):
-    original = World.step
+    original = NativeWorlds.advance
     calls = {"n": 0}
 
-    def step(self, substeps, dt):
-        original(self, substeps, dt)
+    def advance(self, worlds, *args):
+        physics = original(self, worlds, *args)
         calls["n"] += 1
-        if calls["n"] == 25:  # one world, a few control steps into the generation
-            self.robots[0].velocity = (math.nan, math.nan)
+        if calls["n"] == 5:  # a few control steps into the generation, as if one world's solver blew up
+            self.records[worlds[0], 0] = math.nan
+        return physics
 
-    monkeypatch.setattr(World, "step", step)
+    monkeypatch.setattr(NativeWorlds, "advance", advance)
     result = _evaluate(genomes)
     failed = [(g, r) for g, runs in enumerate(result.episodes) for r, e in enumerate(runs) if e.failure]
     assert len(failed) == 1
