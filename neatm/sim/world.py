@@ -31,6 +31,8 @@ TARGET_HEADING = -math.pi / 2
 UNCOLLECTED, COLLECTED, PUSHED_OUT = 0, 1, 2
 #: Spawn key of a world's update-order stream (SimConfig.shuffled_order), beside its placement's.
 _ORDER_STREAM = 7
+#: Steps of update-order draws made at once per world.
+_ORDER_BLOCK = 256
 
 
 @dataclass(frozen=True)
@@ -142,6 +144,7 @@ class WorldBatch:
         # after the last one (SimConfig.shuffled_order).
         self._acts = np.ones((n_worlds, n_robots), dtype=np.int64)
         self._after = np.zeros((n_worlds, n_robots), dtype=np.int64)
+        self._order_draws = np.zeros((n_worlds, _ORDER_BLOCK, n_robots) if sim.shuffled_order else (0, 0, 0))
         self._pickup = np.full((n_worlds, n_robots, 3), -1, dtype=np.int64)
         # Ground friction that switches between static and kinetic limits (the original's joint).
         limits = self._friction_limits = self.worlds[0].friction_limits
@@ -281,10 +284,15 @@ class WorldBatch:
             self._wheels,
         )  # fmt: skip
         if sim.shuffled_order:
-            for w in live:
-                before = self._order_rngs[w].random(self.n_robots) < 0.5
-                self._acts[w] = self._after[w] + before
-                self._after[w] = ~before
+            # Every live world has taken as many steps; each world's stream is drawn a block at a time
+            # (the same numbers as one draw per step), so the step itself is one array operation.
+            k = int(self.steps[live[0]]) % _ORDER_BLOCK
+            if k == 0:
+                for w in live:
+                    self._order_draws[w] = self._order_rngs[w].random((_ORDER_BLOCK, self.n_robots))
+            before = self._order_draws[live, k] < 0.5
+            self._acts[live] = self._after[live] + before
+            self._after[live] = ~before
         velocity, spin = self._new_velocity, self._new_spin
         if sim.drive is Drive.kinematic:
             kinematic_drive(
