@@ -47,6 +47,7 @@ import pymunk
 import pymunk.batch as pb
 from activation import evolved_genome  # the sibling benchmark's genomes of evolved size
 from naive_sensing import isolate_robots, pymunk_observe
+from numba import njit
 
 from neatm.evaluate import EvaluatorConfig, GenomeDecoder, make_evaluator, scenario_seeds
 from neatm.evaluate.rollout import TIMING_KEYS, network_commands, single_threaded
@@ -54,21 +55,14 @@ from neatm.morph import morphology_of, with_morphology
 from neatm.neat import InnovationTable, NEATConfig, ReproductionContext
 from neatm.neat.activation import activate
 from neatm.sim import Morphology, Sensor, SensorType, SimConfig, TaskConfig, WorldBatch, task_for
-from neatm.sim.physics import World
+from neatm.sim.native import _ITERATORS, _STATE, NativeWorlds, _each_body, _space_step
+from neatm.sim.physics import _VEL, World
 from neatm.sim.presets import world_config
 
 REPORT_STEPS = 10_000  # table 12
 REPORT_EPISODES = 500  # 100 genomes x 5 runs (section 4.3)
 REPORT_GENERATIONS = 250  # table 12
 PREFIX_STEPS = 500  # what the benchmark used to extrapolate from
-_STATE_FIELDS = (
-    pb.BodyFields.POSITION | pb.BodyFields.ANGLE | pb.BodyFields.VELOCITY | pb.BodyFields.ANGULAR_VELOCITY
-)
-_LAYOUT = pb.get_body_layout(_STATE_FIELDS)
-_VELOCITY_COLUMNS = np.r_[
-    _LAYOUT[pb.BodyFields.VELOCITY][0] : _LAYOUT[pb.BodyFields.VELOCITY][0] + 2,
-    _LAYOUT[pb.BodyFields.ANGULAR_VELOCITY][0],
-]
 
 
 def population(n: int, seed: int) -> list:
@@ -133,44 +127,47 @@ def variants(sim: SimConfig, knobs: bool) -> dict[str, Variant]:
     return out
 
 
-class Shadow:
-    """A bare pymunk copy of one world, stepped from the real world's state before each control step."""
+class Shadows:
+    """Bare pymunk copies of a batch's worlds in one physics variant, set each control step to the real
+    worlds' state before the step and stepped, all worlds in one compiled call as the batch steps them."""
 
-    def __init__(self, variant: Variant, task: TaskConfig, resources: np.ndarray, robots: np.ndarray):
+    def __init__(self, variant: Variant, task: TaskConfig, starts: list[tuple[np.ndarray, np.ndarray]]):
         sim, tweak = variant
-        self.world = World(sim, task, resources, robots)
+        self.worlds = [World(sim, task, resources, robots) for resources, robots in starts]
         if tweak is not None:
-            tweak(self.world.space)
-        self.sim = sim
-        self._buffer = pb.Buffer()
-        self._records: np.ndarray | None = None
-        self.events: list[tuple[str, tuple]] = []  # the real world's, during its latest control step
-        self._due: list[tuple[str, tuple]] = []  # those from the step before: in force for this one
+            for world in self.worlds:
+                tweak(world.space)
+        self.native = NativeWorlds(self.worlds)
+        self.substeps, self.dt = sim.substeps, 1.0 / sim.physics_hz
+        self.events: list[list[tuple[str, tuple]]] = [[] for _ in starts]  # during the latest real step
+        self._due: list[list[tuple[str, tuple]]] = [[] for _ in starts]  # from the step before: in force
 
-    def step(self, records: np.ndarray) -> None:
-        """Set every body to ``records`` (see ``replay_records``), replay the joint events the real world
-        had before this step, then take this world's physics steps."""
-        self._records = records  # pymunk reads the buffer during the call; keep it alive
-        self._buffer.set_float_buf(records.reshape(-1))
-        pb.set_space_bodies(self.world.space, _STATE_FIELDS, self._buffer)
-        for name, args in self._due:
-            getattr(self.world, name)(*args)
-        self._due, self.events = self.events, []
-        self.world.step(self.sim.substeps, 1.0 / self.sim.physics_hz)
+    def step(self, live: np.ndarray) -> None:
+        """Step ``live`` from ``native.records`` (filled by the caller), after the joint events the real
+        worlds had before this step (applied with the bodies where they were then)."""
+        due = np.array([w for w in live if self._due[w]], dtype=np.int64)
+        if len(due):
+            self._replay(due, 0)
+            for w in due:
+                for name, args in self._due[w]:
+                    getattr(self.worlds[w], name)(*args)
+        for w in live:
+            self._due[w], self.events[w] = self.events[w], []
+        self._replay(live, self.substeps)
 
-
-def replay_records(before: np.ndarray, after: np.ndarray, kinematic: np.ndarray) -> np.ndarray:
-    """The bodies as they were before a control step, the kinematic ones with the velocity the step
-    gave them (the drive sets it before the physics runs)."""
-    records = before.copy()
-    records[np.ix_(kinematic, _VELOCITY_COLUMNS)] = after[np.ix_(kinematic, _VELOCITY_COLUMNS)]
-    return records
+    def _replay(self, worlds: np.ndarray, substeps: int) -> None:
+        n = self.native
+        _replay(n.spaces, _ITERATORS, worlds, n._counts, n._data_addresses, substeps, self.dt)
 
 
-def body_records(space: pymunk.Space, buffer: pb.Buffer) -> np.ndarray:
-    buffer.clear()
-    pb.get_space_bodies(space, _STATE_FIELDS, buffer)
-    return np.frombuffer(buffer.float_buf()).reshape(-1, _LAYOUT.float_stride).copy()
+@njit(cache=True)
+def _replay(spaces, iterators, worlds, counts, data, substeps, dt):
+    """Every body of ``worlds`` set to its state record (one bulk write), then ``substeps`` steps."""
+    for w in worlds:
+        counts[_STATE, w, 0] = 0
+        _each_body(spaces[w], iterators[1], data[_STATE, w])
+        for _ in range(substeps):
+            _space_step(spaces[w], dt)
 
 
 def kinematic_rows(space: pymunk.Space) -> np.ndarray:
@@ -181,15 +178,15 @@ def kinematic_rows(space: pymunk.Space) -> np.ndarray:
     return np.array([types.get(int(i)) == pymunk.Body.KINEMATIC for i in ids])
 
 
-def record_events(world, shadows: list[Shadow]) -> None:
-    """Forward the real world's attach/release calls (rare events) to its shadows, arguments included."""
+def record_events(world, w: int, shadows: list[Shadows]) -> None:
+    """Forward real world ``w``'s attach/release calls (rare events) to its shadows, arguments included."""
     for name in ("attach", "release"):
         method = getattr(world, name)
 
         def forward(*args, _method=method, _name=name):
             _method(*args)
             for shadow in shadows:
-                shadow.events.append((_name, args))
+                shadow.events[w].append((_name, args))
 
         setattr(world, name, forward)
 
@@ -240,15 +237,16 @@ def run_sample(
         network, morphologies = decoder.decode(genomes)
         worlds = WorldBatch([m for m in morphologies for _ in range(runs)], seeds * len(genomes), task, sim)
         sample.setup_cpu += clock() - t
-        shadows = []
+        starts = [
+            (worlds.resources[w, :, :3].copy(), worlds.robots[w, :, :3].copy())
+            for w in range(worlds.n_worlds)
+        ]
+        shadows = [Shadows(v, task, starts) for v in bare_sims.values()]
         for w, world in enumerate(worlds.worlds):
-            start = (worlds.resources[w, :, :3].copy(), worlds.robots[w, :, :3].copy())
-            pair = [Shadow(v, task, *start) for v in bare_sims.values()]
-            record_events(world, pair)
-            shadows.append(pair)
-        kinematic = [kinematic_rows(world.space) for world in worlds.worlds]
-        buffer = pb.Buffer()
-        before = [body_records(world.space, buffer) for world in worlds.worlds]
+            record_events(world, w, shadows)
+        real = worlds._physics.records  # every body's state after each step, pymunk.batch's packing
+        kinematic = np.flatnonzero(kinematic_rows(worlds.worlds[0].space))
+        before = real.copy()
         outputs = np.empty((worlds.n_worlds, worlds.n_robots, network.n_outputs), dtype=np.float32)
         activation = 0.0
         step = 0
@@ -267,17 +265,19 @@ def run_sample(
             slot = sample.buckets.setdefault(step // bucket, [0.0, 0])
             slot[0] += spent
             slot[1] += len(live)
+            # The bodies as they were before this step, the kinematic ones with the velocity the step
+            # gave them (the drive sets it before the physics runs).
+            records = before
+            records[:, kinematic, _VEL : _VEL + 3] = real[:, kinematic, _VEL : _VEL + 3]
             # The shadows take turns going first: whichever runs later finds the caches warmer.
             order = list(enumerate(bare_sims))
             order = order[step % len(order) :] + order[: step % len(order)]
-            for w in live:
-                after = body_records(worlds.worlds[w].space, buffer)
-                records = replay_records(before[w], after, kinematic[w])
-                for i, name in order:
-                    t = clock()
-                    shadows[w][i].step(records)
-                    sample.bare[name] += clock() - t
-                before[w] = after
+            for i, name in order:
+                shadows[i].native.records[live] = records[live]
+                t = clock()
+                shadows[i].step(live)
+                sample.bare[name] += clock() - t
+            before = real.copy()
             step += 1
         sample.activation_calls += step
         sample.activation_alone = activation_alone(network, observations, outputs)
