@@ -17,8 +17,9 @@ side in one run mean anything, and CPU times, not wall times, are what a core wo
    (in ``--bucket``-step slices) and for its first 500 steps, which is what a short benchmark would
    have extrapolated from.
 2. ``speedup_2_workers``: ``--speedup-genomes`` genomes x runs x ``--speedup-steps`` steps on the serial
-   backend and on ``--workers`` processes, with the check that fitness is identical, and the bound from
-   the busiest worker's CPU time (what the wall clock would show on idle cores).
+   backend and on ``--workers`` processes (the fastest of ``--speedup-rounds`` alternating rounds of
+   each), with the check that fitness is identical, and the bound from the busiest worker's CPU time
+   (what the wall clock would show on idle cores).
 3. ``vs_naive``: one world at a time (a one-world WorldBatch, so physics, heuristic and bookkeeping are
    the same code), the reference activation robot by robot, sensing by pymunk queries with the same
    exact cone rule as the compiled kernel (checked: the readings agree), per core against the batched
@@ -222,6 +223,9 @@ def warm_up(units, experiment: str, sim: SimConfig, decoder: GenomeDecoder) -> N
     while not worlds.done.all():
         worlds.act(network_commands(network, worlds.observe()))
         worlds.step()
+    Shadows((sim, None), worlds.task, [(worlds.resources[0, :, :3], worlds.robots[0, :, :3])]).step(
+        np.arange(1)
+    )
 
 
 def run_sample(
@@ -402,18 +406,27 @@ def speedup(args, task: TaskConfig, sim: SimConfig) -> tuple[float, float]:
     seconds per world-step."""
     genomes = population(args.speedup_genomes, args.seed)
     base = EvaluatorConfig(runs=args.runs, progress=False)
-    serial, serial_wall, serial_cpu, _, _ = timed_generation(
-        replace(base, backend="serial"), genomes, task, sim, args.seed
-    )
-    parallel, parallel_wall, _, worker_cpu, memory = timed_generation(
-        replace(base, backend="processes", workers=args.workers), genomes, task, sim, args.seed
-    )
+    # Rounds alternate serial and parallel; each keeps its fastest: on a shared machine the slower rounds
+    # are the ones something else ran beside.
+    serial_wall = parallel_wall = math.inf
+    for _ in range(args.speedup_rounds):
+        serial, wall, cpu, _, _ = timed_generation(
+            replace(base, backend="serial"), genomes, task, sim, args.seed
+        )
+        if wall < serial_wall:
+            serial_wall, serial_cpu = wall, cpu
+        parallel, wall, _, cpus, memory = timed_generation(
+            replace(base, backend="processes", workers=args.workers), genomes, task, sim, args.seed
+        )
+        if wall < parallel_wall:
+            parallel_wall, worker_cpu = wall, cpus
     world_steps = sum(e.steps for runs in serial.episodes for e in runs)
     same = np.array_equal(serial.fitness, parallel.fitness) and serial.episodes == parallel.episodes
     ratio = serial_wall / parallel_wall
     episodes = len(genomes) * args.runs
     print(
-        f"speedup: {len(genomes)} genomes x {args.runs} runs x {task.max_steps} steps: serial "
+        f"speedup: {len(genomes)} genomes x {args.runs} runs x {task.max_steps} steps, best of "
+        f"{args.speedup_rounds} rounds: serial "
         f"{serial_wall:.1f} s, {args.workers} workers {parallel_wall:.1f} s ({episodes / parallel_wall:.2f} "
         f"episodes/s): {ratio:.2f}x; fitness identical to serial: {same}"
     )
@@ -459,6 +472,7 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--speedup-genomes", type=int, default=20)
     parser.add_argument("--speedup-steps", type=int, default=300)
+    parser.add_argument("--speedup-rounds", type=int, default=2)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--knobs", action="store_true", help="also replay with each pymunk knob changed")
