@@ -23,8 +23,16 @@ def fitness_curve(
     gens = list(range(len(history)))
     fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=100)
     try:
-        for key, style in (("best_fitness", "-"), ("mean_fitness", "--"), ("best_so_far", ":")):
+        # Best so far is wide and pale underneath: it coincides with the best wherever the best holds.
+        ax.plot(gens, [h["best_so_far"] for h in history], "-", lw=5, alpha=0.3, label="best so far")
+        for key, style in (("best_fitness", "-"), ("mean_fitness", "--")):
             ax.plot(gens, [h[key] for h in history], style, label=key.replace("_", " "))
+        # The best genome's held-out score, where the run scored it (every evaluator.heldout_every
+        # generations and after the last).
+        heldout = [g for g in gens if "heldout_fitness" in history[g]]
+        if heldout:
+            scores = [history[g]["heldout_fitness"] for g in heldout]
+            ax.plot(heldout, scores, "o", label="best's held-out fitness")
         if stop_fitness is not None:
             ax.axhline(stop_fitness, color="grey", linewidth=0.8, label=f"convergence ({stop_fitness:g})")
         ax.set_xlabel("generation")
