@@ -123,6 +123,10 @@ def variants(sim: SimConfig, knobs: bool) -> dict[str, Variant]:
         }
         if n % 2 == 0:
             out["physics/2"] = (replace(sim, physics_hz=sim.physics_hz / 2), None)
+            half = replace(
+                sim, physics_hz=sim.physics_hz / 2, solver_iterations=max(1, sim.solver_iterations // 2)
+            )
+            out["physics/2 iterations/2"] = (half, None)
         if n > 1:
             out["one step"] = (replace(sim, physics_hz=sim.control_hz), None)
     return out
