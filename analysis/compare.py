@@ -54,7 +54,11 @@ from analysis.tables import (
 )
 from neatm.sim.morphology import Morphology
 
-FITNESS_METRICS = [("best_fitness", "best fitness")]
+FITNESS_METRICS = [
+    ("best_fitness", "best fitness"),
+    # the best of each generation's evaluated genomes: the report's stats-file curve, which can fall
+    ("best_new_child", "best new child"),
+]
 COOPERATION_METRICS = [
     ("coop_share", "cooperative share (all genomes)"),
     ("best_coop_share", "cooperative share (best genome)"),

@@ -1,4 +1,5 @@
-"""The pictures a run stores: the fitness curve (best, mean and best so far against generation)."""
+"""The pictures a run stores: the fitness curve (best, best new child, mean and best so far against
+generation)."""
 
 from __future__ import annotations
 
@@ -25,8 +26,9 @@ def fitness_curve(
     try:
         # Best so far is wide and pale underneath: it coincides with the best wherever the best holds.
         ax.plot(gens, [h["best_so_far"] for h in history], "-", lw=5, alpha=0.3, label="best so far")
-        for key, style in (("best_fitness", "-"), ("mean_fitness", "--")):
-            ax.plot(gens, [h[key] for h in history], style, label=key.replace("_", " "))
+        for key, style in (("best_fitness", "-"), ("best_new_child", "-."), ("mean_fitness", "--")):
+            if all(key in h for h in history):  # best_new_child: not in histories older than it
+                ax.plot(gens, [h[key] for h in history], style, label=key.replace("_", " "))
         # The best genome's held-out score, where the run scored it (every evaluator.heldout_every
         # generations and after the last).
         heldout = [g for g in gens if "heldout_fitness" in history[g]]
