@@ -22,6 +22,7 @@ The layouts are checked at import, as ``physics.py`` checks pymunk.batch's recor
 from __future__ import annotations
 
 import ctypes
+import time
 from collections.abc import Sequence
 
 import llvmlite.binding as llvm
@@ -50,7 +51,7 @@ _ITERATORS = np.array(
 _GET, _SET = 0, 1
 # The physics share of the timings is measured inside the kernel (CLOCK_MONOTONIC, as perf_counter).
 _clock_gettime = types.ExternalFunction("clock_gettime", types.int32(types.int32, types.uint64))
-_CLOCK_MONOTONIC = 1
+_CLOCK_MONOTONIC = time.CLOCK_MONOTONIC  # the platform's number for it
 
 if (
     [(name, ffi.offsetof("pmFloatArray", name)) for name in ("num", "max", "arr")]
