@@ -5,7 +5,14 @@
 world: report
 sim:
   # --- physics: neatm's calibrated world (table 2's 1/2/3 rule holds sharply: 2 N/kg static and
-  # kinetic against 5 N per robot), 60 Hz physics; the original's damping and materials
+  # kinetic against 5 N per robot); the original's damping and materials. Physics at 30 Hz with 5
+  # solver iterations (three steps per 0.1 s control step), about half the cost of SimConfig's 60 Hz / 10:
+  # the original took ONE 0.1 s step per control step, and the report's "60 and 30 per second" are its
+  # iteration counts x 10 Hz (facts sheet (a), Time step), so the report fixes no rate; one 0.1 s step
+  # breaks table 2's rule in this pymunk world (one robot short moves a resource 1.4-2 cm in 3 s, over
+  # the suite's 1 cm bound); 30 Hz keeps it as sharply as 60 Hz (3-4 mm; 20 Hz: 9 mm, too near the bound).
+  physics_hz: 30.0
+  solver_iterations: 5
   damping: 0.1
   robot_friction: 0.7
   resource_friction: 0.3

@@ -153,6 +153,8 @@ class SimConfig:
     # from the report's "velocities 60 times a second". Original: ONE 0.1 s JBox2D step per control step
     # with 6 velocity and 3 position iterations; the report's 60/30 per second is iterations x 10 Hz
     # (facts sheet (a), Time step). pymunk has one iteration count and no position iterations.
+    # world=report: 30 Hz with 5 iterations, the cheapest setting whose calibration suite passes (one
+    # 0.1 s step breaks table 2's rule for the large resource in pymunk; 30 Hz keeps it; half the physics).
     control_hz: float = 10.0
     physics_hz: float = 60.0
     #: Chipmunk solver iterations (pymunk's default); the 1-2-3 rule holds at 5, 10 and 20.

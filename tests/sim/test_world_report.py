@@ -17,7 +17,7 @@ PUSH_ONLY = world_config("report", guidance=False)
 @pytest.mark.parametrize("size", [0, 1, 2])
 def test_table_2_rule_holds_sharply(size, line):
     """Table 2: n robots move a resource of size k exactly when n >= k + 1 (measured: 1.2-1.5 m in 3 s
-    when enough, under 3 mm when one short)."""
+    when enough, 3-4 mm when one short)."""
     moved = [push(PUSH_ONLY, size, n, line) * 3 for n in (1, 2, 3)]  # metres in 3 s
     for n, distance in zip((1, 2, 3), moved, strict=True):
         if n >= size + 1:
