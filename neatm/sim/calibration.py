@@ -93,8 +93,9 @@ def carry(sim: SimConfig, size: int, n: int, steps: int = 30) -> float:
     return speed_over(batch, (1.0, 1.0), 0, steps, body="resources")
 
 
-def push(sim: SimConfig, size: int, n: int, line: bool = False, steps: int = 30) -> float:
-    """Speed (m/s) at which n robots abreast (or nose to tail) push a resource north, unattached."""
+def push(sim: SimConfig, size: int, n: int, line: bool = False, steps: int = 30, error: float = 0.0) -> float:
+    """Speed (m/s) at which n robots abreast (or nose to tail) push a resource north, unattached, each
+    heading ``error`` radians off north."""
     side = sim.resource_sides()[size]
     robots = []
     for i in range(n):
@@ -102,7 +103,7 @@ def push(sim: SimConfig, size: int, n: int, line: bool = False, steps: int = 30)
             x, y = 10.0, 12.0 - side / 2 - 0.152 - 0.302 * i
         else:
             x, y = 10.0 + (i - (n - 1) / 2) * 0.302, 12.0 - side / 2 - 0.152
-        robots.append([x, y, math.pi / 2])
+        robots.append([x, y, math.pi / 2 + error])
     batch = scene(robots, [[10.0, 12.0, 0.0]], sizes=(size,), sim=sim)
     drive(batch, (1.0, 1.0), steps)
     return float(np.hypot(*(batch.resources[0, 0, :2] - [10.0, 12.0]))) * sim.control_hz / steps

@@ -7,9 +7,8 @@ import pytest
 
 from neatm.sim import SimConfig
 
-from ._sim_scenes import drive, scene
+from ._sim_scenes import FAR, drive, push, scene
 
-FAR = [18.0, 18.0, 0.0]  # a task needs a resource: one out of the way
 PUSH_ONLY = SimConfig(guidance=False)
 
 
@@ -47,27 +46,12 @@ def test_arc_follows_differential_drive():
     assert heading == pytest.approx(2.5 * 1.3 - 0.08, abs=0.1)  # minus the spin-up
 
 
-def push(size: int, n: int, line: bool, error: float = 0.0):
-    """n robots pushing a resource of one size from below, abreast or nose to tail; its displacement."""
-    side = SimConfig().resource_sides()[size]
-    robots = []
-    for i in range(n):
-        if line:
-            x, y = 10.0, 12.0 - side / 2 - 0.152 - 0.302 * i
-        else:
-            x, y = 10.0 + (i - (n - 1) / 2) * 0.302, 12.0 - side / 2 - 0.152
-        robots.append([x, y, math.pi / 2 + error])
-    batch = scene(robots, [[10.0, 12.0, 0.0]], sizes=(size,), sim=PUSH_ONLY)
-    drive(batch, (1.0, 1.0), 30)
-    return np.hypot(*(batch.resources[0, 0, :2] - [10.0, 12.0]))
-
-
 CASES = [(size, n, line) for size in range(3) for n in range(1, 5) for line in (False, True)]
 
 
 @pytest.mark.parametrize("size, n, line", CASES)
 def test_one_two_three_rule(size, n, line):
-    moved = push(size, n, line)
+    moved = push(PUSH_ONLY, size, n, line) * 3  # metres in 3 s (30 control steps)
     if n >= size + 1:
         assert moved > 0.3, f"{n} robots should move a size-{size} resource"
     else:
@@ -76,7 +60,7 @@ def test_one_two_three_rule(size, n, line):
 
 @pytest.mark.parametrize("size, n, line", CASES)
 def test_rule_holds_with_15_degree_heading_error(size, n, line):
-    moved = push(size, n, line, error=math.radians(15))
+    moved = push(PUSH_ONLY, size, n, line, error=math.radians(15)) * 3  # metres in 3 s
     if n >= size + 1:
         assert moved > 0.3
     else:
