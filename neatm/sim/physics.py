@@ -104,31 +104,33 @@ def _place_boxes(rng: np.random.Generator, sim: SimConfig, sides: np.ndarray, n_
             x + w / 2 < b[0] or x - w / 2 > b[2] or y + h / 2 < b[1] or y - h / 2 > b[3] for b in boxes
         )
 
-    robots = np.zeros((n_robots, 3))
-    d = 2 * sim.robot_radius + gap
-    for i in range(n_robots):
+    def pose(what: str, width, turn_each_try: bool, margin: float = 0.5) -> tuple[float, float, float]:
+        """A free pose (x, y, angle) for a square box ``width(angle)`` wide, its centre at least ``margin``
+        widths from the walls; its box joins the placed ones. A robot keeps the heading drawn first
+        through its retries, a resource draws one each try (this order of draws fixes a seed's layout)."""
         angle = rng.uniform(-math.pi, math.pi)
-        for _ in range(_TRIES):
-            x, y = rng.uniform(d / 2, size - d / 2, 2)
-            if free(x, y, d, d):
-                break
-        else:
-            raise PlacementError(f"could not place robot {i} of {n_robots} without overlap")
-        boxes.append((x - d / 2, y - d / 2, x + d / 2, y + d / 2))
-        robots[i] = x, y, angle
+        for attempt in range(_TRIES):
+            if turn_each_try and attempt:
+                angle = rng.uniform(-math.pi, math.pi)
+            w = width(angle)
+            x, y = rng.uniform(margin * w, size - margin * w, 2)
+            if free(x, y, w, w):
+                boxes.append((x - w / 2, y - w / 2, x + w / 2, y + w / 2))
+                return x, y, angle
+        raise PlacementError(f"could not place {what} without overlap")
+
+    d = 2 * sim.robot_radius + gap
+    robots = np.zeros((n_robots, 3))
+    for i in range(n_robots):
+        robots[i] = pose(f"robot {i} of {n_robots}", lambda _: d, False)
     resources = np.zeros((len(sides), 3))
     for i in reversed(range(len(sides))):  # the task lists them large first
-        for _ in range(_TRIES):
-            angle = rng.uniform(-math.pi, math.pi)
-            w = sides[i] * (abs(math.sin(angle)) + abs(math.cos(angle))) + gap
-            margin = w if sim.placement_wall_quirk else w / 2
-            x, y = rng.uniform(margin, size - margin, 2)
-            if free(x, y, w, w):
-                break
-        else:
-            raise PlacementError(f"could not place resource {i} of {len(sides)} without overlap")
-        boxes.append((x - w / 2, y - w / 2, x + w / 2, y + w / 2))
-        resources[i] = x, y, angle
+        resources[i] = pose(
+            f"resource {i} of {len(sides)}",
+            lambda angle, side=sides[i]: side * (abs(math.sin(angle)) + abs(math.cos(angle))) + gap,
+            True,
+            1.0 if sim.placement_wall_quirk else 0.5,
+        )
     return resources, robots
 
 
