@@ -40,28 +40,39 @@ CONFIGS = {
 }
 
 poses = st.tuples(st.floats(-1.8, 1.8), st.floats(-1.8, 1.8), st.floats(-math.pi, math.pi))
-
-
-@settings(max_examples=40, deadline=None)
-@given(
-    st.sampled_from(sorted(CONFIGS)),
+#: A scene's centre, its robots' and its resources' offsets from it (see ``scatter``).
+SCENES = (
     st.tuples(st.floats(0.4, 19.6), st.floats(0.4, 19.6)),
     st.lists(poses, min_size=2, max_size=7),
     st.lists(poses, min_size=1, max_size=5),
 )
-def test_kernel_matches_the_naive_reference(name, centre, robots, resources):
-    """Robots and resources scattered round a point (overlaps and walls included): every reading of every
-    robot equals the reference's, under today's fields, each preset and the mixed switches."""
-    sim = CONFIGS[name]
-    # A small spread per object keeps hypothesis's favourite zeros from stacking robots exactly (an apex
-    # exactly on another robot's rim is a measure-zero tie that the two sides may break differently).
+
+
+def scatter(centre, robots, resources):
+    """Robots and resources (offsets from ``centre``) placed round it, kept in the arena: (robots,
+    squares, sizes) for ``scene``. A small spread per object keeps hypothesis's favourite zeros from
+    stacking robots exactly (an apex exactly on another robot's rim is a measure-zero tie that the two
+    sides may break differently)."""
     c = np.array([*centre, 0.0])
     spread = np.array([0.0131, 0.0077, 0.0])
     robots = np.array(robots) + c + spread * np.arange(len(robots))[:, None]
     robots = np.clip(robots, [0.16, 0.16, -math.pi], [19.84, 19.84, math.pi])
     squares = np.clip(np.array(resources) + c - spread * np.arange(len(resources))[:, None], 0.3, 19.7)
     sizes = sorted(((i % 3) for i in range(len(squares))), reverse=True)
-    batch = scene(robots.tolist(), squares.tolist(), sizes=sizes, sim=sim, morphology=WIDE)
+    return robots.tolist(), squares.tolist(), sizes
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.sampled_from(sorted(CONFIGS)),
+    *SCENES,
+)
+def test_kernel_matches_the_naive_reference(name, centre, robots, resources):
+    """Robots and resources scattered round a point (overlaps and walls included): every reading of every
+    robot equals the reference's, under today's fields, each preset and the mixed switches."""
+    sim = CONFIGS[name]
+    robots, squares, sizes = scatter(centre, robots, resources)
+    batch = scene(robots, squares, sizes=sizes, sim=sim, morphology=WIDE)
     kernel = batch.observe()[0]
     naive.isolate_robots(batch.worlds[0])
     reference = naive.pymunk_observe(batch.worlds[0].space, batch.robots[0], WIDE, sim)
@@ -78,9 +89,7 @@ STALE = {
 @settings(max_examples=20, deadline=None)
 @given(
     st.sampled_from(sorted(STALE)),
-    st.tuples(st.floats(0.4, 19.6), st.floats(0.4, 19.6)),
-    st.lists(poses, min_size=2, max_size=7),
-    st.lists(poses, min_size=1, max_size=5),
+    *SCENES,
     st.integers(0, 2**32 - 1),
 )
 def test_stale_contacts_match_the_naive_reference(name, centre, robots, resources, seed):
@@ -88,14 +97,7 @@ def test_stale_contacts_match_the_naive_reference(name, centre, robots, resource
     here by the kernel and by the reference reading the world as it was (an unstepped copy)."""
     sim = STALE[name]
     assert sim.stale_contacts
-    c = np.array([*centre, 0.0])
-    spread = np.array([0.0131, 0.0077, 0.0])
-    robots = np.array(robots) + c + spread * np.arange(len(robots))[:, None]
-    robots = np.clip(robots, [0.16, 0.16, -math.pi], [19.84, 19.84, math.pi]).tolist()
-    squares = np.clip(
-        np.array(resources) + c - spread * np.arange(len(resources))[:, None], 0.3, 19.7
-    ).tolist()
-    sizes = sorted(((i % 3) for i in range(len(squares))), reverse=True)
+    robots, squares, sizes = scatter(centre, robots, resources)
     batch = scene(robots, squares, sizes=sizes, sim=sim, morphology=WIDE)
     before = scene(robots, squares, sizes=sizes, sim=sim, morphology=WIDE)
     batch.act(np.random.default_rng(seed).uniform(-1, 1, (1, len(robots), 2)))
