@@ -97,6 +97,14 @@ class TrainConfig:
     def __post_init__(self) -> None:
         if self.method not in METHODS:
             raise ValueError(f"method must be one of {METHODS}, got {self.method!r}")
+        # NEAT-M starts from morphology.name (conf/method/neatm.yaml copies it to morph.start_morphology):
+        # an override of the copy alone would be recorded but not run.
+        if self.method == "neatm" and self.morph.start_morphology != self.morphology.name:
+            raise ValueError(
+                f"morph.start_morphology={self.morph.start_morphology} differs from morphology.name="
+                f"{self.morphology.name}: choose NEAT-M's start morphology with morphology=<name> "
+                "(or morphology=file morphology.name=<file>)"
+            )
         check_number("seed", self.seed, low=0, integer=True)
         check_number("generations", self.generations, low=1, integer=True)
         if self.stop_fitness is not None:

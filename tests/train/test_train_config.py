@@ -62,6 +62,20 @@ def test_morphology_choice():
     assert config.morphology.name == "m.json"
 
 
+def test_start_morphology_is_chosen_with_morphology_only():
+    """morph.start_morphology copies morphology.name for NEAT-M: overriding the copy alone is refused."""
+    with pytest.raises(
+        ConfigError,
+        match=r"^invalid configuration: morph.start_morphology=khepera differs "
+        r"from morphology.name=minimal: choose NEAT-M's start morphology with morphology=",
+    ):
+        train_config("+experiment=exp1", "method=neatm", "morph.start_morphology=khepera")
+    agreed = train_config(
+        "+experiment=exp1", "method=neatm", "morphology=khepera", "morph.start_morphology=khepera"
+    )
+    assert agreed == train_config("+experiment=exp1", "method=neatm", "morphology=khepera")
+
+
 @pytest.mark.parametrize(
     ("override", "message"),
     [
