@@ -33,10 +33,20 @@ ARTIFACTS = {
 }
 
 
-def _cli(*args: str, cwd: Path, **kwargs) -> subprocess.Popen:
+#: How long a run may take before a test gives up on it: a guard against a hung run, never a measure (a
+#: tiny run takes seconds alone, minutes on a loaded 2-core CI machine).
+HUNG = 900
+
+
+def _cli(*args: str, cwd: Path, hold: int | None = None, **kwargs) -> subprocess.Popen:
+    """``python -m neatm.train args`` in ``cwd``; with ``hold``, one that waits for a signal once that
+    many generations are recorded (tests/train/_held_cli.py), so a signal always finds it running."""
     env = {k: v for k, v in os.environ.items() if k != "MLFLOW_TRACKING_URI"}
+    command = (
+        ["-m", "neatm.train"] if hold is None else [str(Path(__file__).with_name("_held_cli.py")), str(hold)]
+    )
     return subprocess.Popen(
-        [sys.executable, "-m", "neatm.train", *args],
+        [sys.executable, *command, *args],
         cwd=cwd,
         env=env,
         stdout=subprocess.PIPE,
@@ -62,7 +72,7 @@ def _generation_done(checkpoint: Path) -> int:
 
 def _wait_for_generations(process: subprocess.Popen, checkpoint: Path, n: int) -> None:
     """Until the run's checkpoint records ``n`` generations done (the run still going)."""
-    deadline = time.monotonic() + 300
+    deadline = time.monotonic() + HUNG
     while _generation_done(checkpoint) < n:
         assert process.poll() is None, process.communicate()[0]
         assert time.monotonic() < deadline, "the run made no progress"
@@ -70,7 +80,7 @@ def _wait_for_generations(process: subprocess.Popen, checkpoint: Path, n: int) -
 
 
 def test_killed_run_resumes_from_its_mlflow_run_id(tmp_path, uninterrupted):
-    first = _cli(*RUN, "hydra.run.dir=first", cwd=tmp_path)
+    first = _cli(*RUN, "hydra.run.dir=first", cwd=tmp_path, hold=3)  # of 4: it cannot finish before the kill
     checkpoint = tmp_path / "first" / "checkpoint.json"
     _wait_for_generations(first, checkpoint, 2)
     first.send_signal(signal.SIGKILL)
@@ -81,7 +91,7 @@ def test_killed_run_resumes_from_its_mlflow_run_id(tmp_path, uninterrupted):
 
     # The default store is ./mlflow.db beside the run; resume needs only the run id.
     second = _cli(f"resume={killed['run_id']}", "evaluator=serial", "hydra.run.dir=second", cwd=tmp_path)
-    out = second.communicate(timeout=300)[0]
+    out = second.communicate(timeout=HUNG)[0]
     assert second.returncode == 0, out
     # The run id's checkpoint is MLflow's copy: the kill may have come between writing the local file
     # and copying it, so the resume may redo the last generation (whose metrics were not logged yet).
@@ -167,11 +177,11 @@ def test_a_new_run_must_name_its_experiment():
 
 
 def test_sigterm_stops_the_run_and_marks_it_killed(tmp_path):
-    run = _cli(*RUN, "hydra.run.dir=term", cwd=tmp_path)
+    run = _cli(*RUN, "hydra.run.dir=term", cwd=tmp_path, hold=3)  # of 4: it cannot finish before the signal
     checkpoint = tmp_path / "term" / "checkpoint.json"
     _wait_for_generations(run, checkpoint, 1)
     run.send_signal(signal.SIGTERM)
-    run.communicate(timeout=120)
+    run.communicate(timeout=HUNG)
     assert run.returncode != 0
     run_id = json.loads(checkpoint.read_text())["run_id"]
     # A scheduler's SIGTERM must not leave the run RUNNING for ever in the store.
