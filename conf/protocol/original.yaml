@@ -1,5 +1,5 @@
 # @package _global_
-# As the report's runs did it (its Java code, quirks included; original-implementation.md sections in
+# As the report's runs did it (its Java code, quirks included; the facts sheet's sections in
 # brackets). What differs between its NEAT and NEAT-M genomes is in conf/protocol_method/.
 protocol: original
 neat:

@@ -2,7 +2,7 @@
 
 Scripted one-world scenes (given start poses), the measurements the calibration tests check (top speed
 by heading, turning, how many robots move a resource) and a table of them for ``world=report`` and
-``world=original`` beside the facts sheet's figures (original-implementation.md, sections (a)-(b)). The
+``world=original`` beside the facts sheet's figures (sections (a)-(b)). The
 original's figures are given with the fixed update order, as the facts sheet emulated it, and with
 MASON's shuffled order, the preset's. A second table gives the sensors' figures (section (c)), read at
 the scenes' start.

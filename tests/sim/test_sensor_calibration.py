@@ -1,5 +1,5 @@
 """Sensor calibration of the two worlds, conf/world/report.yaml and conf/world/original.yaml, against the
-figures of the facts sheet (shared/reference/original-implementation.md, section (c) "Sensors").
+figures of the facts sheet (section (c) "Sensors").
 
 Both presets share the original's ranges, fields of view and response curves; they differ in the field
 shape (the report's exact cones, the original's triangles) and in how objects in a field are measured

@@ -1,4 +1,4 @@
-"""Calibration of world=original against the figures of the facts sheet (original-implementation.md).
+"""Calibration of world=original against the figures of the facts sheet.
 
 The facts sheet's figures are emulations of the original without MASON's shuffled update order, so each
 is checked with ``shuffled_order=False``; what the shuffled order (the preset's) changes is shown beside.
