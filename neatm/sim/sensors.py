@@ -489,7 +489,11 @@ def sense(
                 for k in range(4):
                     if original_walls or stale:
                         # Which walls are in the field is decided for the walls themselves, the arena's
-                        # sides, as the original's fixtures are; then each is measured now.
+                        # sides, as the original's fixtures are; then each is measured now. A wall whose
+                        # line is beyond the range from the apex is not (the field lies within the range).
+                        wall = _WALL_NORMALS[k]
+                        if abs(wall[2] * arena - wall[0] * ax - wall[1] * ay) > rng * (1.0 + 1e-9):
+                            continue
                         if not _wall_in_field(ax, ay, dx, dy, n1x, n1y, n2x, n2y, rng, far, k, arena):
                             continue
                         if original_walls:
