@@ -26,7 +26,9 @@ from .cluster_helpers import TINY, environment, neatm_train
 pytestmark = [pytest.mark.slow, pytest.mark.ray]
 pytest.importorskip("ray")
 
-RUN = ["+experiment=exp1", "method=neatm", "seed=2", *TINY, "replay.enabled=false"]
+# Seed 0 collects something at this scale in world=report (30 Hz physics), so the equality below is not
+# between two runs that scored nothing.
+RUN = ["+experiment=exp1", "method=neatm", "seed=0", *TINY, "replay.enabled=false"]
 
 
 def _free_port() -> int:
