@@ -330,9 +330,9 @@ class WorldBatch:
             n = self.n_robots
             g[:, :n, :2], g[:, :n, 2] = self._velocity, self._spin
         g[:, n:] = self.resources[..., 3:6]
-        decay = self.worlds[0].space.damping ** self._physics_dt
         ground_states(
-            g, decay, self.sim.static_speed, self.sim.static_spin, self._done, self._kinetic, self._changed
+            g, self._decay, self.sim.static_speed, self.sim.static_spin, self._done, self._kinetic,
+            self._changed,
         )
         self._physics.set_friction(self._changed, self._kinetic, self._friction_limits)
 
