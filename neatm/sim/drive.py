@@ -166,3 +166,87 @@ def ground_states(
             if moving != kinetic[w, k]:
                 kinetic[w, k] = moving
                 changed[w, k] = True
+
+
+@njit(cache=True)
+def drive_step(
+    robots,  # (W, R, 6) x, y, heading, vx, vy, spin
+    resources,  # (W, M, 6) the same of the resources
+    commands,  # (W, R, 2) the controller's left, right in [-1, 1]
+    attached,  # (W, R) resource index or -1
+    done,  # (W,) bool
+    steering,  # TURN_TO_TARGET or QUADRANT
+    gain,
+    target_heading,
+    draws,  # (W, B, R) each world's update-order numbers, a block of steps; (0, 0, 0): no shuffled order
+    k,  # this step's row of the block
+    acts,  # (W, R) int, in/out: how often each robot acts before the next physics step
+    after,  # (W, R) int, in/out: whether it acted after the last one
+    kinematic,  # the kinematic drive, else the force drive
+    max_speed,
+    axle,
+    period,  # control period, s
+    mass,
+    inertia,
+    full,
+    half_axle,
+    ramp_start,
+    world_x,
+    damping,
+    cap,
+    spin_cut,
+    force_scale,  # force drive: velocity change -> the force that makes it in one physics step
+    torque_scale,  # ... spin change -> torque
+    switching,  # ground friction switches between static and kinetic limits
+    decay,
+    static_speed,
+    static_spin,
+    wheels,  # work (W, R, 2)
+    new_velocity,  # work (W, R, 2)
+    new_spin,  # work (W, R)
+    velocity,  # out (W, R, 2): the control bodies' velocities (kinematic) or the robots' forces (force)
+    spin,  # out (W, R): their spins or torques
+    ground,  # work (W, N, 3): the ground-tied bodies' velocities as the step starts (robots first, force)
+    kinetic,  # (W, N) bool, in/out (ground_states)
+    changed,  # out (W, N) bool
+):
+    """A control step's drive phase for every live world: the heuristic's wheel commands, the update
+    order, the drive law and the ground-friction decision for the next physics step."""
+    wheel_commands(robots, commands, attached, done, steering, gain, target_heading, wheels)
+    n_worlds, n_robots = robots.shape[0], robots.shape[1]
+    if draws.shape[0] > 0:
+        for w in range(n_worlds):
+            if done[w]:
+                continue
+            for r in range(n_robots):
+                before = 1 if draws[w, k, r] < 0.5 else 0
+                acts[w, r] = after[w, r] + before
+                after[w, r] = 1 - before
+    if kinematic:
+        kinematic_drive(robots, wheels, done, max_speed, axle, period, new_velocity, new_spin)
+        for w in range(n_worlds):
+            for r in range(n_robots):
+                if acts[w, r] > 0:  # a robot that did not act keeps its control body's motion
+                    velocity[w, r, 0], velocity[w, r, 1] = new_velocity[w, r, 0], new_velocity[w, r, 1]
+                    spin[w, r] = new_spin[w, r]
+    else:
+        force_drive(
+            robots, wheels, acts, done, mass, inertia, full, half_axle, ramp_start, max_speed, world_x,
+            damping, cap, spin_cut, period, new_velocity, new_spin,
+        )  # fmt: skip
+        for w in range(n_worlds):
+            for r in range(n_robots):
+                velocity[w, r, 0] = new_velocity[w, r, 0] * force_scale
+                velocity[w, r, 1] = new_velocity[w, r, 1] * force_scale
+                spin[w, r] = new_spin[w, r] * torque_scale
+    if not switching:
+        return
+    first = 0 if kinematic else n_robots  # the force drive's robots come first, with what the drive set
+    for w in range(n_worlds):
+        for r in range(first):
+            ground[w, r, 0], ground[w, r, 1] = velocity[w, r, 0], velocity[w, r, 1]
+            ground[w, r, 2] = spin[w, r]
+        for m in range(resources.shape[1]):
+            for c in range(3):
+                ground[w, first + m, c] = resources[w, m, 3 + c]
+    ground_states(ground, decay, static_speed, static_spin, done, kinetic, changed)

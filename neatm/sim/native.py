@@ -65,6 +65,9 @@ if (
 
 #: The three record sets a world exchanges with pymunk: its state (read), velocities and forces (written).
 _STATE, _VELOCITY, _FORCE = 0, 1, 2
+#: No friction switches (``advance``), no poses kept (``state``).
+_NO_SWITCH = np.zeros((0, 0), dtype=bool)
+_NO_POSES = np.zeros((0, 0, 3))
 
 
 def _address(cdata) -> int:
@@ -104,12 +107,15 @@ class NativeWorlds:
         self._data_addresses = np.array(
             [[self._data[kind, w].ctypes.data for w in range(n_worlds)] for kind in range(3)], dtype=np.uint64
         )
-        # The ground-friction joints (``World.ground``) whose force limits set_friction switches.
+        # The ground-friction joints (``World.ground``) whose force limits advance switches.
         self.pivots = np.zeros((n_worlds, len(worlds[0].ground)), dtype=np.uint64)
         self.gears = np.zeros_like(self.pivots)
         for w, world in enumerate(worlds):
             for k, (pivot, gear) in enumerate(world.ground):
                 self.pivots[w, k], self.gears[w, k] = _address(pivot._constraint), _address(gear._constraint)
+        self.friction_limits = worlds[0].friction_limits
+        #: Per world, whether the last ``state`` found a value that is not finite.
+        self.non_finite = np.zeros(n_worlds, dtype=bool)
         self._clock = np.zeros(2, dtype=np.int64)
         self.read(np.arange(n_worlds))
         if np.any(self._counts[_STATE, :, 0] != rows * _STRIDE) or np.any(
@@ -122,7 +128,7 @@ class NativeWorlds:
         _advance(
             self.spaces, _ITERATORS, worlds, self._counts, self._data_addresses, self.records,
             self.velocities, self.forces, np.zeros((0, 0, 2)), np.zeros((0, 0)), 0, 0, np.inf, False, False,
-            0, 0.0, self._clock,
+            0, 0.0, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears, self.friction_limits, self._clock,
         )  # fmt: skip
 
     def advance(
@@ -135,30 +141,36 @@ class NativeWorlds:
         spin_cap: float,
         substeps: int,
         dt: float,
+        changed: np.ndarray | None = None,
+        kinetic: np.ndarray | None = None,
     ) -> float:
-        """One control step of ``worlds``: write the drive, take ``substeps`` physics steps, read back.
+        """One control step of ``worlds``: switch the ground friction, write the drive, take ``substeps``
+        physics steps, read back.
 
         ``drive`` (W, R, 2) and ``spin`` (W, R) go into the rows from ``driven`` on: as forces and torques
         with ``force`` (the robots' rows; pymunk clears them after each step), else as velocities (the
         control bodies' rows). Every other body gets back the velocity ``read`` found, its spin capped at
         ``spin_cap``; with ``force`` velocities are written only in a world where a spin exceeds the cap.
+        With ``changed``, ground-tied body k of world w first gets its kinetic (``kinetic[w, k]``) or
+        static limits (``World.friction_limits``) wherever ``changed[w, k]``.
         Returns the seconds spent in the physics steps themselves.
         """
         write_velocity = not force or np.isfinite(spin_cap)
+        if changed is None:
+            changed = kinetic = _NO_SWITCH
         return _advance(
             self.spaces, _ITERATORS, worlds, self._counts, self._data_addresses, self.records,
             self.velocities, self.forces, drive, spin, driven, drive.shape[1], spin_cap, write_velocity,
-            force, substeps, dt, self._clock,
+            force, substeps, dt, changed, kinetic, self.pivots, self.gears, self.friction_limits, self._clock,
         )  # fmt: skip
 
-    def state(self, worlds: np.ndarray, out: np.ndarray) -> None:
-        """x, y, angle, vx, vy, spin of the first ``out.shape[1]`` bodies (robots, then resources)."""
-        _gather(worlds, self.records, STATE_COLUMNS, out)
-
-    def set_friction(self, changed: np.ndarray, kinetic: np.ndarray, limits: np.ndarray) -> None:
-        """Ground-tied body k of world w to its kinetic (``kinetic[w, k]``) or static limits
-        (``limits`` (bodies, static/kinetic, force/torque)) wherever ``changed[w, k]``."""
-        _switch(changed, kinetic, self.pivots, self.gears, limits)
+    def state(self, worlds: np.ndarray, out: np.ndarray, poses: np.ndarray | None = None) -> int:
+        """x, y, angle, vx, vy, spin of the first ``out.shape[1]`` bodies (robots, then resources) into
+        ``out``; with ``poses`` (W, bodies, 3), out's poses are first copied there. A value that is not
+        finite is set to 0 and its world marked in ``non_finite``; returns how many worlds were."""
+        return _gather(
+            worlds, self.records, STATE_COLUMNS, out, _NO_POSES if poses is None else poses, self.non_finite
+        )
 
 
 @njit(cache=True)
@@ -170,11 +182,17 @@ def _now(clock) -> float:
 @njit(cache=True)
 def _advance(
     spaces, iterators, worlds, counts, data, records, velocities, forces, drive, spin, driven, n_driven,
-    spin_cap, write_velocity, force, substeps, dt, clock,
+    spin_cap, write_velocity, force, substeps, dt, changed, kinetic, pivots, gears, limits, clock,
 ):  # fmt: skip
     physics = 0.0
     rows = velocities.shape[1] - 2
     for w in worlds:
+        if changed.shape[0] > 0:
+            for k in range(changed.shape[1]):
+                if changed[w, k]:
+                    moving = 1 if kinetic[w, k] else 0
+                    _set_max_force(pivots[w, k], limits[k, moving, 0])
+                    _set_max_force(gears[w, k], limits[k, moving, 1])
         if force:
             for r in range(n_driven):
                 forces[w, driven + r, 0] = drive[w, r, 0]
@@ -214,18 +232,20 @@ def _advance(
 
 
 @njit(cache=True)
-def _gather(worlds, records, columns, out):
+def _gather(worlds, records, columns, out, poses, non_finite):
+    bad = 0
     for w in worlds:
+        if poses.shape[0] > 0:
+            for b in range(out.shape[1]):
+                for c in range(3):
+                    poses[w, b, c] = out[w, b, c]
+        finite = True
         for b in range(out.shape[1]):
             for c in range(out.shape[2]):
-                out[w, b, c] = records[w, b, columns[c]]
-
-
-@njit(cache=True)
-def _switch(changed, kinetic, pivots, gears, limits):
-    for w in range(changed.shape[0]):
-        for k in range(changed.shape[1]):
-            if changed[w, k]:
-                moving = 1 if kinetic[w, k] else 0
-                _set_max_force(pivots[w, k], limits[k, moving, 0])
-                _set_max_force(gears[w, k], limits[k, moving, 1])
+                value = records[w, b, columns[c]]
+                if not np.isfinite(value):
+                    finite, value = False, 0.0
+                out[w, b, c] = value
+        non_finite[w] = not finite
+        bad += not finite
+    return bad

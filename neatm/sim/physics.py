@@ -4,7 +4,7 @@ Seen from above there is no gravity. Ground friction is the pivot/gear idiom of 
 ARGoS's 2D engine): a body is tied to the static body by a PivotJoint and a GearJoint with ``max_bias`` 0
 and ``max_force`` the Coulomb limit, which gives exact static friction and kinetic friction above it; where
 static and kinetic limits differ (the original's TopDownFrictionJoint) the limits are switched between
-control steps (``NativeWorlds.set_friction``). With the kinematic drive each robot is tied the same way to a
+control steps (``NativeWorlds.advance``). With the kinematic drive each robot is tied the same way to a
 kinematic control body whose velocity the drive sets once per control step (the joints' limits are the
 wheels' force and torque); with the force drive the drive sets the robot's own velocity (its impulses and
 the wheels' force over the step) and the robot has its own ground friction. State goes in and out through
@@ -255,7 +255,7 @@ class World:
         ):
             material(pymunk.Segment(space.static_body, a, b, t), WALL, sim.wall_friction)
 
-        # Every body starts static: its static limits hold until it moves (set_friction).
+        # Every body starts static: its static limits hold until it moves (NativeWorlds.advance).
         k = sim.static_friction_scale
         limits = [[[fs * k, ts * k], [fk, tk]] for _, fs, fk, ts, tk in ground]
         self.friction_limits = np.array(limits).reshape(-1, 2, 2)  # (bodies, static/kinetic, force/torque)

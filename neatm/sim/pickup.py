@@ -68,8 +68,10 @@ def pickups(
     reach,  # largest distance of the robot's centre from its slot
     out,  # (W, R, 3) int: resource to attach (or -1), side, slot (-1 the side's middle)
 ):
+    """Returns how many robots pick something up."""
     quarter = math.pi / 2
     field_bound = math.sqrt(depth * depth + width * width) / 2 + skin
+    picked = 0
     for w in range(robots.shape[0]):
         for r in range(robots.shape[1]):
             out[w, r, 0] = -1
@@ -128,3 +130,5 @@ def pickups(
                 taken[w, m, slot] = True
             holders[w, m] += 1
             out[w, r, 0], out[w, r, 1], out[w, r, 2] = m, side, slot
+            picked += 1
+    return picked

@@ -1,10 +1,11 @@
 """A lock-step batch of foraging worlds: observe, act, step, results.
 
-Every world has its own morphology and seed; all share one task and one physics configuration. The
-sensors, the pickup field and the drive law (with the guidance heuristic) run in compiled kernels over
-all robots of all worlds at once, the bookkeeping in numpy; Python loops only over worlds (one pymunk
-space each, its state read and written in bulk) and over rare events (a pickup, a collection).
-Finished worlds drop out of the work.
+Every world has its own morphology and seed; all share one task and one physics configuration. A
+control step is a few compiled calls over all robots of all worlds at once: the drive phase (guidance
+heuristic, update order, drive law, ground-friction decision; ``drive.drive_step``), the physics with the
+bulk state transfer (``native``), the bookkeeping (collected, pushed out, done; ``_tally`` here) and the
+pickup test (``pickup.pickups``). Python handles only the rare events they report (a joint to make or to
+remove, a world whose state is not finite). Finished worlds drop out of the work.
 """
 
 from __future__ import annotations
@@ -15,9 +16,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from .config import Drive, SimConfig, Steering, TaskConfig
-from .drive import QUADRANT, TURN_TO_TARGET, force_drive, ground_states, kinematic_drive, wheel_commands
+from .drive import QUADRANT, TURN_TO_TARGET, drive_step
 from .episode import EpisodeResult
 from .morphology import Morphology
 from .native import NativeWorlds
@@ -147,7 +149,7 @@ class WorldBatch:
         self._order_draws = np.zeros((n_worlds, _ORDER_BLOCK, n_robots) if sim.shuffled_order else (0, 0, 0))
         self._pickup = np.full((n_worlds, n_robots, 3), -1, dtype=np.int64)
         # Ground friction that switches between static and kinetic limits (the original's joint).
-        limits = self._friction_limits = self.worlds[0].friction_limits
+        limits = self.worlds[0].friction_limits
         self._switching = bool(np.any(limits[:, 0] != limits[:, 1]))
         self._kinetic = np.zeros((n_worlds, len(limits)), dtype=bool)
         self._changed = np.zeros_like(self._kinetic)
@@ -163,6 +165,10 @@ class WorldBatch:
         self.collected_by = np.zeros((n_worlds, n_res), dtype=np.int64)
         self.steps = np.zeros(n_worlds, dtype=np.int64)
         self._done = np.zeros(n_worlds, dtype=bool)
+        # What a step's bookkeeping leaves the pickup test, and the joints it releases (world, robot, res).
+        self._active = np.zeros(n_worlds, dtype=bool)
+        self._available = np.zeros((n_worlds, n_res), dtype=bool)
+        self._releases = np.zeros((n_worlds * n_robots, 3), dtype=np.int64)
         self.failures: list[str | None] = [None] * n_worlds
         self.timings = {"physics": 0.0, "sensing": 0.0, "control": 0.0}
         self._control_dt = 1.0 / sim.control_hz
@@ -172,6 +178,13 @@ class WorldBatch:
         # (kinematic; they follow the robots and resources), every body's spin capped (JBox2D's cap).
         self._driven_row = 0 if sim.drive is Drive.force else n_robots + n_res
         self._spin_cap = math.inf if sim.max_rotation is None else sim.max_rotation * sim.physics_hz
+        # pymunk moves a body with the velocity it has before the step, then adds force / m x dt and
+        # damps, then solves: so the force drive's change goes in as the force that makes it, as JBox2D
+        # adds it after its own position update (exact with one physics step per control step, the
+        # original's).
+        scale = self._decay / self._physics_dt
+        self._force_scale, self._torque_scale = sim.robot_mass * scale, sim.robot_inertia * scale
+        self._robots, self._resources = self._state[:, :n_robots], self._state[:, n_robots:]
 
     # ----------------------------------------------------------------- views of the state
     @property
@@ -209,9 +222,8 @@ class WorldBatch:
         commands = np.asarray(commands, dtype=np.float64)
         if commands.shape != self._commands.shape:
             raise ValueError(f"commands must have shape {self._commands.shape}, got {commands.shape}")
-        if not np.all(np.abs(commands) <= 1.0):  # also refuses NaN
+        if not _take_commands(commands, self._commands):
             raise ValueError("wheel commands must be finite and within [-1, 1]")
-        self._commands[:] = commands
 
     def step(self) -> None:
         """Advance every unfinished world by one control step."""
@@ -219,22 +231,43 @@ class WorldBatch:
         live = np.flatnonzero(~self._done)
         if len(live) == 0:
             return
-        self._drive(live)
-        if self._switching:
-            self._switch_friction(live)
-        sim = self.sim
-        physics = self._physics.advance(
-            live, self._velocity, self._spin, self._driven_row, sim.drive is Drive.force, self._spin_cap,
-            sim.substeps, self._physics_dt,
+        sim, task = self.sim, self.task
+        k = 0
+        if sim.shuffled_order:
+            # Every live world has taken as many steps; each world's stream is drawn a block at a time
+            # (the same numbers as one draw per step).
+            k = int(self.steps[live[0]]) % _ORDER_BLOCK
+            if k == 0:
+                for w in live:
+                    self._order_draws[w] = self._order_rngs[w].random((_ORDER_BLOCK, self.n_robots))
+        kinematic = sim.drive is Drive.kinematic
+        drive_step(
+            self._robots, self._resources, self._commands, self.attached, self._done,
+            QUADRANT if sim.steering is Steering.quadrant else TURN_TO_TARGET, sim.guidance_gain,
+            TARGET_HEADING, self._order_draws, k, self._acts, self._after, kinematic, sim.max_speed,
+            sim.axle_length, self._control_dt, sim.robot_mass, sim.robot_inertia, sim.drive_force / 2,
+            sim.axle_length / 2, sim.ramp_start, sim.ramp_world_x, sim.forward_damping,
+            sim.forward_damping_cap, sim.spin_cut, self._force_scale, self._torque_scale, self._switching,
+            self._decay, sim.static_speed, sim.static_spin, self._wheels, self._new_velocity,
+            self._new_spin, self._velocity, self._spin, self._ground_velocity, self._kinetic, self._changed,
         )  # fmt: skip
-        if sim.stale_contacts:
-            self._contacts[live] = self._state[live, :, :3]
-        self._physics.state(live, self._state)
-        self.steps[live] += 1
-        self._check_finite(live)
-        self._bookkeep()
-        self._pick_up()
-        self._done |= (self.steps >= self.task.max_steps) | np.all(self.status == COLLECTED, axis=1)
+        physics = self._physics.advance(
+            live, self._velocity, self._spin, self._driven_row, not kinematic, self._spin_cap,
+            sim.substeps, self._physics_dt, *((self._changed, self._kinetic) if self._switching else ()),
+        )  # fmt: skip
+        failed = self._physics.state(live, self._state, self._contacts if sim.stale_contacts else None)
+        released = _tally(
+            live, self._physics.non_finite, self._resources, self._half_sides, sim.target_depth,
+            task.max_steps, self.attached, self.status, self.collected_by, self.holders, self.sticky,
+            self._taken, self.steps, self._done, self._active, self._available, self._releases,
+        )  # fmt: skip
+        if failed:
+            for w in live[self._physics.non_finite[live]]:
+                self.failures[w] = f"non-finite physics state at control step {int(self.steps[w])}"
+        for w, r, m in self._releases[:released]:
+            self.worlds[w].release(int(r), int(m))
+        if sim.guidance:
+            self._pick_up()
         self.timings["physics"] += physics
         self.timings["control"] += time.perf_counter() - t0 - physics
 
@@ -274,109 +307,18 @@ class WorldBatch:
         )
 
     # ----------------------------------------------------------------- pieces of a step
-    def _drive(self, live: np.ndarray) -> None:
-        """The driven bodies' velocities for the next physics step, from the commands, the heuristic and
-        (shuffled order) how often each robot acts before it."""
-        sim, done = self.sim, self._done
-        steering = QUADRANT if sim.steering is Steering.quadrant else TURN_TO_TARGET
-        wheel_commands(
-            self.robots, self._commands, self.attached, done, steering, sim.guidance_gain, TARGET_HEADING,
-            self._wheels,
-        )  # fmt: skip
-        if sim.shuffled_order:
-            # Every live world has taken as many steps; each world's stream is drawn a block at a time
-            # (the same numbers as one draw per step), so the step itself is one array operation.
-            k = int(self.steps[live[0]]) % _ORDER_BLOCK
-            if k == 0:
-                for w in live:
-                    self._order_draws[w] = self._order_rngs[w].random((_ORDER_BLOCK, self.n_robots))
-            before = self._order_draws[live, k] < 0.5
-            self._acts[live] = self._after[live] + before
-            self._after[live] = ~before
-        velocity, spin = self._new_velocity, self._new_spin
-        if sim.drive is Drive.kinematic:
-            kinematic_drive(
-                self.robots,
-                self._wheels,
-                done,
-                sim.max_speed,
-                sim.axle_length,
-                self._control_dt,
-                velocity,
-                spin,
-            )
-            # A robot that did not act keeps its control body's motion.
-            acted = self._acts > 0
-            np.copyto(self._velocity, velocity, where=acted[..., None])
-            np.copyto(self._spin, spin, where=acted)
-            return
-        force_drive(
-            self.robots, self._wheels, self._acts, done, sim.robot_mass, sim.robot_inertia,
-            sim.drive_force / 2, sim.axle_length / 2, sim.ramp_start, sim.max_speed, sim.ramp_world_x,
-            sim.forward_damping, sim.forward_damping_cap, sim.spin_cut, self._control_dt, velocity, spin,
-        )  # fmt: skip
-        # pymunk moves a body with the velocity it has before the step, then adds force / m x dt and
-        # damps, then solves: so the change goes in as the force that makes it, as JBox2D adds it after
-        # its own position update (exact with one physics step per control step, the original's).
-        scale = self._decay / self._physics_dt
-        np.multiply(velocity, sim.robot_mass * scale, out=self._velocity)
-        np.multiply(spin, sim.robot_inertia * scale, out=self._spin)
-
-    def _switch_friction(self, live: np.ndarray) -> None:
-        """Static or kinetic ground friction for the next step, from each body's velocity as it starts."""
-        g = self._ground_velocity
-        n = 0
-        if self.sim.drive is Drive.force:  # the robots come first, with the drive's velocity
-            n = self.n_robots
-            g[:, :n, :2], g[:, :n, 2] = self._velocity, self._spin
-        g[:, n:] = self.resources[..., 3:6]
-        ground_states(
-            g, self._decay, self.sim.static_speed, self.sim.static_spin, self._done, self._kinetic,
-            self._changed,
-        )
-        self._physics.set_friction(self._changed, self._kinetic, self._friction_limits)
-
-    def _check_finite(self, live: np.ndarray) -> None:
-        bad = live[~np.isfinite(self._state[live]).all(axis=(1, 2))]
-        for w in bad:
-            self.failures[w] = f"non-finite physics state at control step {int(self.steps[w])}"
-            self._done[w] = True
-            self._state[w] = np.nan_to_num(self._state[w], nan=0.0, posinf=0.0, neginf=0.0)
-
-    def _bookkeep(self) -> None:
-        """Collected when wholly inside the target area, uncollected once any part leaves (4.1.1)."""
-        res = self.resources
-        reach = self._half_sides * (np.abs(np.cos(res[..., 2])) + np.abs(np.sin(res[..., 2])))
-        # The wall bounds the target area's other sides; only its inner edge can be crossed.
-        inside = res[..., 1] + reach <= self.sim.target_depth
-        live = ~self._done[:, None]
-        left = live & (self.status == COLLECTED) & ~inside
-        self.status[left] = PUSHED_OUT
-        arrived = live & (self.status != COLLECTED) & inside
-        if not arrived.any():
-            return
-        for w, m in zip(*np.nonzero(arrived), strict=True):
-            holders = np.flatnonzero(self.attached[w] == m)
-            self.collected_by[w, m] = len(holders)
-            for r in holders:
-                self.worlds[w].release(int(r), int(m))
-            self.attached[w, holders] = -1
-        self.status[arrived] = COLLECTED
-        self.holders[arrived] = 0
-        self.sticky[arrived] = -1
-        self._taken[arrived] = False
-
     def _pick_up(self) -> None:
+        """The pickup heuristic's test after the bookkeeping; the joints of its pickups."""
         sim = self.sim
-        if not sim.guidance:
-            return
         offset = sim.robot_radius + sim.pickup_depth / 2 if sim.pickup_in_front else 0.0
-        pickups(
-            self.robots, self.resources, self._half_sides, self._slots, self.attached,
-            self.status != COLLECTED, ~self._done, self.holders, self.sticky, self._taken, sim.robot_radius,
-            sim.pickup_depth, sim.pickup_width, offset, sim.pickup_skin, sim.pickup_alignment,
-            sim.sticky_side, sim.anchor_reach, self._pickup,
+        picked = pickups(
+            self._robots, self._resources, self._half_sides, self._slots, self.attached, self._available,
+            self._active, self.holders, self.sticky, self._taken, sim.robot_radius, sim.pickup_depth,
+            sim.pickup_width, offset, sim.pickup_skin, sim.pickup_alignment, sim.sticky_side,
+            sim.anchor_reach, self._pickup,
         )  # fmt: skip
+        if not picked:
+            return
         moved = set()
         for w, r in zip(*np.nonzero(self._pickup[..., 0] >= 0), strict=True):
             self._join(int(w), int(r), *(int(v) for v in self._pickup[w, r]))
@@ -407,3 +349,76 @@ class WorldBatch:
         """A weld snaps the robot square: observe() must see where it is now."""
         self._physics.read(np.array([w]))
         self._physics.state(np.array([w]), self._state)
+
+
+@njit(cache=True)
+def _take_commands(commands, out):
+    """Copies ``commands`` into ``out`` when every one lies in [-1, 1] (NaN does not); else False and
+    ``out`` untouched."""
+    for w in range(commands.shape[0]):
+        for r in range(commands.shape[1]):
+            for c in range(commands.shape[2]):
+                if not abs(commands[w, r, c]) <= 1.0:
+                    return False
+    out[:] = commands
+    return True
+
+
+@njit(cache=True)
+def _tally(
+    live,  # (L,) the worlds stepped
+    non_finite,  # (W,) bool: the step left a value that is not finite (the world fails)
+    resources,  # (W, M, >=3)
+    half_sides,  # (M,)
+    target_depth,
+    max_steps,
+    attached,  # (W, R), in/out
+    status,  # (W, M), in/out
+    collected_by,  # (W, M), in/out
+    holders,  # (W, M), in/out
+    sticky,  # (W, M), in/out
+    taken,  # (W, M, slots), in/out
+    steps,  # (W,), in/out
+    done,  # (W,), in/out
+    active,  # out (W,): still running when the pickup test comes
+    available,  # out (W, M): may be picked up (not collected)
+    releases,  # out (W * R, 3): world, robot, resource of each joint to remove, in order
+):
+    """The step's bookkeeping after the physics: steps, failures, collected when wholly inside the
+    target area and uncollected once any part leaves (4.1.1; the wall bounds the area's other sides,
+    only its inner edge can be crossed), the holders of a collected resource released, then done.
+    Returns how many joints to remove."""
+    for w in live:
+        steps[w] += 1
+        if non_finite[w]:
+            done[w] = True
+    n = 0
+    for w in range(status.shape[0]):
+        active[w] = not done[w]
+        if done[w]:
+            continue
+        collected = 0
+        for m in range(status.shape[1]):
+            angle = resources[w, m, 2]
+            reach = half_sides[m] * (abs(math.cos(angle)) + abs(math.sin(angle)))
+            inside = resources[w, m, 1] + reach <= target_depth
+            if status[w, m] == COLLECTED and not inside:
+                status[w, m] = PUSHED_OUT
+            elif status[w, m] != COLLECTED and inside:
+                count = 0
+                for r in range(attached.shape[1]):
+                    if attached[w, r] == m:
+                        releases[n, 0], releases[n, 1], releases[n, 2] = w, r, m
+                        n += 1
+                        count += 1
+                        attached[w, r] = -1
+                collected_by[w, m] = count
+                status[w, m] = COLLECTED
+                holders[w, m] = 0
+                sticky[w, m] = -1
+                taken[w, m, :] = False
+            available[w, m] = status[w, m] != COLLECTED
+            collected += status[w, m] == COLLECTED
+        # The pickup test still runs for a world that finishes now (``active``).
+        done[w] = steps[w] >= max_steps or collected == status.shape[1]
+    return n
