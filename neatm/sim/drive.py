@@ -7,6 +7,7 @@ aimed along the chord of the step's arc (heading + w T / 2, speed * sinc(w T / 2
 its differential-drive arc without any per-physics-step work. ``force_drive`` (the original, facts sheet
 (a)): each wheel's force and the forward-damping impulse, as the change they make to the robot's velocity.
 ``ground_states`` decides which bodies are static for the next step (their static friction limits hold).
+``drive_step`` is a control step's whole drive phase over all worlds in one call, made of these.
 """
 
 from __future__ import annotations

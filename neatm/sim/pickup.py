@@ -46,6 +46,18 @@ def anchor(side, slot, n_slots, half):
     return along, -half
 
 
+@njit(cache=True, inline="always")
+def _near(x, y, centers, half_sides, bound):
+    """Whether a resource's centre may lie within the field test's distance bound (the field's bound
+    plus its offset from the robot's centre, and a micrometre against rounding): a cheap test of the
+    robot's centre that leaves out no pair the exact test would keep, and spares it the heading."""
+    for m in range(centers.shape[0]):
+        dx, dy = centers[m, 0] - x, centers[m, 1] - y
+        if dx * dx + dy * dy <= (half_sides[m] * 1.4143 + bound + 1e-6) ** 2:
+            return True
+    return False
+
+
 @njit(cache=True)
 def pickups(
     robots,  # (W, R, >=3)
@@ -78,6 +90,8 @@ def pickups(
             if not active[w] or attached[w, r] >= 0:
                 continue
             x, y, h = robots[w, r, 0], robots[w, r, 1], robots[w, r, 2]
+            if not _near(x, y, centers[w], half_sides, field_bound + offset):
+                continue
             ux, uy = math.cos(h), math.sin(h)
             fx, fy = x + offset * ux, y + offset * uy
             nearest, best = np.inf, -1

@@ -399,9 +399,14 @@ def _tally(
             continue
         collected = 0
         for m in range(status.shape[1]):
-            angle = resources[w, m, 2]
-            reach = half_sides[m] * (abs(math.cos(angle)) + abs(math.sin(angle)))
-            inside = resources[w, m, 1] + reach <= target_depth
+            y = resources[w, m, 1]
+            # |cos| + |sin| >= 1: a centre more than a half side beyond the edge is not inside, whatever
+            # the angle (the margin covers the rounding of the exact test), and needs no trigonometry.
+            inside = y + half_sides[m] * 0.999999 <= target_depth
+            if inside:
+                angle = resources[w, m, 2]
+                reach = half_sides[m] * (abs(math.cos(angle)) + abs(math.sin(angle)))
+                inside = y + reach <= target_depth
             if status[w, m] == COLLECTED and not inside:
                 status[w, m] = PUSHED_OUT
             elif status[w, m] != COLLECTED and inside:
