@@ -30,10 +30,11 @@ from collections.abc import Sequence
 
 import numpy as np
 import torch
-from numba import njit
 
 from neatm.neat.activation import STEEPENED_SLOPE
 from neatm.neat.genome import Genome, NodeType
+
+from . import compiled
 
 
 class BatchedNetwork:
@@ -73,6 +74,17 @@ class BatchedNetwork:
         self._output_weights = output_weights  # the output rows of recurrent_weights
         self._state: torch.Tensor | None = None  # (active nodes, agents), stateful mode only
         self._buffers: _Buffers | None = None  # for the last agent count seen
+        # The two CSR matrices as numpy arrays (views) for the compiled CPU path: (indptr, indices,
+        # values) each; the output rows are the first rows of recurrent_weights.
+        self._csr_arrays = (
+            tuple(
+                t.numpy()
+                for m in (input_weights, recurrent_weights)
+                for t in (m.crow_indices(), m.col_indices(), m.values())
+            )
+            if self.device.type == "cpu"
+            else None
+        )
 
     @property
     def device(self) -> torch.device:
@@ -108,24 +120,36 @@ class BatchedNetwork:
         """``activate`` for the control loop: inputs a numpy array (genomes, agents, >= max_inputs), the
         outputs written into ``out`` (genomes, agents, n_outputs), any float dtype.
 
-        The same arithmetic as ``activate`` (bit for bit), with no tensor made per call: between two
+        The same arithmetic as ``activate`` (bit for bit), with nothing allocated per call: between two
         control steps the physics evicts torch's code and data from the core's caches, so every torch
-        call made in the loop costs several times what it costs in a tight loop. The layout changes are
-        two compiled copies and the torch work is only the sparse products and sigmoids, into buffers
-        kept from call to call.
+        call made in the loop costs several times what it costs in a tight loop. On the CPU in float32
+        with torch on one thread (as in an evaluation unit) the whole call is one compiled kernel that
+        reproduces torch's operations exactly (``neatm.nn.compiled``; checked on this machine for the
+        agent count before it is used); otherwise two compiled copies around the torch calls, into
+        buffers kept from call to call.
         """
         buffers = self._prepare(inputs.shape)
         if out.shape != (self.n_genomes, buffers.agents, self.n_outputs):
             raise ValueError(
                 f"out must be shaped {(self.n_genomes, buffers.agents, self.n_outputs)}, got {out.shape}"
             )
-        _gather_columns(inputs, buffers.columns_host)
+        if buffers.compiled and torch.get_num_threads() == 1:
+            state = -1 if self._state is None else int(self._state is buffers.post[1])
+            new_state = compiled.forward(
+                inputs, out, buffers.columns_numpy, buffers.bias_numpy, buffers.c_numpy, buffers.post_numpy,
+                *self._csr_arrays, self.passes, self.n_genomes * self.n_outputs, self.stateful, state,
+                buffers.block, buffers.row,
+            )  # fmt: skip
+            if self.stateful:
+                self._state = buffers.post[new_state]
+            return
+        compiled.gather_columns(inputs, buffers.columns_host)
         if buffers.columns_host is not buffers.columns_numpy:
             buffers.columns.copy_(torch.from_numpy(buffers.columns_host))
         result = self._forward(buffers)
         if result.device.type != "cpu":
             result = result.cpu()
-        _scatter_outputs(result.numpy(), out)
+        compiled.scatter_outputs(result.numpy(), out)
 
     def _prepare(self, shape: tuple[int, ...]) -> _Buffers:
         """Check an input shape and return the buffers for its agent count (made on first use)."""
@@ -179,45 +203,33 @@ class _Buffers:
     def __init__(self, net: BatchedNetwork, agents: int) -> None:
         n_nodes, n_out = net.n_nodes, net.n_genomes * net.n_outputs
         like = {"dtype": net.dtype, "device": net.device}
+        on_cpu = net.device.type == "cpu"
         self.agents = agents
         self.bias = net._bias.expand(-1, agents).contiguous()
         self.columns = torch.zeros(net.n_genomes * net.max_inputs, agents, **like)
         # What the gather kernel writes: the columns themselves on the CPU, a host copy otherwise.
-        self.columns_numpy = self.columns.numpy() if net.device.type == "cpu" else None
+        self.columns_numpy = self.columns.numpy() if on_cpu else None
         self.columns_host = (
             self.columns_numpy if self.columns_numpy is not None else self.columns.cpu().numpy()
         )
         self.c = torch.empty(n_nodes, agents, **like)
         self.c_head = self.c[:n_out]
-        self.post = (torch.empty(n_nodes, agents, **like), torch.empty(n_nodes, agents, **like))
+        both = torch.empty(2, n_nodes, agents, **like)
+        self.post = (both[0], both[1])
         self._heads = (self.post[0][:n_out], self.post[1][:n_out])
         self.out = torch.empty(n_out, agents, **like)
+        # The compiled CPU path (see BatchedNetwork.activate_into) and its arrays.
+        self.compiled = on_cpu and net.dtype == torch.float32 and compiled.matches_torch(agents)
+        if self.compiled:
+            self.bias_numpy, self.c_numpy, self.post_numpy = self.bias.numpy(), self.c.numpy(), both.numpy()
+            self.block = compiled.sigmoid_block()
+            self.row = np.empty(agents, dtype=np.float32)
 
     def other(self, post: torch.Tensor) -> torch.Tensor:
         return self.post[1] if post is self.post[0] else self.post[0]
 
     def head(self, post: torch.Tensor) -> torch.Tensor:
         return self._heads[0] if post is self.post[0] else self._heads[1]
-
-
-@njit(cache=True)
-def _gather_columns(inputs, columns):
-    """(G, A, >= M) -> (G * M, A): row g * M + k holds input column k of genome g's agents."""
-    width = columns.shape[0] // inputs.shape[0]
-    for g in range(inputs.shape[0]):
-        for a in range(inputs.shape[1]):
-            for k in range(width):
-                columns[g * width + k, a] = inputs[g, a, k]
-
-
-@njit(cache=True)
-def _scatter_outputs(outputs, out):
-    """(G * O, A) -> (G, A, O)."""
-    n_out = out.shape[2]
-    for g in range(out.shape[0]):
-        for a in range(out.shape[1]):
-            for o in range(n_out):
-                out[g, a, o] = outputs[g * n_out + o, a]
 
 
 def compile_genomes(

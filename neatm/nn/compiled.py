@@ -1,0 +1,247 @@
+"""The CPU forward pass of a batched network as one compiled call, bit for bit what torch computes.
+
+Why: between two control steps the physics and the sensing evict torch's code and data from the core's
+caches, so each of the torch calls of one activation (sparse products, sigmoids) costs several times
+its tight-loop cost. One numba call does the same arithmetic in the same order, so nothing changes.
+
+What torch 2.13 does on the CPU in float32 on one thread (an MKL build), found by testing it element by
+element (``tests/nn/test_compiled.py`` keeps checking it):
+
+- ``torch.addmm(C, csr, B)`` goes to MKL's ``mkl_sparse_s_mm``. Each element is ``C + s``, where ``s``
+  accumulates the row's products from zero in storage order by fused multiply-adds. That holds for
+  every width of B tried (1-700) but 4, 8, ..., 24, where MKL switches to another kernel (no FMA, the
+  products summed pairwise); :func:`matches_torch` finds such widths, and torch does the work there.
+- ``sigmoid`` is ``1 / (1 + exp(-x))`` run by TensorIterator over the flattened tensor: blocks of two
+  vectors (2 x 16 lanes with AVX512) take SLEEF's ``expf_u10`` (Cody-Waite reduction by ln 2, a degree-5
+  polynomial by FMAs, scaling by two powers of two), the last ``n % 32`` elements the scalar loop with
+  the C library's ``expf``. The two exps differ by up to 2 ulps on about 0.2 % of inputs, so the kernel
+  keeps the same split, by each element's position in the tensor torch would have used.
+
+:func:`matches_torch` checks both on this machine for a given width before the compiled path is used.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import warnings
+
+import numpy as np
+import torch
+from numba import njit, types
+from numba.extending import intrinsic
+
+
+@intrinsic
+def _fma(typingctx, a, b, c):
+    """a * b + c rounded once (LLVM's fma, an instruction on any x86 with FMA)."""
+    if not (a == b == c and isinstance(a, types.Float)):
+        return None
+
+    def codegen(context, builder, signature, args):
+        return builder.fma(*args)
+
+    return a(a, b, c), codegen
+
+
+@intrinsic
+def _float_from_bits(typingctx, bits):
+    """The float32 whose bit pattern is the int32 ``bits``."""
+    if bits != types.int32:
+        return None
+
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], context.get_value_type(types.float32))
+
+    return types.float32(bits), codegen
+
+
+_F = np.float32
+# SLEEF's expf_u10 constants: 1 / ln 2, and ln 2 split in two parts (high part exact in few bits).
+_INV_LN2 = _F(1.442695040888963407359924681001892137426645954152985934135449406931)
+_LN2_HI = _F(0.693145751953125)
+_LN2_LO = _F(1.428606765330187045e-06)
+_EXP_POLY = tuple(
+    _F(c)
+    for c in (
+        0.000198527617612853646278381,
+        0.00139304355252534151077271,
+        0.00833336077630519866943359,
+        0.0416664853692054748535156,
+        0.166666671633720397949219,
+        0.5,
+    )
+)
+
+
+@njit(inline="always")
+def _pow2(q):
+    """2 ** q as float32 for -126 <= q <= 127."""
+    return _float_from_bits(np.int32((q + 127) << 23))
+
+
+@njit(inline="always")
+def _exp_vectorised(d):
+    """exp(d) as torch's vectorised loop computes it (SLEEF expf_u10, FMA variant)."""
+    qf = np.rint(d * _INV_LN2)
+    # |d| > 104 is overridden below; this only keeps the integer conversion defined.
+    qf = qf if (qf > _F(-200.0) and qf < _F(200.0)) else _F(0.0)
+    q = np.int32(qf)
+    s = _fma(np.float32(q), -_LN2_HI, d)
+    s = _fma(np.float32(q), -_LN2_LO, s)
+    c0, c1, c2, c3, c4, c5 = _EXP_POLY
+    u = _fma(c0, s, c1)
+    u = _fma(u, s, c2)
+    u = _fma(u, s, c3)
+    u = _fma(u, s, c4)
+    u = _fma(u, s, c5)
+    u = _F(1.0) + _fma(s * s, u, s)
+    half = np.int32(q >> 1)
+    u = (u * _pow2(half)) * _pow2(np.int32(q - half))
+    u = _F(0.0) if d < _F(-104.0) else u
+    return _F(np.inf) if _F(100.0) < d else u
+
+
+@njit(inline="always")
+def _squash_row(x, dst, vectorised):
+    """dst[a] = sigmoid(x[a]); the first ``vectorised`` elements as torch's vector loop, the rest as its
+    scalar loop."""
+    for a in range(vectorised):
+        dst[a] = _F(1.0) / (_F(1.0) + _exp_vectorised(-x[a]))
+    for a in range(vectorised, x.shape[0]):
+        dst[a] = _F(1.0) / (_F(1.0) + _F(math.exp(-x[a])))
+
+
+@njit(inline="always")
+def _vectorised_in_row(r, rows, agents, block):
+    """How many leading elements of row r of a (rows, agents) tensor torch's sigmoid takes in blocks."""
+    blocked = rows * agents - (rows * agents) % block
+    return min(agents, max(0, blocked - r * agents))
+
+
+@njit(cache=True, error_model="numpy")
+def affine(base, indptr, indices, values, source, dst, rows, squash, block, acc):
+    """Rows ``:rows`` of ``base + csr @ source`` into ``dst`` (torch.addmm), then sigmoid in place if
+    ``squash`` (torch's sigmoid over a (rows, agents) tensor). ``acc``: scratch of one row."""
+    agents = base.shape[1]
+    for r in range(rows):
+        for a in range(agents):
+            acc[a] = _F(0.0)
+        for p in range(indptr[r], indptr[r + 1]):
+            w, src = values[p], source[indices[p]]
+            for a in range(agents):
+                acc[a] = _fma(w, src[a], acc[a])
+        for a in range(agents):
+            acc[a] = base[r, a] + acc[a]
+        if squash:
+            _squash_row(acc, dst[r], _vectorised_in_row(r, rows, agents, block))
+        else:
+            for a in range(agents):
+                dst[r, a] = acc[a]
+
+
+@njit(cache=True, error_model="numpy")
+def squash(x, dst, rows, block):
+    """Rows ``:rows`` of sigmoid(x) into ``dst``, as torch's sigmoid over a (rows, agents) tensor."""
+    agents = x.shape[1]
+    for r in range(rows):
+        _squash_row(x[r], dst[r], _vectorised_in_row(r, rows, agents, block))
+
+
+@njit(cache=True)
+def gather_columns(inputs, columns):
+    """(G, A, >= M) -> (G * M, A): row g * M + k holds input column k of genome g's agents."""
+    width = columns.shape[0] // inputs.shape[0]
+    for g in range(inputs.shape[0]):
+        for a in range(inputs.shape[1]):
+            for k in range(width):
+                columns[g * width + k, a] = inputs[g, a, k]
+
+
+@njit(cache=True)
+def scatter_outputs(outputs, out):
+    """(>= G * O, A) -> (G, A, O)."""
+    n_out = out.shape[2]
+    for g in range(out.shape[0]):
+        for a in range(out.shape[1]):
+            for o in range(n_out):
+                out[g, a, o] = outputs[g * n_out + o, a]
+
+
+@njit(cache=True, error_model="numpy")
+def forward(
+    inputs, out, columns, bias, c, post, in_ptr, in_idx, in_val, rec_ptr, rec_idx, rec_val,
+    passes, n_out, stateful, state, block, acc,
+):  # fmt: skip
+    """BatchedNetwork._forward (see there) for the inputs (G, A, >= M), outputs into ``out`` (G, A, O).
+
+    ``post`` holds the two state buffers; ``state`` is the index of the one holding the carried state
+    (-1: none). Returns the index of the buffer holding the new state (stateful), else -1.
+    """
+    n_nodes = c.shape[0]
+    gather_columns(inputs, columns)
+    affine(bias, in_ptr, in_idx, in_val, columns, c, n_nodes, False, block, acc)
+    if not stateful and passes == 1:
+        squash(c, post[0], n_out, block)
+        scatter_outputs(post[0], out)
+        return -1
+    if state < 0:
+        squash(c, post[0], n_nodes, block)
+        cur, cycles = 0, passes - 1
+    else:
+        cur, cycles = state, passes
+    if not stateful:
+        cycles -= 1  # the last pass below computes the outputs only
+    for _ in range(cycles):
+        affine(c, rec_ptr, rec_idx, rec_val, post[cur], post[1 - cur], n_nodes, True, block, acc)
+        cur = 1 - cur
+    if stateful:
+        scatter_outputs(post[cur], out)
+        return cur
+    affine(c, rec_ptr, rec_idx, rec_val, post[cur], post[1 - cur], n_out, True, block, acc)
+    scatter_outputs(post[1 - cur], out)
+    return -1
+
+
+def sigmoid_block() -> int | None:
+    """Elements per block of torch's vectorised float32 loop on this CPU (two vectors), or None where
+    torch's kernel does not use the FMA variant of SLEEF checked here."""
+    return {"AVX512": 32, "AVX2": 16}.get(torch.backends.cpu.get_cpu_capability())
+
+
+@functools.cache
+def matches_torch(agents: int) -> bool:
+    """Whether the compiled kernels give torch's float32 sparse addmm and sigmoid bit for bit, on one
+    thread, for dense operands ``agents`` wide (checked once per width and process on random operands
+    and the sigmoid's edge values)."""
+    block = sigmoid_block()
+    if block is None:
+        return False
+    rng = np.random.default_rng(agents)
+    rows, cols = 48, 40
+    dense = (rng.random((rows, cols)) < 0.3) * rng.normal(0, 4, (rows, cols))
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", "Sparse CSR tensor support is in beta state")
+        csr = torch.from_numpy(dense.astype(np.float32)).to_sparse_csr()
+    source = rng.normal(0, 2, (cols, agents)).astype(np.float32)
+    base = rng.normal(0, 2, (rows, agents)).astype(np.float32)
+    edges = np.array([0.0, -0.0, 88.7, -88.7, 100.0, -100.0, 104.0, -104.0, 1e-40, np.inf, -np.inf])
+    x = rng.normal(0, 30, rows * agents).astype(np.float32)
+    x[: edges.size] = edges
+    x = x.reshape(rows, agents)
+    acc = np.empty(agents, dtype=np.float32)
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        expected = torch.addmm(torch.from_numpy(base), csr, torch.from_numpy(source)).numpy()
+        got = np.empty_like(base)
+        affine(base, csr.crow_indices().numpy(), csr.col_indices().numpy(), csr.values().numpy(), source,
+               got, rows, False, block, acc)  # fmt: skip
+        same = np.array_equal(got.view(np.int32), expected.view(np.int32))
+        for n_rows in (1, 3, rows):
+            expected = torch.sigmoid(torch.from_numpy(x[:n_rows])).numpy()
+            squash(x, got, n_rows, block)
+            same &= np.array_equal(got[:n_rows].view(np.int32), expected.view(np.int32))
+    finally:
+        torch.set_num_threads(threads)
+    return bool(same)
