@@ -325,7 +325,7 @@ def report_sample(name: str, source: str, sim: SimConfig, sample: Sample, bucket
     in_loop, alone = sample.activation_cpu / sample.activation_calls, sample.activation_alone
     print(
         f"    activation: {1e6 * in_loop:.0f} us per call in the loop vs {1e6 * alone:.0f} us alone "
-        f"({in_loop / alone:.1f}x; the physics between calls evicts torch from the caches)"
+        f"({in_loop / alone:.1f}x; the physics between calls evicts its code and data from the caches)"
     )
     knobs = [k for k in sample.bare if k not in ("bare", "floor60")]
     if knobs:

@@ -1,4 +1,5 @@
-"""A population of genomes compiled into one batched sparse network, activated with a few torch calls.
+"""A population of genomes compiled into one batched sparse network, activated with a few torch calls
+(or, in the control loop on the CPU, one compiled kernel doing the same arithmetic: ``neatm.nn.compiled``).
 
 Semantics are those of the reference ``neatm.neat.activation.activate`` (Encog: ``cycles`` synchronous
 updates of every output and hidden node, steepened sigmoid, state reset per call unless stateful).
@@ -129,17 +130,14 @@ class BatchedNetwork:
         buffers kept from call to call.
         """
         buffers = self._prepare(inputs.shape)
-        if out.shape != (self.n_genomes, buffers.agents, self.n_outputs):
-            raise ValueError(
-                f"out must be shaped {(self.n_genomes, buffers.agents, self.n_outputs)}, got {out.shape}"
-            )
-        if buffers.compiled and torch.get_num_threads() == 1:
-            state = -1 if self._state is None else int(self._state is buffers.post[1])
+        if out.shape != buffers.out_shape:
+            raise ValueError(f"out must be shaped {buffers.out_shape}, got {out.shape}")
+        kernel = buffers.kernel
+        if kernel is not None and (not buffers.threads_matter or torch.get_num_threads() == 1):
+            state = self._state
             new_state = compiled.forward(
-                inputs, out, buffers.columns_numpy, buffers.bias_numpy, buffers.c_numpy, buffers.post_numpy,
-                *self._csr_arrays, self.passes, self.n_genomes * self.n_outputs, self.stateful, state,
-                buffers.block, buffers.row,
-            )  # fmt: skip
+                inputs, out, *kernel, -1 if state is None else int(state is buffers.post[1])
+            )
             if self.stateful:
                 self._state = buffers.post[new_state]
             return
@@ -160,9 +158,10 @@ class BatchedNetwork:
             )
         agents = shape[1]
         state = self._state
-        if state is not None and state.shape[1] != agents:
+        if state is not None and self._buffers.agents != agents:
             raise ValueError(
-                f"stateful network holds state for {state.shape[1]} agents, got {agents}; call reset() first"
+                f"stateful network holds state for {self._buffers.agents} agents, got {agents}; "
+                "call reset() first"
             )
         if self._buffers is None or self._buffers.agents != agents:
             self._buffers = _Buffers(self, agents)
@@ -218,12 +217,18 @@ class _Buffers:
         self.post = (both[0], both[1])
         self._heads = (self.post[0][:n_out], self.post[1][:n_out])
         self.out = torch.empty(n_out, agents, **like)
-        # The compiled CPU path (see BatchedNetwork.activate_into) and its arrays.
-        self.compiled = on_cpu and net.dtype == torch.float32 and compiled.matches_torch(agents)
-        if self.compiled:
-            self.bias_numpy, self.c_numpy, self.post_numpy = self.bias.numpy(), self.c.numpy(), both.numpy()
-            self.block = compiled.sigmoid_block()
-            self.row = np.empty(agents, dtype=np.float32)
+        self.out_shape = (net.n_genomes, agents, net.n_outputs)
+        # The compiled CPU path (see BatchedNetwork.activate_into): the kernel's arguments but the
+        # inputs, outputs and state. Torch's result depends on its thread count only for tensors it
+        # splits between threads, and then the compiled path needs torch on one thread.
+        self.kernel = None
+        self.threads_matter = n_nodes * agents >= compiled.TORCH_GRAIN_SIZE
+        if on_cpu and net.dtype == torch.float32 and compiled.matches_torch(agents):
+            row = np.empty((1, agents), dtype=np.float32)
+            self.kernel = (
+                self.columns_numpy, self.bias.numpy(), self.c.numpy(), both.numpy(), *net._csr_arrays,
+                net.passes, n_out, net.stateful, compiled.sigmoid_block(), row,
+            )  # fmt: skip
 
     def other(self, post: torch.Tensor) -> torch.Tensor:
         return self.post[1] if post is self.post[0] else self.post[0]

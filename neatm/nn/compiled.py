@@ -103,13 +103,13 @@ def _exp_vectorised(d):
 
 
 @njit(inline="always")
-def _squash_row(x, dst, vectorised):
-    """dst[a] = sigmoid(x[a]); the first ``vectorised`` elements as torch's vector loop, the rest as its
-    scalar loop."""
+def _squash_row(x, xr, dst, r, vectorised):
+    """dst[r, a] = sigmoid(x[xr, a]); the first ``vectorised`` agents as torch's vector loop, the rest
+    as its scalar loop."""
     for a in range(vectorised):
-        dst[a] = _F(1.0) / (_F(1.0) + _exp_vectorised(-x[a]))
-    for a in range(vectorised, x.shape[0]):
-        dst[a] = _F(1.0) / (_F(1.0) + _F(math.exp(-x[a])))
+        dst[r, a] = _F(1.0) / (_F(1.0) + _exp_vectorised(-x[xr, a]))
+    for a in range(vectorised, x.shape[1]):
+        dst[r, a] = _F(1.0) / (_F(1.0) + _F(math.exp(-x[xr, a])))
 
 
 @njit(inline="always")
@@ -122,22 +122,23 @@ def _vectorised_in_row(r, rows, agents, block):
 @njit(cache=True, error_model="numpy")
 def affine(base, indptr, indices, values, source, dst, rows, squash, block, acc):
     """Rows ``:rows`` of ``base + csr @ source`` into ``dst`` (torch.addmm), then sigmoid in place if
-    ``squash`` (torch's sigmoid over a (rows, agents) tensor). ``acc``: scratch of one row."""
+    ``squash`` (torch's sigmoid over a (rows, agents) tensor). ``acc``: scratch of shape (1, agents).
+    (Row views are avoided: each would cost a reference count per link.)"""
     agents = base.shape[1]
     for r in range(rows):
         for a in range(agents):
-            acc[a] = _F(0.0)
+            acc[0, a] = _F(0.0)
         for p in range(indptr[r], indptr[r + 1]):
-            w, src = values[p], source[indices[p]]
+            w, k = values[p], indices[p]
             for a in range(agents):
-                acc[a] = _fma(w, src[a], acc[a])
+                acc[0, a] = _fma(w, source[k, a], acc[0, a])
         for a in range(agents):
-            acc[a] = base[r, a] + acc[a]
+            acc[0, a] = base[r, a] + acc[0, a]
         if squash:
-            _squash_row(acc, dst[r], _vectorised_in_row(r, rows, agents, block))
+            _squash_row(acc, 0, dst, r, _vectorised_in_row(r, rows, agents, block))
         else:
             for a in range(agents):
-                dst[r, a] = acc[a]
+                dst[r, a] = acc[0, a]
 
 
 @njit(cache=True, error_model="numpy")
@@ -145,7 +146,7 @@ def squash(x, dst, rows, block):
     """Rows ``:rows`` of sigmoid(x) into ``dst``, as torch's sigmoid over a (rows, agents) tensor."""
     agents = x.shape[1]
     for r in range(rows):
-        _squash_row(x[r], dst[r], _vectorised_in_row(r, rows, agents, block))
+        _squash_row(x, r, dst, r, _vectorised_in_row(r, rows, agents, block))
 
 
 @njit(cache=True)
@@ -171,7 +172,7 @@ def scatter_outputs(outputs, out):
 @njit(cache=True, error_model="numpy")
 def forward(
     inputs, out, columns, bias, c, post, in_ptr, in_idx, in_val, rec_ptr, rec_idx, rec_val,
-    passes, n_out, stateful, state, block, acc,
+    passes, n_out, stateful, block, acc, state,
 ):  # fmt: skip
     """BatchedNetwork._forward (see there) for the inputs (G, A, >= M), outputs into ``out`` (G, A, O).
 
@@ -203,6 +204,11 @@ def forward(
     return -1
 
 
+#: TensorIterator runs a pointwise kernel such as sigmoid in one piece below this many elements, on
+#: one thread (at::internal::GRAIN_SIZE); above, it splits the tensor between torch's threads.
+TORCH_GRAIN_SIZE = 32768
+
+
 def sigmoid_block() -> int | None:
     """Elements per block of torch's vectorised float32 loop on this CPU (two vectors), or None where
     torch's kernel does not use the FMA variant of SLEEF checked here."""
@@ -229,7 +235,7 @@ def matches_torch(agents: int) -> bool:
     x = rng.normal(0, 30, rows * agents).astype(np.float32)
     x[: edges.size] = edges
     x = x.reshape(rows, agents)
-    acc = np.empty(agents, dtype=np.float32)
+    acc = np.empty((1, agents), dtype=np.float32)
     threads = torch.get_num_threads()
     torch.set_num_threads(1)
     try:
