@@ -3,19 +3,22 @@
 A control step's per-world physics work is a handful of C calls: write the drive's velocities (or forces)
 into the bodies, take the physics steps, read every body's state back, switch the ground friction of the
 bodies that started or stopped moving. Made from Python (pymunk's wrappers, a numpy copy or two and a
-method call each) it cost more than the physics itself of a 0.1 s step. Here numba kernels make the same
-calls with the same values in the same order, over all live worlds, so the results are pymunk's Python
-API's bit for bit:
+method call each) it cost more than the physics itself of a 0.1 s step. Here numba kernels do the same
+with the same values in the same order, over all live worlds, so the results are pymunk's Python API's
+bit for bit:
 
 - the functions are the ones pymunk loaded (its Chipmunk library, through ctypes, which numba calls from
-  compiled code): ``cpSpaceStep``, ``cpSpaceEachBody`` with pymunk.batch's own record iterators (the same
-  packing as ``pymunk.batch.get_space_bodies`` / ``set_space_bodies``), ``cpConstraintSetMaxForce``;
-- the records are numpy arrays, handed to those iterators through pymunk.batch's structs
-  (``pmBatchedData``, ``pmFloatArray``) laid out in numpy memory, two rows larger than needed so that the
-  iterators never grow them (they would ``realloc`` numpy's memory).
+  compiled code): ``cpSpaceStep``, ``cpConstraintSetMaxForce``;
+- the bodies' state is read and written in their own memory (Chipmunk's ``cpBody``: position by its
+  transform, angle, velocity, spin, force, torque), as Chipmunk's getters and setters read and write it;
+  the setters' only other work, waking the body, is a no-op with sleeping off. A visit through
+  pymunk.batch's record iterators (``cpSpaceEachBody``), which cost about as much as the physics of a
+  world-step's control, is made once, at construction, to check that both read the same records bit for
+  bit. The records keep pymunk.batch's packing (``pymunk.batch.get_space_bodies``), and its structs
+  (``pmBatchedData``, ``pmFloatArray``) in numpy memory stay available for a bulk write of whole records.
 
 Nothing here adds or removes bodies, joints or shapes (attach and release stay pymunk calls between
-steps), and sleeping stays off: it reorders the batch rows, and every write wakes the bodies it sets.
+steps), and sleeping stays off: it reorders the batch rows, and would make the setters' wake-up count.
 The layouts are checked at import, as ``physics.py`` checks pymunk.batch's record packing.
 """
 
@@ -27,11 +30,14 @@ from collections.abc import Sequence
 
 import llvmlite.binding as llvm
 import numpy as np
+import pymunk
 import pymunk._chipmunk as _chipmunk_module
+from llvmlite import ir
 from numba import njit, types
+from numba.extending import intrinsic
 from pymunk._chipmunk import ffi
 
-from .physics import _FORCE_FIELDS, _STATE_FIELDS, _STRIDE, _VEL, _VELOCITY_FIELDS, STATE_COLUMNS, World
+from .physics import _STATE_FIELDS, _STRIDE, _VEL, STATE_COLUMNS, World
 
 # Chipmunk's functions, by name, from the library pymunk loaded (the same code and data), made visible to
 # numba's linker so that the kernels call them directly and can be cached on disk. Pointers go as 64-bit
@@ -63,50 +69,136 @@ if (
 ):
     raise ImportError("this pymunk lays out its batch structs differently; neatm.sim.native needs updating")
 
-#: The three record sets a world exchanges with pymunk: its state (read), velocities and forces (written).
-_STATE, _VELOCITY, _FORCE = 0, 1, 2
+#: The record set of pymunk.batch's structs (index of their first axis): a body's whole state.
+_STATE = 0
 #: No friction switches (``advance``), no poses kept (``state``).
 _NO_SWITCH = np.zeros((0, 0), dtype=bool)
 _NO_POSES = np.zeros((0, 0, 3))
+#: Byte offsets in Chipmunk's ``struct cpBody`` (chipmunk_structs.h: two function pointers, m, m_inv, i,
+#: i_inv, cog, then p, v, f, a, w, t and the transform a, b, c, d, tx, ty); checked below.
+_V, _F, _ANGLE, _SPIN, _TORQUE, _TRANSFORM = 80, 96, 112, 120, 128, 136
+#: Where a body's angle, position, velocity and spin lie in its record (pymunk.batch's packing).
+_REC_X, _REC_Y, _REC_ANGLE = (int(c) for c in STATE_COLUMNS[:3])
+
+
+@intrinsic
+def _load(typingctx, address, offset):
+    """The float64 ``offset`` bytes past ``address``."""
+
+    def codegen(context, builder, signature, args):
+        pointer = builder.inttoptr(builder.add(args[0], args[1]), ir.DoubleType().as_pointer())
+        return builder.load(pointer)
+
+    return types.float64(address, offset), codegen
+
+
+@intrinsic
+def _store(typingctx, address, offset, value):
+    """Writes the float64 ``value`` ``offset`` bytes past ``address``."""
+
+    def codegen(context, builder, signature, args):
+        pointer = builder.inttoptr(builder.add(args[0], args[1]), ir.DoubleType().as_pointer())
+        builder.store(args[2], pointer)
+        return context.get_dummy_value()
+
+    return types.void(address, offset, value), codegen
+
+
+@njit(cache=True, inline="always")
+def _read_body(body, record):
+    """A body's record as pymunk.batch's get iterator makes it: cpBodyGetAngle, cpBodyGetPosition (the
+    transform's image of the origin, with its arithmetic), cpBodyGetVelocity, cpBodyGetAngularVelocity."""
+    t = _TRANSFORM
+    record[_REC_ANGLE] = _load(body, _ANGLE)
+    record[_REC_X] = _load(body, t) * 0.0 + _load(body, t + 16) * 0.0 + _load(body, t + 32)
+    record[_REC_Y] = _load(body, t + 8) * 0.0 + _load(body, t + 24) * 0.0 + _load(body, t + 40)
+    record[_VEL] = _load(body, _V)
+    record[_VEL + 1] = _load(body, _V + 8)
+    record[_VEL + 2] = _load(body, _SPIN)
+
+
+@njit(cache=True)
+def _probe(body, values):
+    """What the kernels read from a body and then write to it (the import-time check)."""
+    out = np.zeros(_STRIDE + 3)
+    _read_body(body, out)
+    out[_STRIDE], out[_STRIDE + 1], out[_STRIDE + 2] = (
+        _load(body, _F),
+        _load(body, _F + 8),
+        _load(body, _TORQUE),
+    )
+    _store(body, _V, values[0])
+    _store(body, _V + 8, values[1])
+    _store(body, _SPIN, values[2])
+    _store(body, _F, values[3])
+    _store(body, _F + 8, values[4])
+    _store(body, _TORQUE, values[5])
+    return out
+
+
+def _check_body_layout() -> None:
+    body = pymunk.Body(1.5, 2.5)
+    body.position, body.angle = (0.375, -1.625), 0.8125
+    body.velocity, body.angular_velocity = (2.25, -3.75), -4.5
+    body.force, body.torque = (5.125, -6.875), 7.25
+    record = np.zeros(_STRIDE + 3)
+    record[[_REC_X, _REC_Y, _REC_ANGLE]] = *body.position, body.angle
+    record[_VEL : _VEL + 3] = *body.velocity, body.angular_velocity
+    record[_STRIDE:] = *body.force, body.torque
+    written = np.array([-1.25, 1.75, 3.5, -8.5, 9.75, -10.25])
+    read = _probe(_address(body._body), written)
+    if read.tobytes() != record.tobytes() or [
+        *body.velocity,
+        body.angular_velocity,
+        *body.force,
+        body.torque,
+    ] != list(written):
+        raise ImportError("this pymunk lays out its cpBody differently; neatm.sim.native needs updating")
 
 
 def _address(cdata) -> int:
     return int(ffi.cast("uintptr_t", cdata))
 
 
+_check_body_layout()
+
+
 class NativeWorlds:
     """The pymunk spaces of a batch's worlds (same bodies, same order), driven, stepped and read in bulk.
 
     ``records`` (W, rows, 6) holds every body's state in pymunk.batch's packing after ``read`` or
-    ``advance``; ``velocities`` and ``forces`` (W, rows, 3) are what ``advance`` writes.
+    ``advance`` (rows: pymunk.batch's order, robots, resources, control bodies, the static body).
     """
 
     def __init__(self, worlds: Sequence[World]):
         n_worlds, rows = len(worlds), worlds[0].n_bodies
         self.n_bodies = rows
+        self.bodies = np.zeros((n_worlds, rows), dtype=np.uint64)
+        for w, world in enumerate(worlds):
+            ordered = [*world.robots, *world.resources, *world.controls, world.space.static_body]
+            if len(ordered) != rows:
+                raise RuntimeError("pymunk.batch rows are not robots, resources, controls, static body")
+            self.bodies[w] = [_address(body._body) for body in ordered]
+        # Two rows more than needed, so that pymunk.batch's iterators never grow them.
         self.records = np.zeros((n_worlds, rows + 2, _STRIDE))
-        self.velocities = np.zeros((n_worlds, rows + 2, 3))
-        self.forces = np.zeros((n_worlds, rows + 2, 3))
         # pmFloatArray (num, max: int32; arr: pointer) and pmBatchedData (intArray, floatArray: pointers;
-        # fields: int) per record set and world; one empty pmIntArray (no BODY_ID field is ever asked for).
-        self._arrays = np.zeros((3, n_worlds, 2), dtype=np.int64)
-        self._data = np.zeros((3, n_worlds, 3), dtype=np.int64)
+        # fields: int) per world; one empty pmIntArray (no BODY_ID field is ever asked for).
+        self._arrays = np.zeros((1, n_worlds, 2), dtype=np.int64)
+        self._data = np.zeros((1, n_worlds, 3), dtype=np.int64)
         self._ints = np.zeros(2, dtype=np.int64)
         self._ints_storage = np.zeros(1, dtype=np.uint64)
         self._ints[1] = self._ints_storage.ctypes.data
-        self._counts = self._arrays.view(np.int32).reshape(3, n_worlds, 4)  # [..., 0] num, [..., 1] max
-        for kind, (target, fields) in enumerate(
-            ((self.records, _STATE_FIELDS), (self.velocities, _VELOCITY_FIELDS), (self.forces, _FORCE_FIELDS))
-        ):
-            for w in range(n_worlds):
-                self._counts[kind, w, 1] = target[w].size
-                self._arrays[kind, w, 1] = target[w].ctypes.data
-                array = self._arrays[kind, w].ctypes.data
-                self._data[kind, w] = (self._ints.ctypes.data, array, fields.value)
+        self._counts = self._arrays.view(np.int32).reshape(1, n_worlds, 4)  # [..., 0] num, [..., 1] max
+        for w in range(n_worlds):
+            self._counts[_STATE, w, 1] = self.records[w].size
+            self._arrays[_STATE, w, 1] = self.records[w].ctypes.data
+            self._data[_STATE, w] = (
+                self._ints.ctypes.data,
+                self._arrays[_STATE, w].ctypes.data,
+                _STATE_FIELDS.value,
+            )
         self.spaces = np.array([_address(world.space._space) for world in worlds], dtype=np.uint64)
-        self._data_addresses = np.array(
-            [[self._data[kind, w].ctypes.data for w in range(n_worlds)] for kind in range(3)], dtype=np.uint64
-        )
+        self._data_addresses = np.array([[d.ctypes.data for d in self._data[_STATE]]], dtype=np.uint64)
         # The ground-friction joints (``World.ground``) whose force limits advance switches.
         self.pivots = np.zeros((n_worlds, len(worlds[0].ground)), dtype=np.uint64)
         self.gears = np.zeros_like(self.pivots)
@@ -117,18 +209,23 @@ class NativeWorlds:
         #: Per world, whether the last ``state`` found a value that is not finite.
         self.non_finite = np.zeros(n_worlds, dtype=bool)
         self._clock = np.zeros(2, dtype=np.int64)
-        self.read(np.arange(n_worlds))
+        everything = np.arange(n_worlds)
+        _iterate(self.spaces, _ITERATORS[_GET], everything, self._counts, self._data_addresses)
         if np.any(self._counts[_STATE, :, 0] != rows * _STRIDE) or np.any(
             self._arrays[_STATE, :, 1] != [r.ctypes.data for r in self.records]
         ):
             raise RuntimeError("pymunk.batch did not fill the state records in place")
+        by_iterator = self.records.copy()
+        self.read(everything)
+        if self.records.tobytes() != by_iterator.tobytes():
+            raise RuntimeError("the bodies' state read from their memory is not pymunk.batch's")
 
     def read(self, worlds: np.ndarray) -> None:
         """Every body's state of ``worlds`` into ``records``."""
         _advance(
-            self.spaces, _ITERATORS, worlds, self._counts, self._data_addresses, self.records,
-            self.velocities, self.forces, np.zeros((0, 0, 2)), np.zeros((0, 0)), 0, 0, np.inf, False, False,
-            0, 0.0, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears, self.friction_limits, self._clock,
+            self.bodies, self.spaces, worlds, self.records, np.zeros((0, 0, 2)), np.zeros((0, 0)), 0, 0,
+            np.inf, False, False, 0, 0.0, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears,
+            self.friction_limits, self._clock,
         )  # fmt: skip
 
     def advance(
@@ -148,9 +245,10 @@ class NativeWorlds:
         physics steps, read back.
 
         ``drive`` (W, R, 2) and ``spin`` (W, R) go into the rows from ``driven`` on: as forces and torques
-        with ``force`` (the robots' rows; pymunk clears them after each step), else as velocities (the
-        control bodies' rows). Every other body gets back the velocity ``read`` found, its spin capped at
-        ``spin_cap``; with ``force`` velocities are written only in a world where a spin exceeds the cap.
+        with ``force`` (the robots' rows; every other body's force and torque are set to 0, as pymunk
+        clears them after each step), else as velocities (the control bodies' rows). Every other body
+        gets back the velocity ``read`` found, its spin capped at ``spin_cap``; with ``force`` velocities
+        are written only in a world where a spin exceeds the cap.
         With ``changed``, ground-tied body k of world w first gets its kinetic (``kinetic[w, k]``) or
         static limits (``World.friction_limits``) wherever ``changed[w, k]``.
         Returns the seconds spent in the physics steps themselves.
@@ -159,9 +257,9 @@ class NativeWorlds:
         if changed is None:
             changed = kinetic = _NO_SWITCH
         return _advance(
-            self.spaces, _ITERATORS, worlds, self._counts, self._data_addresses, self.records,
-            self.velocities, self.forces, drive, spin, driven, drive.shape[1], spin_cap, write_velocity,
-            force, substeps, dt, changed, kinetic, self.pivots, self.gears, self.friction_limits, self._clock,
+            self.bodies, self.spaces, worlds, self.records, drive, spin, driven, drive.shape[1], spin_cap,
+            write_velocity, force, substeps, dt, changed, kinetic, self.pivots, self.gears,
+            self.friction_limits, self._clock,
         )  # fmt: skip
 
     def state(self, worlds: np.ndarray, out: np.ndarray, poses: np.ndarray | None = None) -> int:
@@ -180,12 +278,20 @@ def _now(clock) -> float:
 
 
 @njit(cache=True)
+def _iterate(spaces, iterator, worlds, counts, data):
+    """pymunk.batch's ``iterator`` over every body of ``worlds``, on their whole records."""
+    for w in worlds:
+        counts[_STATE, w, 0] = 0
+        _each_body(spaces[w], iterator, data[_STATE, w])
+
+
+@njit(cache=True)
 def _advance(
-    spaces, iterators, worlds, counts, data, records, velocities, forces, drive, spin, driven, n_driven,
-    spin_cap, write_velocity, force, substeps, dt, changed, kinetic, pivots, gears, limits, clock,
+    bodies, spaces, worlds, records, drive, spin, driven, n_driven, spin_cap, write_velocity, force,
+    substeps, dt, changed, kinetic, pivots, gears, limits, clock,
 ):  # fmt: skip
     physics = 0.0
-    rows = velocities.shape[1] - 2
+    rows = bodies.shape[1]
     for w in worlds:
         if changed.shape[0] > 0:
             for k in range(changed.shape[1]):
@@ -193,41 +299,38 @@ def _advance(
                     moving = 1 if kinetic[w, k] else 0
                     _set_max_force(pivots[w, k], limits[k, moving, 0])
                     _set_max_force(gears[w, k], limits[k, moving, 1])
-        if force:
-            for r in range(n_driven):
-                forces[w, driven + r, 0] = drive[w, r, 0]
-                forces[w, driven + r, 1] = drive[w, r, 1]
-                forces[w, driven + r, 2] = spin[w, r]
-            counts[_FORCE, w, 0] = 0
-            _each_body(spaces[w], iterators[_SET], data[_FORCE, w])
+        if force:  # cpBodySetForce, cpBodySetTorque
+            for b in range(rows):
+                fx = fy = torque = 0.0
+                if driven <= b < driven + n_driven:
+                    fx, fy, torque = drive[w, b - driven, 0], drive[w, b - driven, 1], spin[w, b - driven]
+                _store(bodies[w, b], _F, fx)
+                _store(bodies[w, b], _F + 8, fy)
+                _store(bodies[w, b], _TORQUE, torque)
         write = write_velocity
         if force and write:  # the force drive writes velocities only where a spin is capped (or NaN)
             write = False
             for b in range(rows):
                 write = write or not abs(records[w, b, _VEL + 2]) <= spin_cap
-        if write:
+        if write:  # cpBodySetVelocity, cpBodySetAngularVelocity
             for b in range(rows):
-                for c in range(3):
-                    velocities[w, b, c] = records[w, b, _VEL + c]
-            if not force:
-                for r in range(n_driven):
-                    velocities[w, driven + r, 0] = drive[w, r, 0]
-                    velocities[w, driven + r, 1] = drive[w, r, 1]
-                    velocities[w, driven + r, 2] = spin[w, r]
-            for b in range(rows):  # as np.clip: NaN stays NaN
-                if velocities[w, b, 2] > spin_cap:
-                    velocities[w, b, 2] = spin_cap
-                elif velocities[w, b, 2] < -spin_cap:
-                    velocities[w, b, 2] = -spin_cap
-            counts[_VELOCITY, w, 0] = 0
-            _each_body(spaces[w], iterators[_SET], data[_VELOCITY, w])
+                vx, vy, om = records[w, b, _VEL], records[w, b, _VEL + 1], records[w, b, _VEL + 2]
+                if not force and driven <= b < driven + n_driven:
+                    vx, vy, om = drive[w, b - driven, 0], drive[w, b - driven, 1], spin[w, b - driven]
+                if om > spin_cap:  # as np.clip: NaN stays NaN
+                    om = spin_cap
+                elif om < -spin_cap:
+                    om = -spin_cap
+                _store(bodies[w, b], _V, vx)
+                _store(bodies[w, b], _V + 8, vy)
+                _store(bodies[w, b], _SPIN, om)
         if substeps > 0:
             start = _now(clock)
             for _ in range(substeps):
                 _space_step(spaces[w], dt)
             physics += _now(clock) - start
-        counts[_STATE, w, 0] = 0
-        _each_body(spaces[w], iterators[_GET], data[_STATE, w])
+        for b in range(rows):
+            _read_body(bodies[w, b], records[w, b])
     return physics
 
 
