@@ -33,6 +33,9 @@ GAMMA_SHAPE, GAMMA_SCALE_MM, GAMMA_GAIN = 2.5, 2.0, 6.64
 _GAMMA_FACTOR = GAMMA_GAIN / (math.gamma(GAMMA_SHAPE) * GAMMA_SCALE_MM**GAMMA_SHAPE)
 #: The original's test for a wall square to (or along) a sensor's axis, metres (its Utils.EPSILON).
 _WALL_EPS = 1e-6
+#: Metres added to a cheap test that stands in front of an exact one, so that it never rejects what the
+#: exact test would accept: far above the rounding of coordinates below 1e3 m.
+_SLACK = 1e-9
 _RESPONSE_CODE = {Response.linear: 0.0, Response.span: 1.0, Response.gamma: 2.0}
 
 
@@ -261,6 +264,18 @@ def _wall(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, k, size,
 
 
 @njit(cache=True, inline="always")
+def _within(x, y, rng):
+    """``math.hypot(x, y) <= rng``, decided by the square unless within _SLACK of the range (libm's hypot
+    is slow)."""
+    square = x * x + y * y
+    if rng > _SLACK and square < (rng - _SLACK) ** 2:
+        return True
+    if square > (rng + _SLACK) ** 2:
+        return False
+    return math.hypot(x, y) <= rng
+
+
+@njit(cache=True, inline="always")
 def _wall_in_field(ax, ay, dx, dy, n1x, n1y, n2x, n2y, rng, far, k, size):
     """Whether wall k, the segment along the arena's side (not the half-plane beyond it), meets the field:
     the segment clipped to the edge lines' inner sides (and the triangle's far edge) comes within range."""
@@ -287,7 +302,20 @@ def _wall_in_field(ax, ay, dx, dy, n1x, n1y, n2x, n2y, rng, far, k, size):
     if lo > hi:
         return False
     t = min(max(-(p1x * ex + p1y * ey) / (ex * ex + ey * ey), lo), hi)
-    return math.hypot(p1x + t * ex, p1y + t * ey) <= rng
+    return _within(p1x + t * ex, p1y + t * ey, rng)
+
+
+@njit(cache=True, inline="always")
+def _beyond_reach(ax, ay, dx, dy, e1x, e1y, e2x, e2y, cos_half, rng, k, size):
+    """Whether wall k's line lies beyond the field's farthest point towards it (so that the wall is not in
+    the field), by more than _SLACK: the sector of the field's range and angle holds the field (a cone or
+    the triangle in it) and reaches rng x (1 if the wall's normal is within the angle, else the larger of
+    the normal's components along the edge rays) from the apex."""
+    nx, ny = _WALL_NORMALS[k, 0], _WALL_NORMALS[k, 1]
+    gap = _WALL_NORMALS[k, 2] * size - (nx * ax + ny * ay)
+    if nx * dx + ny * dy >= cos_half:
+        return gap > rng + _SLACK
+    return gap > max(rng * max(nx * e1x + ny * e1y, nx * e2x + ny * e2y), 0.0) + _SLACK
 
 
 #: The four walls: outward normal (x, y), offset / arena size, and the wall's two ends / arena size.
@@ -419,31 +447,37 @@ def sense(
     both are the same and every object is read exactly, the nearest distance so far bounds the search.
     """
     n_worlds, n_robots = robots.shape[0], robots.shape[1]
-    n_res = squares.shape[1]
+    n_res, n_objects = squares.shape[1], robots.shape[1] + squares.shape[1]
     prune = not (ray_resources or original_robots or original_walls or stale)
     # This robot's neighbours at the contact poses (other robots, then resources as index n_robots + m),
     # sorted by a lower bound on their distance from any point of its rim: a field stops at the first one
-    # beyond its bound.
-    near = np.empty(n_robots + n_res, dtype=np.int64)
-    near_bound = np.empty(n_robots + n_res)
+    # beyond its bound. Their centres and sizes are copied next to it for the scans.
+    near = np.empty(n_objects, dtype=np.int64)
+    near_bound, near_x, near_y = np.empty(n_objects), np.empty(n_objects), np.empty(n_objects)
+    near_size = np.empty(n_objects)
     cos_res, sin_res = np.empty(n_res), np.empty(n_res)
-    cos_old, sin_old = np.empty(n_res), np.empty(n_res)
+    cos_old, sin_old = (np.empty(n_res), np.empty(n_res)) if stale else (cos_res, sin_res)
     bounds = half_sides * math.sqrt(2.0)
+    centre_gaps = np.empty(4)  # each wall's signed distance from the robot's centre at its contact pose
     for w in range(n_worlds):
         if not active[w]:
             continue
         now_r, now_s, old_r, old_s = robots[w], squares[w], contact_robots[w], contact_squares[w]
         for m in range(n_res):
             cos_res[m], sin_res[m] = math.cos(now_s[m, 2]), math.sin(now_s[m, 2])
-            cos_old[m], sin_old[m] = math.cos(old_s[m, 2]), math.sin(old_s[m, 2])
+            if stale:
+                cos_old[m], sin_old[m] = math.cos(old_s[m, 2]), math.sin(old_s[m, 2])
         reach = 0.0
         for s in range(n_sensors[w]):
             reach = max(reach, cones[w, s, 9])
         for r in range(n_robots):
             x, y, h = now_r[r, 0], now_r[r, 1], now_r[r, 2]
             ch, sh = math.cos(h), math.sin(h)
-            ox, oy = old_r[r, 0], old_r[r, 1]
-            och, osh = math.cos(old_r[r, 2]), math.sin(old_r[r, 2])
+            if stale:
+                ox, oy = old_r[r, 0], old_r[r, 1]
+                och, osh = math.cos(old_r[r, 2]), math.sin(old_r[r, 2])
+            else:  # the same poses
+                ox, oy, och, osh = x, y, ch, sh
             if not bottom_gamma:
                 out[w, r, 0] = 1.0 if y + bottom_offset * sh <= target_depth else 0.0
             else:
@@ -454,30 +488,35 @@ def sense(
                 gx, gy = _area_gaps(x, y, ch, sh, bottom_offset, arena, target_depth)
                 out[w, r, 0] = gamma_curve((gx if gx > 0.0 else gy) + bottom_height) if touching else 0.0
             n_near = 0
-            for k in range(n_robots + n_res):
+            for k in range(n_objects):
                 if k < n_robots:
                     if k == r:
                         continue
-                    vx, vy, size = old_r[k, 0] - ox, old_r[k, 1] - oy, radius
+                    cx, cy, size = old_r[k, 0], old_r[k, 1], radius
                 else:
                     m = k - n_robots
-                    vx, vy, size = old_s[m, 0] - ox, old_s[m, 1] - oy, bounds[m]
+                    cx, cy, size = old_s[m, 0], old_s[m, 1], bounds[m]
+                vx, vy = cx - ox, cy - oy
                 if vx * vx + vy * vy >= (reach + radius + size) ** 2:
                     continue
                 lower = math.sqrt(vx * vx + vy * vy) - size - radius
                 i = n_near
                 while i > 0 and near_bound[i - 1] > lower:  # insertion sort: a handful of neighbours
                     near[i], near_bound[i] = near[i - 1], near_bound[i - 1]
+                    near_x[i], near_y[i], near_size[i] = near_x[i - 1], near_y[i - 1], near_size[i - 1]
                     i -= 1
-                near[i], near_bound[i] = k, lower
+                near[i], near_bound[i], near_x[i], near_y[i], near_size[i] = k, lower, cx, cy, size
                 n_near += 1
+            for k in range(4):
+                nx, ny = _WALL_NORMALS[k, 0], _WALL_NORMALS[k, 1]
+                centre_gaps[k] = _WALL_NORMALS[k, 2] * arena - (nx * ox + ny * oy)
             for s in range(n_sensors[w]):
                 row = cones[w, s]
                 cos_half, rng, blind, code, tan_half = row[8], row[9], row[10], row[11], row[12]
                 far = rng * cos_half if triangle else np.inf
                 wide = rng * tan_half * cos_half if triangle else 0.0
                 now = _field(x, y, ch, sh, row, radius)
-                old = _field(ox, oy, och, osh, row, radius)
+                old = _field(ox, oy, och, osh, row, radius) if stale else now
                 nax, nay, ndx, ndy, ne1x, ne1y, ne2x, ne2y = now
                 ax, ay, dx, dy, e1x, e1y, e2x, e2y = old
                 # An object is in the field when its exact distance there is below ``bound``: the range,
@@ -487,12 +526,18 @@ def sense(
                 # Inward normals of the two edge lines: an object wholly outside either is not seen.
                 n1x, n1y, n2x, n2y = e1y, -e1x, -e2y, e2x
                 for k in range(4):
+                    # The apex is within the radius of the centre: a wall that far beyond the reach of
+                    # the field or the bound is skipped by the tests below, with _SLACK for rounding.
                     if original_walls or stale:
+                        if abs(centre_gaps[k]) - radius > rng * (1.0 + 1e-9) + _SLACK:
+                            continue
                         # Which walls are in the field is decided for the walls themselves, the arena's
                         # sides, as the original's fixtures are; then each is measured now. A wall whose
                         # line is beyond the range from the apex is not (the field lies within the range).
                         wall = _WALL_NORMALS[k]
                         if abs(wall[2] * arena - wall[0] * ax - wall[1] * ay) > rng * (1.0 + 1e-9):
+                            continue
+                        if _beyond_reach(ax, ay, dx, dy, e1x, e1y, e2x, e2y, cos_half, rng, k, arena):
                             continue
                         if not _wall_in_field(ax, ay, dx, dy, n1x, n1y, n2x, n2y, rng, far, k, arena):
                             continue
@@ -507,6 +552,8 @@ def sense(
                                 continue
                         nearest = min(nearest, d)
                         continue
+                    if centre_gaps[k] - radius - _SLACK >= bound:
+                        continue
                     d = _wall(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, k, arena, bound)
                     if d < bound:
                         nearest = min(nearest, d)
@@ -515,18 +562,14 @@ def sense(
                 for i in range(n_near):
                     if near_bound[i] >= bound:
                         break
-                    k = near[i]
-                    if k < n_robots:
-                        vx, vy, size = old_r[k, 0] - ax, old_r[k, 1] - ay, radius
-                    else:
-                        m = k - n_robots
-                        vx, vy, size = old_s[m, 0] - ax, old_s[m, 1] - ay, bounds[m]
+                    vx, vy, size = near_x[i] - ax, near_y[i] - ay, near_size[i]
                     if (
                         vx * dx + vy * dy - size >= bound
                         or vx * n1x + vy * n1y < -size
                         or vx * n2x + vy * n2y < -size
                     ):
                         continue
+                    k = near[i]
                     d = _exact(
                         old, row, far, wide, k, old_r, old_s, cos_old, sin_old, half_sides, radius, bound
                     )
