@@ -5,6 +5,7 @@ import math
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from numba import njit
 
 from neatm.sim import sensors
 
@@ -54,6 +55,12 @@ def test_beyond_reach_only_skips_walls_out_of_the_field(k, gap, along, axis, hal
     assert not (seen and skipped)
 
 
+@njit
+def hypot_within(x, y, reach):
+    """The test _within stands for, with the kernel's hypot (libm's, which differs from Python's)."""
+    return math.hypot(x, y) <= reach
+
+
 @settings(max_examples=600, deadline=None)
 @given(
     st.floats(-5.0, 5.0), st.floats(-5.0, 5.0), st.floats(0.0, 5.0), st.floats(-1e-6, 1e-6),
@@ -61,9 +68,9 @@ def test_beyond_reach_only_skips_walls_out_of_the_field(k, gap, along, axis, hal
 )  # fmt: skip
 def test_within_is_the_hypot_test(x, y, reach, nudge, angle):
     """_within(x, y, r) is hypot(x, y) <= r, for points anywhere and within rounding of the circle."""
-    assert sensors._within(x, y, reach) == (math.hypot(x, y) <= reach)
+    assert sensors._within(x, y, reach) == hypot_within(x, y, reach)
     px, py = (reach + nudge) * math.cos(angle), (reach + nudge) * math.sin(angle)
-    assert sensors._within(px, py, reach) == (math.hypot(px, py) <= reach)
+    assert sensors._within(px, py, reach) == hypot_within(px, py, reach)
 
 
 @settings(max_examples=400, deadline=None)
