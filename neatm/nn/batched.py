@@ -132,11 +132,14 @@ class BatchedNetwork:
         buffers = self._prepare(inputs.shape)
         if out.shape != buffers.out_shape:
             raise ValueError(f"out must be shaped {buffers.out_shape}, got {out.shape}")
-        kernel = buffers.kernel
-        if kernel is not None and (not buffers.threads_matter or torch.get_num_threads() == 1):
+        if buffers.compiled and (not buffers.threads_matter or torch.get_num_threads() == 1):
             state = self._state
             new_state = compiled.forward(
-                inputs, out, *kernel, -1 if state is None else int(state is buffers.post[1])
+                inputs,
+                out,
+                buffers.floats,
+                buffers.ints,
+                -1 if state is None else int(state is buffers.post[1]),
             )
             if self.stateful:
                 self._state = buffers.post[new_state]
@@ -200,35 +203,37 @@ class _Buffers:
     """A network's working tensors for one agent count, reused by every call with that count."""
 
     def __init__(self, net: BatchedNetwork, agents: int) -> None:
-        n_nodes, n_out = net.n_nodes, net.n_genomes * net.n_outputs
+        n_nodes, n_out, n_columns = net.n_nodes, net.n_genomes * net.n_outputs, net.n_genomes * net.max_inputs
         like = {"dtype": net.dtype, "device": net.device}
         on_cpu = net.device.type == "cpu"
         self.agents = agents
-        self.bias = net._bias.expand(-1, agents).contiguous()
-        self.columns = torch.zeros(net.n_genomes * net.max_inputs, agents, **like)
+        self.out_shape = (net.n_genomes, agents, net.n_outputs)
+        # The compiled CPU path (see BatchedNetwork.activate_into) works in two arrays that hold these
+        # buffers too, so that both paths share them (and the carried state). Above torch's grain size
+        # it needs torch on one thread.
+        self.compiled = on_cpu and net.dtype == torch.float32 and compiled.matches_torch(agents)
+        self.threads_matter = n_nodes * agents >= compiled.TORCH_GRAIN_SIZE
+        if self.compiled:
+            self.floats, self.ints = compiled.pack(
+                n_nodes, agents, n_columns, net._csr_arrays, net.passes, n_out, net.stateful,
+                compiled.sigmoid_block(),
+            )  # fmt: skip
+            bias, self.c, both, self.columns = map(
+                torch.from_numpy, compiled.unpack(self.floats, self.ints)[:4]
+            )
+            self.bias = bias.copy_(net._bias.expand(-1, agents))
+        else:
+            self.bias = net._bias.expand(-1, agents).contiguous()
+            self.c = torch.empty(n_nodes, agents, **like)
+            both = torch.empty(2, n_nodes, agents, **like)
+            self.columns = torch.zeros(n_columns, agents, **like)
         # What the gather kernel writes: the columns themselves on the CPU, a host copy otherwise.
         self.columns_numpy = self.columns.numpy() if on_cpu else None
-        self.columns_host = (
-            self.columns_numpy if self.columns_numpy is not None else self.columns.cpu().numpy()
-        )
-        self.c = torch.empty(n_nodes, agents, **like)
+        self.columns_host = self.columns_numpy if on_cpu else self.columns.cpu().numpy()
         self.c_head = self.c[:n_out]
-        both = torch.empty(2, n_nodes, agents, **like)
         self.post = (both[0], both[1])
         self._heads = (self.post[0][:n_out], self.post[1][:n_out])
         self.out = torch.empty(n_out, agents, **like)
-        self.out_shape = (net.n_genomes, agents, net.n_outputs)
-        # The compiled CPU path (see BatchedNetwork.activate_into): the kernel's arguments but the
-        # inputs, outputs and state. Torch's result depends on its thread count only for tensors it
-        # splits between threads, and then the compiled path needs torch on one thread.
-        self.kernel = None
-        self.threads_matter = n_nodes * agents >= compiled.TORCH_GRAIN_SIZE
-        if on_cpu and net.dtype == torch.float32 and compiled.matches_torch(agents):
-            row = np.empty((1, agents), dtype=np.float32)
-            self.kernel = (
-                self.columns_numpy, self.bias.numpy(), self.c.numpy(), both.numpy(), *net._csr_arrays,
-                net.passes, n_out, net.stateful, compiled.sigmoid_block(), row,
-            )  # fmt: skip
 
     def other(self, post: torch.Tensor) -> torch.Tensor:
         return self.post[1] if post is self.post[0] else self.post[0]

@@ -103,50 +103,51 @@ def _exp_vectorised(d):
 
 
 @njit(inline="always")
-def _squash_row(x, xr, dst, r, vectorised):
-    """dst[r, a] = sigmoid(x[xr, a]); the first ``vectorised`` agents as torch's vector loop, the rest
-    as its scalar loop."""
-    for a in range(vectorised):
-        dst[r, a] = _F(1.0) / (_F(1.0) + _exp_vectorised(-x[xr, a]))
-    for a in range(vectorised, x.shape[1]):
-        dst[r, a] = _F(1.0) / (_F(1.0) + _F(math.exp(-x[xr, a])))
+def _squash_into(x, dst, n, block):
+    """dst[i] = sigmoid(x[i]) for the first n elements of a flat tensor of n, as torch computes it: the
+    elements in whole blocks by its vector loop, the rest by its scalar loop."""
+    blocked = n - n % block
+    for i in range(blocked):
+        dst[i] = _F(1.0) / (_F(1.0) + _exp_vectorised(-x[i]))
+    for i in range(blocked, n):
+        dst[i] = _F(1.0) / (_F(1.0) + _F(math.exp(-x[i])))
 
 
-@njit(inline="always")
-def _vectorised_in_row(r, rows, agents, block):
-    """How many leading elements of row r of a (rows, agents) tensor torch's sigmoid takes in blocks."""
-    blocked = rows * agents - (rows * agents) % block
-    return min(agents, max(0, blocked - r * agents))
+# The loops below run over all agents of a link, or over all elements of a tensor, never per row and
+# agent: the physics between two control steps flushes the branch predictors, and each short loop
+# then costs a mispredicted exit.
 
 
 @njit(cache=True, error_model="numpy")
 def affine(base, indptr, indices, values, source, dst, rows, squash, block, acc):
-    """Rows ``:rows`` of ``base + csr @ source`` into ``dst`` (torch.addmm), then sigmoid in place if
-    ``squash`` (torch's sigmoid over a (rows, agents) tensor). ``acc``: scratch of shape (1, agents).
-    (Row views are avoided: each would cost a reference count per link.)"""
+    """Rows ``:rows`` of ``base + csr @ source`` into ``dst`` (torch.addmm), then sigmoid if ``squash``
+    (torch's sigmoid over a (rows, agents) tensor). ``acc``: scratch of at least ``rows`` rows. All
+    arrays C-contiguous."""
     agents = base.shape[1]
+    n = rows * agents
+    sums = acc.reshape(-1)
+    for i in range(n):
+        sums[i] = _F(0.0)
     for r in range(rows):
-        for a in range(agents):
-            acc[0, a] = _F(0.0)
         for p in range(indptr[r], indptr[r + 1]):
             w, k = values[p], indices[p]
             for a in range(agents):
-                acc[0, a] = _fma(w, source[k, a], acc[0, a])
-        for a in range(agents):
-            acc[0, a] = base[r, a] + acc[0, a]
-        if squash:
-            _squash_row(acc, 0, dst, r, _vectorised_in_row(r, rows, agents, block))
-        else:
-            for a in range(agents):
-                dst[r, a] = acc[0, a]
+                acc[r, a] = _fma(w, source[k, a], acc[r, a])
+    flat_base, flat_dst = base.reshape(-1), dst.reshape(-1)
+    for i in range(n):
+        sums[i] = flat_base[i] + sums[i]
+    if squash:
+        _squash_into(sums, flat_dst, n, block)
+    else:
+        for i in range(n):
+            flat_dst[i] = sums[i]
 
 
 @njit(cache=True, error_model="numpy")
 def squash(x, dst, rows, block):
-    """Rows ``:rows`` of sigmoid(x) into ``dst``, as torch's sigmoid over a (rows, agents) tensor."""
-    agents = x.shape[1]
-    for r in range(rows):
-        _squash_row(x, r, dst, r, _vectorised_in_row(r, rows, agents, block))
+    """Rows ``:rows`` of sigmoid(x) into ``dst``, as torch's sigmoid over a (rows, agents) tensor (both
+    C-contiguous)."""
+    _squash_into(x.reshape(-1), dst.reshape(-1), rows * x.shape[1], block)
 
 
 @njit(cache=True)
@@ -154,8 +155,8 @@ def gather_columns(inputs, columns):
     """(G, A, >= M) -> (G * M, A): row g * M + k holds input column k of genome g's agents."""
     width = columns.shape[0] // inputs.shape[0]
     for g in range(inputs.shape[0]):
-        for a in range(inputs.shape[1]):
-            for k in range(width):
+        for k in range(width):
+            for a in range(inputs.shape[1]):
                 columns[g * width + k, a] = inputs[g, a, k]
 
 
@@ -164,21 +165,71 @@ def scatter_outputs(outputs, out):
     """(>= G * O, A) -> (G, A, O)."""
     n_out = out.shape[2]
     for g in range(out.shape[0]):
-        for a in range(out.shape[1]):
-            for o in range(n_out):
+        for o in range(n_out):
+            for a in range(out.shape[1]):
                 out[g, a, o] = outputs[g * n_out + o, a]
 
 
-@njit(cache=True, error_model="numpy")
-def forward(
-    inputs, out, columns, bias, c, post, in_ptr, in_idx, in_val, rec_ptr, rec_idx, rec_val,
-    passes, n_out, stateful, block, acc, state,
-):  # fmt: skip
-    """BatchedNetwork._forward (see there) for the inputs (G, A, >= M), outputs into ``out`` (G, A, O).
+# The header of a network's integer array (see pack): sizes and settings, then the two CSR index arrays.
+_NODES, _AGENTS, _COLUMNS, _IN_LINKS, _REC_LINKS, _PASSES, _N_OUT, _STATEFUL, _BLOCK = range(9)
+_HEADER = 9
 
-    ``post`` holds the two state buffers; ``state`` is the index of the one holding the carried state
-    (-1: none). Returns the index of the buffer holding the new state (stateful), else -1.
+
+def pack(
+    n_nodes: int, agents: int, n_columns: int, csr: tuple[np.ndarray, ...], passes: int, n_out: int,
+    stateful: bool, block: int,
+) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Everything the kernel reads or writes but the inputs, outputs and state index, in two arrays
+    (floats: the buffers and link weights; ints: sizes, settings and link indices), so that a call
+    passes four arrays: between two control steps each argument's type check costs a few cache misses.
+    ``csr``: (indptr, indices, values) of the input links, then of the links between active nodes."""
+    in_ptr, in_idx, in_val, rec_ptr, rec_idx, rec_val = csr
+    header = [n_nodes, agents, n_columns, in_idx.size, rec_idx.size, passes, n_out, stateful, block]
+    ints = np.concatenate([np.array(header), in_ptr, in_idx, rec_ptr, rec_idx]).astype(np.int64)
+    scratch = np.zeros((5 * n_nodes + n_columns) * agents, dtype=np.float32)
+    return np.concatenate([scratch, in_val, rec_val]).astype(np.float32), ints
+
+
+@njit(cache=True)
+def unpack(floats, ints):
+    """Views of ``pack``'s arrays: bias, c (active nodes, agents), post (2, active nodes, agents),
+    columns (genomes * max inputs, agents), a scratch like c, the two CSR matrices."""
+    n_nodes, agents, n_columns, n_in, n_rec = (
+        ints[_NODES],
+        ints[_AGENTS],
+        ints[_COLUMNS],
+        ints[_IN_LINKS],
+        ints[_REC_LINKS],
+    )
+    size = n_nodes * agents
+    bias = floats[:size].reshape(n_nodes, agents)
+    c = floats[size : 2 * size].reshape(n_nodes, agents)
+    post = floats[2 * size : 4 * size].reshape(2, n_nodes, agents)
+    at = 4 * size
+    columns = floats[at : at + n_columns * agents].reshape(n_columns, agents)
+    at += n_columns * agents
+    acc = floats[at : at + size].reshape(n_nodes, agents)
+    in_val = floats[at + size : at + size + n_in]
+    rec_val = floats[at + size + n_in : at + size + n_in + n_rec]
+    at = _HEADER
+    in_ptr = ints[at : at + n_nodes + 1]
+    in_idx = ints[at + n_nodes + 1 : at + n_nodes + 1 + n_in]
+    at += n_nodes + 1 + n_in
+    rec_ptr = ints[at : at + n_nodes + 1]
+    rec_idx = ints[at + n_nodes + 1 : at + n_nodes + 1 + n_rec]
+    return bias, c, post, columns, acc, (in_ptr, in_idx, in_val), (rec_ptr, rec_idx, rec_val)
+
+
+@njit(cache=True, error_model="numpy")
+def forward(inputs, out, floats, ints, state):
+    """BatchedNetwork._forward (see there) for the inputs (G, A, >= M), outputs into ``out`` (G, A, O),
+    on the buffers and links of ``pack``'s arrays.
+
+    ``state`` is the index of the state buffer (post[0] or post[1]) holding the carried state, -1 for
+    none. Returns the index of the buffer holding the new state (stateful), else -1.
     """
+    bias, c, post, columns, acc, (in_ptr, in_idx, in_val), (rec_ptr, rec_idx, rec_val) = unpack(floats, ints)
+    passes, n_out, stateful, block = ints[_PASSES], ints[_N_OUT], ints[_STATEFUL] != 0, ints[_BLOCK]
     n_nodes = c.shape[0]
     gather_columns(inputs, columns)
     affine(bias, in_ptr, in_idx, in_val, columns, c, n_nodes, False, block, acc)
@@ -235,7 +286,7 @@ def matches_torch(agents: int) -> bool:
     x = rng.normal(0, 30, rows * agents).astype(np.float32)
     x[: edges.size] = edges
     x = x.reshape(rows, agents)
-    acc = np.empty((1, agents), dtype=np.float32)
+    acc = np.empty((rows, agents), dtype=np.float32)
     threads = torch.get_num_threads()
     torch.set_num_threads(1)
     try:

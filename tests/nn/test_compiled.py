@@ -55,7 +55,7 @@ def test_affine_is_torch_sparse_addmm(seed, rows, cols, agents, density, scale):
     expected = torch.addmm(torch.from_numpy(base), csr, torch.from_numpy(source)).numpy()
     got = np.empty_like(base)
     args = (csr.crow_indices().numpy(), csr.col_indices().numpy(), csr.values().numpy(), source, got)
-    compiled.affine(base, *args, rows, False, compiled.sigmoid_block(), np.empty((1, agents), np.float32))
+    compiled.affine(base, *args, rows, False, compiled.sigmoid_block(), np.empty_like(base))
     assert np.array_equal(bits(got), bits(expected))
 
 
@@ -124,7 +124,7 @@ def test_compiled_activate_into_is_activate_bit_for_bit(
         x = batch_inputs(rng, genomes, agents) * np.float32(scale)
         loop.activate_into(x.astype(np.float64), out)  # the worlds' observations are float64
         assert np.array_equal(bits(out), bits(plain.activate(x)))
-    assert (loop._buffers.kernel is not None) == compiled.matches_torch(agents)
+    assert loop._buffers.compiled == compiled.matches_torch(agents)
 
 
 def test_activate_and_the_compiled_path_share_the_carried_state():
