@@ -129,20 +129,19 @@ class BatchedNetwork:
         agent count before it is used); otherwise two compiled copies around the torch calls, into
         buffers kept from call to call.
         """
+        buffers = self._buffers
+        if buffers is not None and buffers.unchecked and inputs.ndim == 3 and out.ndim == 3:
+            # The kernel checks the shapes itself; one it refuses (another agent count, a bad call)
+            # takes the long way below.
+            new_state = compiled.forward(inputs, out, buffers.floats, buffers.ints, self._state_index())
+            if new_state != compiled.REFUSED:
+                self._keep_state(new_state)
+                return
         buffers = self._prepare(inputs.shape)
         if out.shape != buffers.out_shape:
             raise ValueError(f"out must be shaped {buffers.out_shape}, got {out.shape}")
-        if buffers.compiled and (not buffers.threads_matter or torch.get_num_threads() == 1):
-            state = self._state
-            new_state = compiled.forward(
-                inputs,
-                out,
-                buffers.floats,
-                buffers.ints,
-                -1 if state is None else int(state is buffers.post[1]),
-            )
-            if self.stateful:
-                self._state = buffers.post[new_state]
+        if buffers.compiled and (buffers.unchecked or torch.get_num_threads() == 1):
+            self._keep_state(compiled.forward(inputs, out, buffers.floats, buffers.ints, self._state_index()))
             return
         compiled.gather_columns(inputs, buffers.columns_host)
         if buffers.columns_host is not buffers.columns_numpy:
@@ -169,6 +168,14 @@ class BatchedNetwork:
         if self._buffers is None or self._buffers.agents != agents:
             self._buffers = _Buffers(self, agents)
         return self._buffers
+
+    def _state_index(self) -> int:
+        """Which of the two state buffers holds the carried state, -1 for none (the kernel's form)."""
+        return -1 if self._state is None else int(self._state is self._buffers.post[1])
+
+    def _keep_state(self, index: int) -> None:
+        if self.stateful:
+            self._state = self._buffers.post[index]
 
     def _forward(self, b: _Buffers) -> torch.Tensor:
         """The outputs (genomes * n_outputs, agents) for ``b.columns``: a view of a buffer, valid until
@@ -209,13 +216,13 @@ class _Buffers:
         self.agents = agents
         self.out_shape = (net.n_genomes, agents, net.n_outputs)
         # The compiled CPU path (see BatchedNetwork.activate_into) works in two arrays that hold these
-        # buffers too, so that both paths share them (and the carried state). Above torch's grain size
-        # it needs torch on one thread.
+        # buffers too, so that both paths share them (and the carried state).
         self.compiled = on_cpu and net.dtype == torch.float32 and compiled.matches_torch(agents)
-        self.threads_matter = n_nodes * agents >= compiled.TORCH_GRAIN_SIZE
+        # Below torch's grain size its result does not depend on its thread count: no check per call.
+        self.unchecked = self.compiled and n_nodes * agents < compiled.TORCH_GRAIN_SIZE
         if self.compiled:
             self.floats, self.ints = compiled.pack(
-                n_nodes, agents, n_columns, net._csr_arrays, net.passes, n_out, net.stateful,
+                n_nodes, agents, n_columns, net._csr_arrays, net.passes, net.n_genomes, n_out, net.stateful,
                 compiled.sigmoid_block(),
             )  # fmt: skip
             bias, self.c, both, self.columns = map(

@@ -153,5 +153,20 @@ def test_torch_threads_matter_only_for_tensors_torch_splits():
     net = compile_genomes(genomes)
     out = np.empty((len(genomes), agents, 2), dtype=np.float32)
     net.activate_into(x, out)
-    assert net._buffers.threads_matter
+    assert net._buffers.compiled and not net._buffers.unchecked
     assert np.array_equal(bits(out), bits(compile_genomes(genomes).activate(x)))
+
+
+def test_calls_the_kernel_refuses_are_checked_and_explained():
+    """After a first call the kernel checks the shapes itself (numba does not check bounds)."""
+    genomes = population(8, [3, 5], 2, 20)
+    net = compile_genomes(genomes)
+    x = batch_inputs(np.random.default_rng(2), genomes, 7)
+    net.activate_into(x, np.empty((2, 7, 2), dtype=np.float32))
+    assert net._buffers.unchecked
+    with pytest.raises(ValueError, match="out must be shaped"):
+        net.activate_into(x, np.empty((4, 7, 1), dtype=np.float32))  # as many outputs, other shape
+    with pytest.raises(ValueError, match="inputs must be shaped"):
+        net.activate_into(x[:, :, :4], np.empty((2, 7, 2), dtype=np.float32))
+    with pytest.raises(ValueError, match="inputs must be shaped"):
+        net.activate_into(x.reshape(1, 14, -1), np.empty((1, 14, 2), dtype=np.float32))
