@@ -206,9 +206,9 @@ class Sample:
     phases: dict[str, float] = field(default_factory=lambda: dict.fromkeys(TIMING_KEYS[:4], 0.0))
     buckets: dict[int, list[float]] = field(default_factory=dict)  # slice -> [cpu, world steps]
     episodes: int = 0
-    activation_calls: int = 0
-    activation_cpu: float = 0.0  # CPU seconds of those calls
-    activation_alone: float = 0.0  # seconds per call, the same call repeated back to back
+    # CPU seconds of each activation call (network_commands), in the loop and repeated back to back.
+    activation_loop: list[float] = field(default_factory=list)
+    activation_alone: list[float] = field(default_factory=list)
 
     @property
     def per_step(self) -> float:
@@ -265,7 +265,7 @@ def run_sample(
             t_act, c_act = time.perf_counter(), clock()
             commands = network_commands(network, observations, outputs)
             activation += time.perf_counter() - t_act
-            sample.activation_cpu += clock() - c_act
+            sample.activation_loop.append(clock() - c_act)
             worlds.act(commands)
             worlds.step()
             spent = clock() - t
@@ -287,8 +287,7 @@ def run_sample(
                 sample.bare[name] += clock() - t
             before = real.copy()
             step += 1
-        sample.activation_calls += step
-        sample.activation_alone = activation_alone(network, observations, outputs)
+        sample.activation_alone += activation_alone(network, observations, outputs)
         sample.world_steps += int(worlds.steps.sum())
         sample.episodes += worlds.n_worlds
         for key in ("physics", "sensing", "control"):
@@ -297,15 +296,18 @@ def run_sample(
     return sample
 
 
-def activation_alone(network, observations: np.ndarray, outputs: np.ndarray, calls: int = 200) -> float:
-    """CPU seconds per ``network_commands`` call repeated back to back on the same observations (the
-    caches stay warm): what the call costs alone, against what it costs in the loop."""
+def activation_alone(network, observations: np.ndarray, outputs: np.ndarray, calls: int = 200) -> list[float]:
+    """CPU seconds of each of ``calls`` ``network_commands`` calls repeated back to back on the same
+    observations (the caches stay warm), each timed as the loop times it: what the call costs alone,
+    against what it costs in the loop."""
     for _ in range(10):
         network_commands(network, observations, outputs)
-    start = time.thread_time()
+    times = []
     for _ in range(calls):
+        start = time.thread_time()
         network_commands(network, observations, outputs)
-    return (time.thread_time() - start) / calls
+        times.append(time.thread_time() - start)
+    return times
 
 
 def report_sample(name: str, source: str, sim: SimConfig, sample: Sample, bucket: int) -> None:
@@ -322,10 +324,14 @@ def report_sample(name: str, source: str, sim: SimConfig, sample: Sample, bucket
     )
     control = 100 * sample.phases["control"] / wall
     print(f"    time shares (wall, in the loop): {shares}; control phase {control:.1f} %")
-    in_loop, alone = sample.activation_cpu / sample.activation_calls, sample.activation_alone
+    # Medians: on a shared machine a moment of load on the other core's work would decide a mean of
+    # the few back-to-back calls.
+    in_loop, alone = np.median(sample.activation_loop), np.median(sample.activation_alone)
     print(
         f"    activation: {1e6 * in_loop:.0f} us per call in the loop vs {1e6 * alone:.0f} us alone "
-        f"({in_loop / alone:.1f}x; the physics between calls evicts its code and data from the caches)"
+        f"({in_loop / alone:.1f}x; medians per call, mean in the loop "
+        f"{1e6 * np.mean(sample.activation_loop):.0f} us; the physics between calls evicts its code and data "
+        "from the caches)"
     )
     knobs = [k for k in sample.bare if k not in ("bare", "floor60")]
     if knobs:
