@@ -385,7 +385,8 @@ def sense_options(sim: SimConfig) -> tuple:
 @njit(cache=True, inline="always")
 def _field(x, y, ch, sh, row, radius):
     """A field's apex, axis and edge directions in the world, for a robot at (x, y) whose heading has
-    cosine ch and sine sh; ``row`` is the sensor's cone_table row."""
+    cosine ch and sine sh; ``row`` holds the first 8 columns of the sensor's cone_table row (a tuple: an
+    array view would cost reference counting in the loop)."""
     return (
         x + radius * (ch * row[0] - sh * row[1]), y + radius * (sh * row[0] + ch * row[1]),
         ch * row[2] - sh * row[3], sh * row[2] + ch * row[3],
@@ -395,10 +396,12 @@ def _field(x, y, ch, sh, row, radius):
 
 
 @njit(cache=True, inline="always")
-def _exact(f, row, far, wide, k, robots, squares, cos_res, sin_res, half_sides, radius, bound):
-    """Exact distance in field ``f`` of object k (robot k, else resource k - R), or ``bound`` if not below."""
+def _exact(f, shape, k, robots, squares, cos_res, sin_res, half_sides, radius, bound):
+    """Exact distance in field ``f`` (shape: cos(half field of view), range, far, wide) of object k (robot k,
+    else resource k - R), or ``bound`` if not below."""
     ax, ay, dx, dy, e1x, e1y, e2x, e2y = f
-    cos_half, rng, n_robots = row[8], row[9], robots.shape[0]
+    cos_half, rng, far, wide = shape
+    n_robots = robots.shape[0]
     if k < n_robots:
         cx, cy = robots[k, 0], robots[k, 1]
         return _circle(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, cx, cy, radius, bound)
@@ -407,6 +410,46 @@ def _exact(f, row, far, wide, k, robots, squares, cos_res, sin_res, half_sides, 
         ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide,
         squares[m, 0], squares[m, 1], cos_res[m], sin_res[m], half_sides[m], bound,
     )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _column(fields, s):
+    """Field s of sense's columns as _field's tuple."""
+    return (
+        fields[0, s], fields[1, s], fields[2, s], fields[3, s],
+        fields[4, s], fields[5, s], fields[6, s], fields[7, s],
+    )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _wall_reading(w, s, k, cones, now_f, old_f, triangle, original_walls, stale, size, bound):
+    """Wall k's reading in field s of world w (sense's columns), or inf: with the original's rule or stale
+    contacts when the wall is in the field at the contact poses, measured now; else below ``bound``."""
+    cos_half, rng, tan_half = cones[w, s, 8], cones[w, s, 9], cones[w, s, 12]
+    far = rng * cos_half if triangle else np.inf
+    wide = rng * tan_half * cos_half if triangle else 0.0
+    ax, ay, dx, dy = old_f[0, s], old_f[1, s], old_f[2, s], old_f[3, s]
+    e1x, e1y, e2x, e2y = old_f[4, s], old_f[5, s], old_f[6, s], old_f[7, s]
+    if not (original_walls or stale):
+        d = _wall(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, k, size, bound)
+        return d if d < bound else np.inf
+    # Which walls are in the field is decided for the walls themselves, the arena's sides, as the
+    # original's fixtures are; then each is measured now. A wall whose line is beyond the range from the
+    # apex is not (the field lies within the range).
+    nx, ny, offset = _WALL_NORMALS[k, 0], _WALL_NORMALS[k, 1], _WALL_NORMALS[k, 2]
+    if abs(offset * size - nx * ax - ny * ay) > rng * (1.0 + 1e-9):
+        return np.inf
+    if _beyond_reach(ax, ay, dx, dy, e1x, e1y, e2x, e2y, cos_half, rng, k, size):
+        return np.inf
+    if not _wall_in_field(ax, ay, dx, dy, e1y, -e1x, -e2y, e2x, rng, far, k, size):
+        return np.inf
+    nax, nay, ndx, ndy = now_f[0, s], now_f[1, s], now_f[2, s], now_f[3, s]
+    if original_walls:
+        return _wall_original(nax, nay, ndx, ndy, tan_half, k, size)
+    limit = rng * (1.0 + 1e-12)
+    ne1x, ne1y, ne2x, ne2y = now_f[4, s], now_f[5, s], now_f[6, s], now_f[7, s]
+    d = _wall(nax, nay, ndx, ndy, cos_half, ne1x, ne1y, ne2x, ne2y, rng, far, wide, k, size, limit)
+    return d if d < limit else np.inf
 
 
 @njit(cache=True, inline="always")
@@ -451,24 +494,35 @@ def sense(
     prune = not (ray_resources or original_robots or original_walls or stale)
     # This robot's neighbours at the contact poses (other robots, then resources as index n_robots + m),
     # sorted by a lower bound on their distance from any point of its rim: a field stops at the first one
-    # beyond its bound. Their centres and sizes are copied next to it for the scans.
+    # beyond its bound. Their centres and sizes are copied next to it.
     near = np.empty(n_objects, dtype=np.int64)
     near_bound, near_x, near_y = np.empty(n_objects), np.empty(n_objects), np.empty(n_objects)
     near_size = np.empty(n_objects)
     cos_res, sin_res = np.empty(n_res), np.empty(n_res)
     cos_old, sin_old = (np.empty(n_res), np.empty(n_res)) if stale else (cos_res, sin_res)
     bounds = half_sides * math.sqrt(2.0)
-    centre_gaps = np.empty(4)  # each wall's signed distance from the robot's centre at its contact pose
+    # This robot's fields (see _field), one column per sensor: at the current poses, at the contact poses
+    # and the inward normals of the latter's edge lines (an object wholly outside either is not seen). An
+    # object is in a field when its exact distance there is below the field's bound: the range, or, when
+    # pruning, the nearest distance so far (the reading is the minimum). Each neighbour is tested against
+    # every field at once (hit), in the order each field's own scan would take.
+    n_columns = cones.shape[1]
+    now_f = np.empty((8, n_columns))
+    old_f = np.empty((8, n_columns)) if stale else now_f
+    normals = np.empty((4, n_columns))
+    bound, nearest, limit = np.empty(n_columns), np.empty(n_columns), np.empty(n_columns)
+    hit = np.empty(n_columns, dtype=np.bool_)
     for w in range(n_worlds):
         if not active[w]:
             continue
         now_r, now_s, old_r, old_s = robots[w], squares[w], contact_robots[w], contact_squares[w]
+        n_fields = n_sensors[w]
         for m in range(n_res):
             cos_res[m], sin_res[m] = math.cos(now_s[m, 2]), math.sin(now_s[m, 2])
             if stale:
                 cos_old[m], sin_old[m] = math.cos(old_s[m, 2]), math.sin(old_s[m, 2])
         reach = 0.0
-        for s in range(n_sensors[w]):
+        for s in range(n_fields):
             reach = max(reach, cones[w, s, 9])
         for r in range(n_robots):
             x, y, h = now_r[r, 0], now_r[r, 1], now_r[r, 2]
@@ -507,91 +561,91 @@ def sense(
                     i -= 1
                 near[i], near_bound[i], near_x[i], near_y[i], near_size[i] = k, lower, cx, cy, size
                 n_near += 1
+            for s in range(n_fields):
+                row = (
+                    cones[w, s, 0], cones[w, s, 1], cones[w, s, 2], cones[w, s, 3],
+                    cones[w, s, 4], cones[w, s, 5], cones[w, s, 6], cones[w, s, 7],
+                )  # fmt: skip
+                f = _field(x, y, ch, sh, row, radius)
+                for j in range(8):
+                    now_f[j, s] = f[j]
+                if stale:
+                    f = _field(ox, oy, och, osh, row, radius)
+                    for j in range(8):
+                        old_f[j, s] = f[j]
+                normals[0, s], normals[1, s] = old_f[5, s], -old_f[4, s]
+                normals[2, s], normals[3, s] = -old_f[7, s], old_f[6, s]
+                limit[s] = cones[w, s, 9] * (1.0 + 1e-12)
+                bound[s], nearest[s] = limit[s], np.inf
             for k in range(4):
-                nx, ny = _WALL_NORMALS[k, 0], _WALL_NORMALS[k, 1]
-                centre_gaps[k] = _WALL_NORMALS[k, 2] * arena - (nx * ox + ny * oy)
-            for s in range(n_sensors[w]):
-                row = cones[w, s]
-                cos_half, rng, blind, code, tan_half = row[8], row[9], row[10], row[11], row[12]
-                far = rng * cos_half if triangle else np.inf
-                wide = rng * tan_half * cos_half if triangle else 0.0
-                now = _field(x, y, ch, sh, row, radius)
-                old = _field(ox, oy, och, osh, row, radius) if stale else now
-                nax, nay, ndx, ndy, ne1x, ne1y, ne2x, ne2y = now
-                ax, ay, dx, dy, e1x, e1y, e2x, e2y = old
-                # An object is in the field when its exact distance there is below ``bound``: the range,
-                # or, when pruning, the nearest distance so far (the reading is the minimum).
-                limit = rng * (1.0 + 1e-12)
-                bound, nearest = limit, np.inf
-                # Inward normals of the two edge lines: an object wholly outside either is not seen.
-                n1x, n1y, n2x, n2y = e1y, -e1x, -e2y, e2x
-                for k in range(4):
-                    # The apex is within the radius of the centre: a wall that far beyond the reach of
-                    # the field or the bound is skipped by the tests below, with _SLACK for rounding.
+                # The apex is within the radius of the centre: a wall this far beyond a field's reach or
+                # bound is skipped by the field's tests (_SLACK covers rounding), here for every field.
+                gap = _WALL_NORMALS[k, 2] * arena - (_WALL_NORMALS[k, 0] * ox + _WALL_NORMALS[k, 1] * oy)
+                gap = (abs(gap) if original_walls or stale else gap) - radius
+                if gap > reach * (1.0 + 1e-9) + _SLACK:
+                    continue
+                for s in range(n_fields):
                     if original_walls or stale:
-                        if abs(centre_gaps[k]) - radius > rng * (1.0 + 1e-9) + _SLACK:
+                        if gap > cones[w, s, 9] * (1.0 + 1e-9) + _SLACK:
                             continue
-                        # Which walls are in the field is decided for the walls themselves, the arena's
-                        # sides, as the original's fixtures are; then each is measured now. A wall whose
-                        # line is beyond the range from the apex is not (the field lies within the range).
-                        wall = _WALL_NORMALS[k]
-                        if abs(wall[2] * arena - wall[0] * ax - wall[1] * ay) > rng * (1.0 + 1e-9):
-                            continue
-                        if _beyond_reach(ax, ay, dx, dy, e1x, e1y, e2x, e2y, cos_half, rng, k, arena):
-                            continue
-                        if not _wall_in_field(ax, ay, dx, dy, n1x, n1y, n2x, n2y, rng, far, k, arena):
-                            continue
-                        if original_walls:
-                            d = _wall_original(nax, nay, ndx, ndy, tan_half, k, arena)
-                        else:
-                            d = _wall(
-                                nax, nay, ndx, ndy, cos_half, ne1x, ne1y, ne2x, ne2y,
-                                rng, far, wide, k, arena, limit,
-                            )  # fmt: skip
-                            if d >= limit:
-                                continue
-                        nearest = min(nearest, d)
+                    elif gap - _SLACK >= bound[s]:
                         continue
-                    if centre_gaps[k] - radius - _SLACK >= bound:
-                        continue
-                    d = _wall(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, k, arena, bound)
-                    if d < bound:
-                        nearest = min(nearest, d)
-                        if prune:
-                            bound = d
-                for i in range(n_near):
-                    if near_bound[i] >= bound:
-                        break
-                    vx, vy, size = near_x[i] - ax, near_y[i] - ay, near_size[i]
-                    if (
-                        vx * dx + vy * dy - size >= bound
-                        or vx * n1x + vy * n1y < -size
-                        or vx * n2x + vy * n2y < -size
-                    ):
-                        continue
-                    k = near[i]
-                    d = _exact(
-                        old, row, far, wide, k, old_r, old_s, cos_old, sin_old, half_sides, radius, bound
+                    d = _wall_reading(
+                        w, s, k, cones, now_f, old_f, triangle, original_walls, stale, arena, bound[s]
                     )
-                    if d >= bound:
+                    if d < nearest[s]:
+                        nearest[s] = d
+                        if prune:
+                            bound[s] = d
+            for i in range(n_near):
+                lower, cx, cy, size = near_bound[i], near_x[i], near_y[i], near_size[i]
+                found = False
+                for s in range(n_fields):  # every field's first tests at once, without branches
+                    vx, vy, b = cx - old_f[0, s], cy - old_f[1, s], bound[s]
+                    hit[s] = not (
+                        (lower >= b)
+                        | (vx * old_f[2, s] + vy * old_f[3, s] - size >= b)
+                        | (vx * normals[0, s] + vy * normals[1, s] < -size)
+                        | (vx * normals[2, s] + vy * normals[3, s] < -size)
+                    )
+                    found |= hit[s]
+                if not found:
+                    continue
+                k = near[i]
+                for s in range(n_fields):
+                    if not hit[s]:
                         continue
+                    cos_half, rng, tan_half = cones[w, s, 8], cones[w, s, 9], cones[w, s, 12]
+                    far = rng * cos_half if triangle else np.inf
+                    wide = rng * tan_half * cos_half if triangle else 0.0
+                    shape = (cos_half, rng, far, wide)
+                    d = _exact(
+                        _column(old_f, s), shape, k, old_r, old_s, cos_old, sin_old, half_sides, radius,
+                        bound[s],
+                    )  # fmt: skip
+                    if d >= bound[s]:
+                        continue
+                    nax, nay, ndx, ndy = now_f[0, s], now_f[1, s], now_f[2, s], now_f[3, s]
                     if k < n_robots and original_robots:
                         d = _circle_original(nax, nay, ndx, ndy, tan_half, now_r[k, 0], now_r[k, 1], radius)
                     elif k >= n_robots and ray_resources:
                         m = k - n_robots
                         d = _rays_square(
-                            nax, nay, ndx, ndy, cos_half, ne1x, ne1y, ne2x, ne2y, rng,
-                            now_s[m, 0], now_s[m, 1], cos_res[m], sin_res[m], half_sides[m],
+                            nax, nay, ndx, ndy, cos_half, now_f[4, s], now_f[5, s], now_f[6, s], now_f[7, s],
+                            rng, now_s[m, 0], now_s[m, 1], cos_res[m], sin_res[m], half_sides[m],
                         )  # fmt: skip
                     elif stale:
                         d = _exact(
-                            now, row, far, wide, k, now_r, now_s, cos_res, sin_res, half_sides, radius, limit
-                        )
-                        if d >= limit:
+                            _column(now_f, s), shape, k, now_r, now_s, cos_res, sin_res, half_sides, radius,
+                            limit[s],
+                        )  # fmt: skip
+                        if d >= limit[s]:
                             continue  # it has left the field
-                    nearest = min(nearest, d)
+                    nearest[s] = min(nearest[s], d)
                     if prune:
-                        bound = d
-                out[w, r, 1 + s] = _response(code, nearest, rng, blind) if nearest < np.inf else 0.0
-            for s in range(1 + n_sensors[w], out.shape[2]):
+                        bound[s] = d
+            for s in range(n_fields):
+                rng, blind, code = cones[w, s, 9], cones[w, s, 10], cones[w, s, 11]
+                out[w, r, 1 + s] = _response(code, nearest[s], rng, blind) if nearest[s] < np.inf else 0.0
+            for s in range(1 + n_fields, out.shape[2]):
                 out[w, r, s] = 0.0
