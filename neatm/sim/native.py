@@ -224,8 +224,8 @@ class NativeWorlds:
         """Every body's state of ``worlds`` into ``records``."""
         _advance(
             self.bodies, self.spaces, worlds, self.records, np.zeros((0, 0, 2)), np.zeros((0, 0)), 0, 0,
-            np.inf, False, False, 0, 0.0, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears,
-            self.friction_limits, self._clock,
+            np.inf, False, 0, 0.0, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears, self.friction_limits,
+            self._clock,
         )  # fmt: skip
 
     def advance(
@@ -245,21 +245,20 @@ class NativeWorlds:
         physics steps, read back.
 
         ``drive`` (W, R, 2) and ``spin`` (W, R) go into the rows from ``driven`` on: as forces and torques
-        with ``force`` (the robots' rows; every other body's force and torque are set to 0, as pymunk
-        clears them after each step), else as velocities (the control bodies' rows). Every other body
-        gets back the velocity ``read`` found, its spin capped at ``spin_cap``; with ``force`` velocities
-        are written only in a world where a spin exceeds the cap.
+        with ``force`` (the robots' rows; every other body's are 0, as Chipmunk clears them after each
+        step), else as velocities, the spin capped at ``spin_cap`` (the control bodies' rows). Every other
+        body keeps the velocity ``read`` found (the records mirror the bodies between steps), its spin
+        capped: only a body whose spin exceeds the cap is written, so the bodies untouched wait for the
+        physics step itself to bring them into the caches.
         With ``changed``, ground-tied body k of world w first gets its kinetic (``kinetic[w, k]``) or
         static limits (``World.friction_limits``) wherever ``changed[w, k]``.
         Returns the seconds spent in the physics steps themselves.
         """
-        write_velocity = not force or np.isfinite(spin_cap)
         if changed is None:
             changed = kinetic = _NO_SWITCH
         return _advance(
             self.bodies, self.spaces, worlds, self.records, drive, spin, driven, drive.shape[1], spin_cap,
-            write_velocity, force, substeps, dt, changed, kinetic, self.pivots, self.gears,
-            self.friction_limits, self._clock,
+            force, substeps, dt, changed, kinetic, self.pivots, self.gears, self.friction_limits, self._clock,
         )  # fmt: skip
 
     def state(self, worlds: np.ndarray, out: np.ndarray, poses: np.ndarray | None = None) -> int:
@@ -287,8 +286,8 @@ def _iterate(spaces, iterator, worlds, counts, data):
 
 @njit(cache=True)
 def _advance(
-    bodies, spaces, worlds, records, drive, spin, driven, n_driven, spin_cap, write_velocity, force,
-    substeps, dt, changed, kinetic, pivots, gears, limits, clock,
+    bodies, spaces, worlds, records, drive, spin, driven, n_driven, spin_cap, force, substeps, dt, changed,
+    kinetic, pivots, gears, limits, clock,
 ):  # fmt: skip
     physics = 0.0
     rows = bodies.shape[1]
@@ -299,31 +298,23 @@ def _advance(
                     moving = 1 if kinetic[w, k] else 0
                     _set_max_force(pivots[w, k], limits[k, moving, 0])
                     _set_max_force(gears[w, k], limits[k, moving, 1])
-        if force:  # cpBodySetForce, cpBodySetTorque
-            for b in range(rows):
-                fx = fy = torque = 0.0
-                if driven <= b < driven + n_driven:
-                    fx, fy, torque = drive[w, b - driven, 0], drive[w, b - driven, 1], spin[w, b - driven]
-                _store(bodies[w, b], _F, fx)
-                _store(bodies[w, b], _F + 8, fy)
-                _store(bodies[w, b], _TORQUE, torque)
-        write = write_velocity
-        if force and write:  # the force drive writes velocities only where a spin is capped (or NaN)
-            write = False
-            for b in range(rows):
-                write = write or not abs(records[w, b, _VEL + 2]) <= spin_cap
-        if write:  # cpBodySetVelocity, cpBodySetAngularVelocity
-            for b in range(rows):
-                vx, vy, om = records[w, b, _VEL], records[w, b, _VEL + 1], records[w, b, _VEL + 2]
-                if not force and driven <= b < driven + n_driven:
-                    vx, vy, om = drive[w, b - driven, 0], drive[w, b - driven, 1], spin[w, b - driven]
-                if om > spin_cap:  # as np.clip: NaN stays NaN
+        for b in range(driven, driven + n_driven):
+            vx, vy, om = drive[w, b - driven, 0], drive[w, b - driven, 1], spin[w, b - driven]
+            if force:  # cpBodySetForce, cpBodySetTorque
+                _store(bodies[w, b], _F, vx)
+                _store(bodies[w, b], _F + 8, vy)
+                _store(bodies[w, b], _TORQUE, om)
+            else:  # cpBodySetVelocity, cpBodySetAngularVelocity, the spin capped as np.clip (NaN stays)
+                _store(bodies[w, b], _V, vx)
+                _store(bodies[w, b], _V + 8, vy)
+                if om > spin_cap:
                     om = spin_cap
                 elif om < -spin_cap:
                     om = -spin_cap
-                _store(bodies[w, b], _V, vx)
-                _store(bodies[w, b], _V + 8, vy)
                 _store(bodies[w, b], _SPIN, om)
+        for b in range(rows):  # every other body keeps its velocity (as read), its spin capped
+            if (force or not driven <= b < driven + n_driven) and abs(records[w, b, _VEL + 2]) > spin_cap:
+                _store(bodies[w, b], _SPIN, spin_cap if records[w, b, _VEL + 2] > 0.0 else -spin_cap)
         if substeps > 0:
             start = _now(clock)
             for _ in range(substeps):
