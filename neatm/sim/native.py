@@ -7,15 +7,16 @@ method call each) it cost more than the physics itself of a 0.1 s step. Here num
 with the same values in the same order, over all live worlds, so the results are pymunk's Python API's
 bit for bit:
 
-- the functions are the ones pymunk loaded (its Chipmunk library, through ctypes, which numba calls from
-  compiled code): ``cpSpaceStep``, ``cpConstraintSetMaxForce``;
-- the bodies' state is read and written in their own memory (Chipmunk's ``cpBody``: position by its
-  transform, angle, velocity, spin, force, torque), as Chipmunk's getters and setters read and write it;
-  the setters' only other work, waking the body, is a no-op with sleeping off. A visit through
-  pymunk.batch's record iterators (``cpSpaceEachBody``), which cost about as much as the physics of a
-  world-step's control, is made once, at construction, to check that both read the same records bit for
-  bit. The records keep pymunk.batch's packing (``pymunk.batch.get_space_bodies``), and its structs
-  (``pmBatchedData``, ``pmFloatArray``) in numpy memory stay available for a bulk write of whole records.
+- the physics step is Chipmunk's own ``cpSpaceStep`` from the library pymunk loaded (through ctypes,
+  which numba calls from compiled code);
+- the bodies' state (position by its transform, angle, velocity, spin, force, torque; ``struct cpBody``)
+  and the joints' force limits (``struct cpConstraint``) are read and written in Chipmunk's memory, as
+  its getters and setters (``cpBodyGetPosition``, ``cpBodySetForce``, ``cpConstraintSetMaxForce``...)
+  read and write them; the setters' only other work, waking the bodies, is a no-op with sleeping off.
+  pymunk.batch's record iterators (``cpSpaceEachBody``), a C call per body and field that cost about
+  as much as the rest of the control phase, run once, at construction, to check that both read the
+  same records bit for bit. The records keep pymunk.batch's packing (``get_space_bodies``), and its
+  structs (``pmBatchedData``, ``pmFloatArray``) in numpy memory stay at hand for a bulk write.
 
 Nothing here adds or removes bodies, joints or shapes (attach and release stay pymunk calls between
 steps), and sleeping stays off: it reorders the batch rows, and would make the setters' wake-up count.
@@ -45,7 +46,6 @@ from .physics import _STATE_FIELDS, _STRIDE, _VEL, STATE_COLUMNS, World
 llvm.load_library_permanently(_chipmunk_module.__file__)
 _space_step = types.ExternalFunction("cpSpaceStep", types.void(types.uint64, types.float64))
 _each_body = types.ExternalFunction("cpSpaceEachBody", types.void(types.uint64, types.uint64, types.uint64))
-_set_max_force = types.ExternalFunction("cpConstraintSetMaxForce", types.void(types.uint64, types.float64))
 _LIB = ctypes.CDLL(_chipmunk_module.__file__)
 # pymunk.batch's record iterators, get then set: addresses of this process, so passed to the kernels as
 # arguments (a cached kernel must not hold them).
@@ -77,6 +77,8 @@ _NO_POSES = np.zeros((0, 0, 3))
 #: Byte offsets in Chipmunk's ``struct cpBody`` (chipmunk_structs.h: two function pointers, m, m_inv, i,
 #: i_inv, cog, then p, v, f, a, w, t and the transform a, b, c, d, tx, ty); checked below.
 _V, _F, _ANGLE, _SPIN, _TORQUE, _TRANSFORM = 80, 96, 112, 120, 128, 136
+#: ... and in ``struct cpConstraint`` (its class, space, a, b, next_a, next_b, then maxForce); checked below.
+_MAX_FORCE = 48
 #: Where a body's angle, position, velocity and spin lie in its record (pymunk.batch's packing).
 _REC_X, _REC_Y, _REC_ANGLE = (int(c) for c in STATE_COLUMNS[:3])
 
@@ -136,7 +138,15 @@ def _probe(body, values):
     return out
 
 
-def _check_body_layout() -> None:
+@njit(cache=True)
+def _probe_joint(joint, value):
+    """A joint's force limit as the kernels read it, then ``value`` written there."""
+    out = _load(joint, _MAX_FORCE)
+    _store(joint, _MAX_FORCE, value)
+    return out
+
+
+def _check_layouts() -> None:
     body = pymunk.Body(1.5, 2.5)
     body.position, body.angle = (0.375, -1.625), 0.8125
     body.velocity, body.angular_velocity = (2.25, -3.75), -4.5
@@ -154,13 +164,19 @@ def _check_body_layout() -> None:
         body.torque,
     ] != list(written):
         raise ImportError("this pymunk lays out its cpBody differently; neatm.sim.native needs updating")
+    joint = pymunk.PivotJoint(body, pymunk.Body(1.0, 1.0), (0, 0))
+    joint.max_force = 11.5
+    if _probe_joint(_address(joint._constraint), 12.25) != 11.5 or joint.max_force != 12.25:
+        raise ImportError(
+            "this pymunk lays out its cpConstraint differently; neatm.sim.native needs updating"
+        )
 
 
 def _address(cdata) -> int:
     return int(ffi.cast("uintptr_t", cdata))
 
 
-_check_body_layout()
+_check_layouts()
 
 
 class NativeWorlds:
@@ -296,8 +312,8 @@ def _advance(
             for k in range(changed.shape[1]):
                 if changed[w, k]:
                     moving = 1 if kinetic[w, k] else 0
-                    _set_max_force(pivots[w, k], limits[k, moving, 0])
-                    _set_max_force(gears[w, k], limits[k, moving, 1])
+                    _store(pivots[w, k], _MAX_FORCE, limits[k, moving, 0])  # cpConstraintSetMaxForce
+                    _store(gears[w, k], _MAX_FORCE, limits[k, moving, 1])
         for b in range(driven, driven + n_driven):
             vx, vy, om = drive[w, b - driven, 0], drive[w, b - driven, 1], spin[w, b - driven]
             if force:  # cpBodySetForce, cpBodySetTorque
