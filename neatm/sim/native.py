@@ -278,12 +278,11 @@ class NativeWorlds:
         )  # fmt: skip
 
     def state(self, worlds: np.ndarray, out: np.ndarray, poses: np.ndarray | None = None) -> int:
-        """x, y, angle, vx, vy, spin of the first ``out.shape[1]`` bodies (robots, then resources) into
-        ``out``; with ``poses`` (W, bodies, 3), out's poses are first copied there. A value that is not
-        finite is set to 0 and its world marked in ``non_finite``; returns how many worlds were."""
-        return _gather(
-            worlds, self.records, STATE_COLUMNS, out, _NO_POSES if poses is None else poses, self.non_finite
-        )
+        """x, y, angle, vx, vy, spin (``out.shape[2]`` is 6) of the first ``out.shape[1]`` bodies (robots,
+        then resources) into ``out``; with ``poses`` (W, bodies, 3), out's poses are first copied there. A
+        value that is not finite is set to 0 and its world marked in ``non_finite``; returns how many
+        worlds were."""
+        return _gather(worlds, self.records, out, _NO_POSES if poses is None else poses, self.non_finite)
 
 
 @njit(cache=True)
@@ -342,7 +341,7 @@ def _advance(
 
 
 @njit(cache=True)
-def _gather(worlds, records, columns, out, poses, non_finite):
+def _gather(worlds, records, out, poses, non_finite):
     bad = 0
     for w in worlds:
         if poses.shape[0] > 0:
@@ -351,11 +350,21 @@ def _gather(worlds, records, columns, out, poses, non_finite):
                     poses[w, b, c] = out[w, b, c]
         finite = True
         for b in range(out.shape[1]):
-            for c in range(out.shape[2]):
-                value = records[w, b, columns[c]]
-                if not np.isfinite(value):
-                    finite, value = False, 0.0
-                out[w, b, c] = value
+            record = records[w, b]
+            x, y, angle = record[_REC_X], record[_REC_Y], record[_REC_ANGLE]
+            vx, vy, spin = record[_VEL], record[_VEL + 1], record[_VEL + 2]
+            if not np.isfinite(x + y + angle + vx + vy + spin):  # rare (or an overflow): which ones
+                for value in (x, y, angle, vx, vy, spin):
+                    finite = finite and np.isfinite(value)
+                x, y, angle = _finite(x), _finite(y), _finite(angle)
+                vx, vy, spin = _finite(vx), _finite(vy), _finite(spin)
+            out[w, b, 0], out[w, b, 1], out[w, b, 2] = x, y, angle
+            out[w, b, 3], out[w, b, 4], out[w, b, 5] = vx, vy, spin
         non_finite[w] = not finite
         bad += not finite
     return bad
+
+
+@njit(cache=True, inline="always")
+def _finite(value):
+    return value if np.isfinite(value) else 0.0

@@ -47,13 +47,11 @@ def anchor(side, slot, n_slots, half):
 
 
 @njit(cache=True, inline="always")
-def _near(x, y, centers, half_sides, bound):
-    """Whether a resource's centre may lie within the field test's distance bound (the field's bound
-    plus its offset from the robot's centre, and a micrometre against rounding): a cheap test of the
-    robot's centre that leaves out no pair the exact test would keep, and spares it the heading."""
+def _near(x, y, centers, near):
+    """Whether some resource's centre lies within ``near[m]`` (squared) of (x, y)."""
     for m in range(centers.shape[0]):
         dx, dy = centers[m, 0] - x, centers[m, 1] - y
-        if dx * dx + dy * dy <= (half_sides[m] * 1.4143 + bound + 1e-6) ** 2:
+        if dx * dx + dy * dy <= near[m]:
             return True
     return False
 
@@ -84,13 +82,19 @@ def pickups(
     quarter = math.pi / 2
     field_bound = math.sqrt(depth * depth + width * width) / 2 + skin
     picked = 0
+    # A cheap test of the robot's centre first: the field test's distance bound, plus the field's offset
+    # from the centre and a micrometre against rounding, leaves out no pair the exact test would keep,
+    # and spares a robot with no resource near its heading's trigonometry.
+    near = np.empty(centers.shape[1])
+    for m in range(centers.shape[1]):
+        near[m] = (half_sides[m] * 1.4143 + field_bound + offset + 1e-6) ** 2
     for w in range(robots.shape[0]):
         for r in range(robots.shape[1]):
             out[w, r, 0] = -1
             if not active[w] or attached[w, r] >= 0:
                 continue
             x, y, h = robots[w, r, 0], robots[w, r, 1], robots[w, r, 2]
-            if not _near(x, y, centers[w], half_sides, field_bound + offset):
+            if not _near(x, y, centers[w], near):
                 continue
             ux, uy = math.cos(h), math.sin(h)
             fx, fy = x + offset * ux, y + offset * uy

@@ -185,6 +185,41 @@ class WorldBatch:
         scale = self._decay / self._physics_dt
         self._force_scale, self._torque_scale = sim.robot_mass * scale, sim.robot_inertia * scale
         self._robots, self._resources = self._state[:, :n_robots], self._state[:, n_robots:]
+        # The live worlds, in order, in front (the bookkeeping rewrites them), and the steps they took.
+        self._live = np.arange(n_worlds)
+        self._n_live, self._live_view, self._live_steps = n_worlds, self._live, 0
+        # Each kernel's arguments but the live worlds (and the update-order row): fixed objects (arrays
+        # written in place), gathered once, since a step's Python runs with cold caches.
+        kinematic = sim.drive is Drive.kinematic
+        self._drive_args = (
+            self._robots, self._resources, self._commands, self.attached, self._done,
+            QUADRANT if sim.steering is Steering.quadrant else TURN_TO_TARGET, sim.guidance_gain,
+            TARGET_HEADING, self._order_draws,
+        )  # fmt: skip
+        self._drive_work = (
+            self._acts, self._after, kinematic, sim.max_speed, sim.axle_length, self._control_dt,
+            sim.robot_mass, sim.robot_inertia, sim.drive_force / 2, sim.axle_length / 2, sim.ramp_start,
+            sim.ramp_world_x, sim.forward_damping, sim.forward_damping_cap, sim.spin_cut, self._force_scale,
+            self._torque_scale, self._switching, self._decay, sim.static_speed, sim.static_spin,
+            self._wheels, self._new_velocity, self._new_spin, self._velocity, self._spin,
+            self._ground_velocity, self._kinetic, self._changed,
+        )  # fmt: skip
+        self._advance_args = (
+            self._velocity, self._spin, self._driven_row, not kinematic, self._spin_cap, sim.substeps,
+            self._physics_dt, *((self._changed, self._kinetic) if self._switching else ()),
+        )  # fmt: skip
+        self._kept_poses = self._contacts if sim.stale_contacts else None
+        self._tally_args = (
+            self._resources, self._half_sides, sim.target_depth, task.max_steps, self.attached, self.status,
+            self.collected_by, self.holders, self.sticky, self._taken, self.steps, self._done, self._active,
+            self._available, self._releases, self._live,
+        )  # fmt: skip
+        self._pickup_args = (
+            self._robots, self._resources, self._half_sides, self._slots, self.attached, self._available,
+            self._active, self.holders, self.sticky, self._taken, sim.robot_radius, sim.pickup_depth,
+            sim.pickup_width, sim.robot_radius + sim.pickup_depth / 2 if sim.pickup_in_front else 0.0,
+            sim.pickup_skin, sim.pickup_alignment, sim.sticky_side, sim.anchor_reach, self._pickup,
+        )  # fmt: skip
 
     # ----------------------------------------------------------------- views of the state
     @property
@@ -228,46 +263,32 @@ class WorldBatch:
     def step(self) -> None:
         """Advance every unfinished world by one control step."""
         t0 = time.perf_counter()
-        live = np.flatnonzero(~self._done)
-        if len(live) == 0:
+        if self._n_live == 0:
             return
-        sim, task = self.sim, self.task
+        if self._n_live != len(self._live_view):  # a world finished: the kernels left the rest in front
+            self._live_view = self._live[: self._n_live]
+        live = self._live_view
         k = 0
-        if sim.shuffled_order:
+        if self.sim.shuffled_order:
             # Every live world has taken as many steps; each world's stream is drawn a block at a time
             # (the same numbers as one draw per step).
-            k = int(self.steps[live[0]]) % _ORDER_BLOCK
+            k = self._live_steps % _ORDER_BLOCK
             if k == 0:
                 for w in live:
                     self._order_draws[w] = self._order_rngs[w].random((_ORDER_BLOCK, self.n_robots))
-        kinematic = sim.drive is Drive.kinematic
-        drive_step(
-            self._robots, self._resources, self._commands, self.attached, self._done,
-            QUADRANT if sim.steering is Steering.quadrant else TURN_TO_TARGET, sim.guidance_gain,
-            TARGET_HEADING, self._order_draws, k, self._acts, self._after, kinematic, sim.max_speed,
-            sim.axle_length, self._control_dt, sim.robot_mass, sim.robot_inertia, sim.drive_force / 2,
-            sim.axle_length / 2, sim.ramp_start, sim.ramp_world_x, sim.forward_damping,
-            sim.forward_damping_cap, sim.spin_cut, self._force_scale, self._torque_scale, self._switching,
-            self._decay, sim.static_speed, sim.static_spin, self._wheels, self._new_velocity,
-            self._new_spin, self._velocity, self._spin, self._ground_velocity, self._kinetic, self._changed,
-        )  # fmt: skip
-        physics = self._physics.advance(
-            live, self._velocity, self._spin, self._driven_row, not kinematic, self._spin_cap,
-            sim.substeps, self._physics_dt, *((self._changed, self._kinetic) if self._switching else ()),
-        )  # fmt: skip
-        failed = self._physics.state(live, self._state, self._contacts if sim.stale_contacts else None)
-        released = _tally(
-            live, self._physics.non_finite, self._resources, self._half_sides, sim.target_depth,
-            task.max_steps, self.attached, self.status, self.collected_by, self.holders, self.sticky,
-            self._taken, self.steps, self._done, self._active, self._available, self._releases,
-        )  # fmt: skip
-        if failed:
-            for w in live[self._physics.non_finite[live]]:
-                self.failures[w] = f"non-finite physics state at control step {int(self.steps[w])}"
-        for w, r, m in self._releases[:released]:
-            self.worlds[w].release(int(r), int(m))
-        if sim.guidance:
-            self._pick_up()
+        self._live_steps += 1
+        drive_step(*self._drive_args, k, *self._drive_work)
+        physics = self._physics.advance(live, *self._advance_args)
+        failed = self._physics.state(live, self._state, self._kept_poses)
+        bad = live[self._physics.non_finite[live]] if failed else ()  # before _tally rewrites the list
+        released, self._n_live = _tally(live, self._physics.non_finite, *self._tally_args)
+        for w in bad:
+            self.failures[w] = f"non-finite physics state at control step {int(self.steps[w])}"
+        if released:
+            for w, r, m in self._releases[:released]:
+                self.worlds[w].release(int(r), int(m))
+        if self.sim.guidance and pickups(*self._pickup_args):
+            self._join_pickups()
         self.timings["physics"] += physics
         self.timings["control"] += time.perf_counter() - t0 - physics
 
@@ -307,18 +328,8 @@ class WorldBatch:
         )
 
     # ----------------------------------------------------------------- pieces of a step
-    def _pick_up(self) -> None:
-        """The pickup heuristic's test after the bookkeeping; the joints of its pickups."""
-        sim = self.sim
-        offset = sim.robot_radius + sim.pickup_depth / 2 if sim.pickup_in_front else 0.0
-        picked = pickups(
-            self._robots, self._resources, self._half_sides, self._slots, self.attached, self._available,
-            self._active, self.holders, self.sticky, self._taken, sim.robot_radius, sim.pickup_depth,
-            sim.pickup_width, offset, sim.pickup_skin, sim.pickup_alignment, sim.sticky_side,
-            sim.anchor_reach, self._pickup,
-        )  # fmt: skip
-        if not picked:
-            return
+    def _join_pickups(self) -> None:
+        """The joints of the pickups the step's pickup test found."""
         moved = set()
         for w, r in zip(*np.nonzero(self._pickup[..., 0] >= 0), strict=True):
             self._join(int(w), int(r), *(int(v) for v in self._pickup[w, r]))
@@ -383,11 +394,12 @@ def _tally(
     active,  # out (W,): still running when the pickup test comes
     available,  # out (W, M): may be picked up (not collected)
     releases,  # out (W * R, 3): world, robot, resource of each joint to remove, in order
+    still,  # out (W,): the worlds still running, in order, in front
 ):
     """The step's bookkeeping after the physics: steps, failures, collected when wholly inside the
     target area and uncollected once any part leaves (4.1.1; the wall bounds the area's other sides,
     only its inner edge can be crossed), the holders of a collected resource released, then done.
-    Returns how many joints to remove."""
+    Returns how many joints to remove and how many worlds still run."""
     for w in live:
         steps[w] += 1
         if non_finite[w]:
@@ -426,4 +438,9 @@ def _tally(
             collected += status[w, m] == COLLECTED
         # The pickup test still runs for a world that finishes now (``active``).
         done[w] = steps[w] >= max_steps or collected == status.shape[1]
-    return n
+    running = 0
+    for w in range(done.shape[0]):
+        if not done[w]:
+            still[running] = w
+            running += 1
+    return n, running
