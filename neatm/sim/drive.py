@@ -102,6 +102,7 @@ def _wheel_force(command, speed, full, ramp_start, ramp_end):
 @njit(cache=True)
 def force_drive(
     robots,  # (W, R, 6) x, y, heading, vx, vy, spin
+    rotations,  # (W, R, 2) cos and sin of the heading
     wheels,  # (W, R, 2) left, right in [-1, 1]
     acts,  # (W, R) int: how many times each robot acts before this physics step (0, 1 or 2)
     done,  # (W,) bool
@@ -126,8 +127,7 @@ def force_drive(
         if done[w]:
             continue
         for r in range(robots.shape[1]):
-            h = robots[w, r, 2]
-            ux, uy = math.cos(h), math.sin(h)
+            ux, uy = rotations[w, r, 0], rotations[w, r, 1]
             vx, vy, om = robots[w, r, 3], robots[w, r, 4], robots[w, r, 5]
             left, right = wheels[w, r, 0], wheels[w, r, 1]
             f_left = f_right = 0.0
@@ -172,6 +172,7 @@ def ground_states(
 @njit(cache=True)
 def drive_step(
     robots,  # (W, R, 6) x, y, heading, vx, vy, spin
+    rotations,  # (W, R, 2) cos and sin of the heading
     resources,  # (W, M, 6) the same of the resources
     commands,  # (W, R, 2) the controller's left, right in [-1, 1]
     attached,  # (W, R) resource index or -1
@@ -232,8 +233,8 @@ def drive_step(
                     spin[w, r] = new_spin[w, r]
     else:
         force_drive(
-            robots, wheels, acts, done, mass, inertia, full, half_axle, ramp_start, max_speed, world_x,
-            damping, cap, spin_cut, period, new_velocity, new_spin,
+            robots, rotations, wheels, acts, done, mass, inertia, full, half_axle, ramp_start, max_speed,
+            world_x, damping, cap, spin_cut, period, new_velocity, new_spin,
         )  # fmt: skip
         for w in range(n_worlds):
             for r in range(n_robots):

@@ -26,6 +26,7 @@ The layouts are checked at import, as ``physics.py`` checks pymunk.batch's recor
 from __future__ import annotations
 
 import ctypes
+import math
 import time
 from collections.abc import Sequence
 
@@ -139,6 +140,13 @@ def _probe(body, values):
 
 
 @njit(cache=True)
+def _rotation_error(body):
+    """How far the cosine and sine of a body's angle in its transform are from numba's (0: the same)."""
+    angle = _load(body, _ANGLE)
+    return abs(_load(body, _TRANSFORM) - math.cos(angle)) + abs(_load(body, _TRANSFORM + 8) - math.sin(angle))
+
+
+@njit(cache=True)
 def _probe_joint(joint, value):
     """A joint's force limit as the kernels read it, then ``value`` written there."""
     out = _load(joint, _MAX_FORCE)
@@ -164,6 +172,12 @@ def _check_layouts() -> None:
         body.torque,
     ] != list(written):
         raise ImportError("this pymunk lays out its cpBody differently; neatm.sim.native needs updating")
+    # The transform's rotation is Chipmunk's cos and sin of the angle (cpvforangle); the kernels read it
+    # for numba's, which must be the same library's values.
+    for angle in np.linspace(-40.0, 40.0, 2001):
+        body.angle = float(angle)
+        if _rotation_error(_address(body._body)) != 0.0:
+            raise ImportError("Chipmunk's cos and sin differ from numba's; neatm.sim.native needs updating")
     joint = pymunk.PivotJoint(body, pymunk.Body(1.0, 1.0), (0, 0))
     joint.max_force = 11.5
     if _probe_joint(_address(joint._constraint), 12.25) != 11.5 or joint.max_force != 12.25:
@@ -197,6 +211,9 @@ class NativeWorlds:
             self.bodies[w] = [_address(body._body) for body in ordered]
         # Two rows more than needed, so that pymunk.batch's iterators never grow them.
         self.records = np.zeros((n_worlds, rows + 2, _STRIDE))
+        #: Each body's cos and sin of its angle, as Chipmunk computed them for its transform (read with
+        #: the records): what math.cos and math.sin give, without computing them again.
+        self.rotations = np.zeros((n_worlds, rows, 2))
         # pmFloatArray (num, max: int32; arr: pointer) and pmBatchedData (intArray, floatArray: pointers;
         # fields: int) per world; one empty pmIntArray (no BODY_ID field is ever asked for).
         self._arrays = np.zeros((1, n_worlds, 2), dtype=np.int64)
@@ -237,11 +254,11 @@ class NativeWorlds:
             raise RuntimeError("the bodies' state read from their memory is not pymunk.batch's")
 
     def read(self, worlds: np.ndarray) -> None:
-        """Every body's state of ``worlds`` into ``records``."""
+        """Every body's state of ``worlds`` into ``records`` (and ``rotations``)."""
         _advance(
-            self.bodies, self.spaces, worlds, self.records, np.zeros((0, 0, 2)), np.zeros((0, 0)), 0, 0,
-            np.inf, False, 0, 0.0, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears, self.friction_limits,
-            self._clock,
+            self.bodies, self.spaces, worlds, self.records, self.rotations, np.zeros((0, 0, 2)),
+            np.zeros((0, 0)), 0, 0, np.inf, False, 0, 0.0, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears,
+            self.friction_limits, self._clock,
         )  # fmt: skip
 
     def advance(
@@ -273,7 +290,8 @@ class NativeWorlds:
         if changed is None:
             changed = kinetic = _NO_SWITCH
         return _advance(
-            self.bodies, self.spaces, worlds, self.records, drive, spin, driven, drive.shape[1], spin_cap,
+            self.bodies, self.spaces, worlds, self.records, self.rotations, drive, spin, driven,
+            drive.shape[1], spin_cap,
             force, substeps, dt, changed, kinetic, self.pivots, self.gears, self.friction_limits, self._clock,
         )  # fmt: skip
 
@@ -301,8 +319,8 @@ def _iterate(spaces, iterator, worlds, counts, data):
 
 @njit(cache=True)
 def _advance(
-    bodies, spaces, worlds, records, drive, spin, driven, n_driven, spin_cap, force, substeps, dt, changed,
-    kinetic, pivots, gears, limits, clock,
+    bodies, spaces, worlds, records, rotations, drive, spin, driven, n_driven, spin_cap, force, substeps, dt,
+    changed, kinetic, pivots, gears, limits, clock,
 ):  # fmt: skip
     physics = 0.0
     rows = bodies.shape[1]
@@ -337,6 +355,8 @@ def _advance(
             physics += _now(clock) - start
         for b in range(rows):
             _read_body(bodies[w, b], records[w, b])
+            rotations[w, b, 0] = _load(bodies[w, b], _TRANSFORM)
+            rotations[w, b, 1] = _load(bodies[w, b], _TRANSFORM + 8)
     return physics
 
 

@@ -46,20 +46,12 @@ def anchor(side, slot, n_slots, half):
     return along, -half
 
 
-@njit(cache=True, inline="always")
-def _near(x, y, centers, near):
-    """Whether some resource's centre lies within ``near[m]`` (squared) of (x, y)."""
-    for m in range(centers.shape[0]):
-        dx, dy = centers[m, 0] - x, centers[m, 1] - y
-        if dx * dx + dy * dy <= near[m]:
-            return True
-    return False
-
-
 @njit(cache=True)
 def pickups(
     robots,  # (W, R, >=3)
     centers,  # (W, M, >=3) resource poses
+    turns,  # (W, R, 2) cos and sin of the robots' headings
+    squares,  # (W, M, 2) ... of the resources' angles
     half_sides,  # (M,)
     slots,  # (M,) int: the cap (slots per side); 0 no cap
     attached,  # (W, R) resource index or -1
@@ -82,21 +74,13 @@ def pickups(
     quarter = math.pi / 2
     field_bound = math.sqrt(depth * depth + width * width) / 2 + skin
     picked = 0
-    # A cheap test of the robot's centre first: the field test's distance bound, plus the field's offset
-    # from the centre and a micrometre against rounding, leaves out no pair the exact test would keep,
-    # and spares a robot with no resource near its heading's trigonometry.
-    near = np.empty(centers.shape[1])
-    for m in range(centers.shape[1]):
-        near[m] = (half_sides[m] * 1.4143 + field_bound + offset + 1e-6) ** 2
     for w in range(robots.shape[0]):
         for r in range(robots.shape[1]):
             out[w, r, 0] = -1
             if not active[w] or attached[w, r] >= 0:
                 continue
             x, y, h = robots[w, r, 0], robots[w, r, 1], robots[w, r, 2]
-            if not _near(x, y, centers[w], near):
-                continue
-            ux, uy = math.cos(h), math.sin(h)
+            ux, uy = turns[w, r, 0], turns[w, r, 1]
             fx, fy = x + offset * ux, y + offset * uy
             nearest, best = np.inf, -1
             for m in range(centers.shape[1]):
@@ -112,7 +96,7 @@ def pickups(
                 skew = (h - theta + quarter / 2) % quarter - quarter / 2
                 if abs(skew) > alignment:
                     continue
-                c, s = math.cos(theta), math.sin(theta)
+                c, s = squares[w, m, 0], squares[w, m, 1]
                 overlap = True  # separating axes; the skin widens the field (square corners, < 1 cm off)
                 for axx, axy in ((ux, uy), (-uy, ux), (c, s), (-s, c)):
                     rect = depth / 2 * abs(axx * ux + axy * uy) + width / 2 * abs(-axx * uy + axy * ux)
@@ -127,7 +111,7 @@ def pickups(
             if best < 0:
                 continue
             m, hs = best, half_sides[best]
-            c, s = math.cos(centers[w, m, 2]), math.sin(centers[w, m, 2])
+            c, s = squares[w, m, 0], squares[w, m, 1]
             rx, ry = x - centers[w, m, 0], y - centers[w, m, 1]
             lx, ly = c * rx + s * ry, -s * rx + c * ry  # the robot's centre in the resource's frame
             side = _closest_side(lx, ly, hs)

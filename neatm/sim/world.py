@@ -191,8 +191,10 @@ class WorldBatch:
         # Each kernel's arguments but the live worlds (and the update-order row): fixed objects (arrays
         # written in place), gathered once, since a step's Python runs with cold caches.
         kinematic = sim.drive is Drive.kinematic
+        turns = self._physics.rotations[:, :n_robots]
+        squares = self._physics.rotations[:, n_robots : n_robots + n_res]
         self._drive_args = (
-            self._robots, self._resources, self._commands, self.attached, self._done,
+            self._robots, turns, self._resources, self._commands, self.attached, self._done,
             QUADRANT if sim.steering is Steering.quadrant else TURN_TO_TARGET, sim.guidance_gain,
             TARGET_HEADING, self._order_draws,
         )  # fmt: skip
@@ -214,10 +216,11 @@ class WorldBatch:
             self.collected_by, self.holders, self.sticky, self._taken, self.steps, self._done, self._active,
             self._available, self._releases, self._live,
         )  # fmt: skip
+        offset = sim.robot_radius + sim.pickup_depth / 2 if sim.pickup_in_front else 0.0  # the field's
         self._pickup_args = (
-            self._robots, self._resources, self._half_sides, self._slots, self.attached, self._available,
-            self._active, self.holders, self.sticky, self._taken, sim.robot_radius, sim.pickup_depth,
-            sim.pickup_width, sim.robot_radius + sim.pickup_depth / 2 if sim.pickup_in_front else 0.0,
+            self._robots, self._resources, turns, squares, self._half_sides, self._slots, self.attached,
+            self._available, self._active, self.holders, self.sticky, self._taken, sim.robot_radius,
+            sim.pickup_depth, sim.pickup_width, offset,
             sim.pickup_skin, sim.pickup_alignment, sim.sticky_side, sim.anchor_reach, self._pickup,
         )  # fmt: skip
 

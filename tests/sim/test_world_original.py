@@ -110,9 +110,12 @@ def field_hits(resource, heading=0.0, in_front=False, skin=0.02, holders=0, stic
     hold, stick = np.array([[holders]]), np.array([[sticky]])
     taken = np.zeros((1, 1, 3), dtype=bool)
     offset = 0.2 if in_front else 0.0
+    turns = np.stack([np.cos(robots[..., 2]), np.sin(robots[..., 2])], axis=-1)
+    squares = np.stack([np.cos(centers[..., 2]), np.sin(centers[..., 2])], axis=-1)
     pickups(
-        robots, centers, np.array([0.2]), np.array([slots]), np.array([[-1]]), np.array([[True]]),
-        np.array([True]), hold, stick, taken, 0.15, 0.1, 0.2, offset, skin, math.pi / 4, True, 0.375, out,
+        robots, centers, turns, squares, np.array([0.2]), np.array([slots]), np.array([[-1]]),
+        np.array([[True]]), np.array([True]), hold, stick, taken, 0.15, 0.1, 0.2, offset, skin, math.pi / 4,
+        True, 0.375, out,
     )  # fmt: skip
     return int(out[0, 0, 0]), int(out[0, 0, 1])
 
