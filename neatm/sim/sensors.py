@@ -431,6 +431,8 @@ def _wall_reading(w, s, k, cones, now_f, old_f, triangle, original_walls, stale,
     ax, ay, dx, dy = old_f[0, s], old_f[1, s], old_f[2, s], old_f[3, s]
     e1x, e1y, e2x, e2y = old_f[4, s], old_f[5, s], old_f[6, s], old_f[7, s]
     if not (original_walls or stale):
+        if _beyond_reach(ax, ay, dx, dy, e1x, e1y, e2x, e2y, cos_half, rng, k, size):
+            return np.inf  # no point of the field is beyond the wall
         d = _wall(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, k, size, bound)
         return d if d < bound else np.inf
     # Which walls are in the field is decided for the walls themselves, the arena's sides, as the

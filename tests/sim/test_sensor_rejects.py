@@ -40,8 +40,9 @@ def field(k, gap, along, axis, half, reach):
 @settings(max_examples=600, deadline=None)
 @given(*FIELDS, st.none() | st.floats(1.0 - 1e-9, 1.0 + 1e-9) | st.floats(0.999, 1.001))
 def test_beyond_reach_only_skips_walls_out_of_the_field(k, gap, along, axis, half, reach, triangle, scale):
-    """_beyond_reach never skips a wall that _wall_in_field finds in the field (cones and triangles), also
-    when the wall's line is near the field's farthest point towards it (at ``scale`` x that distance)."""
+    """_beyond_reach never skips a wall that _wall_in_field or _wall finds in the field (cones and
+    triangles), also when the wall's line is near the field's farthest point towards it (at ``scale`` x
+    that distance)."""
     ax, ay, ((dx, dy), (e1x, e1y), (e2x, e2y)) = field(k, gap, along, axis, half, reach)
     nx, ny = sensors._WALL_NORMALS[k, :2]
     extent = (
@@ -49,10 +50,16 @@ def test_beyond_reach_only_skips_walls_out_of_the_field(k, gap, along, axis, hal
     )
     if scale is not None and extent > 0.0:
         ax, ay, _ = field(k, reach * extent * scale, along, axis, half, reach)
-    far = reach * math.cos(half) if triangle else math.inf
+    cos_half = math.cos(half)
+    far, wide = (reach * cos_half, reach * math.tan(half) * cos_half) if triangle else (math.inf, 0.0)
     seen = sensors._wall_in_field(ax, ay, dx, dy, e1y, -e1x, -e2y, e2x, reach, far, k, ARENA)
-    skipped = sensors._beyond_reach(ax, ay, dx, dy, e1x, e1y, e2x, e2y, math.cos(half), reach, k, ARENA)
+    skipped = sensors._beyond_reach(ax, ay, dx, dy, e1x, e1y, e2x, e2y, cos_half, reach, k, ARENA)
     assert not (seen and skipped)
+    # Nor one whose half-plane beyond the line _wall finds in the field, within the range (the largest
+    # bound: with any smaller one _wall reads nothing below it either).
+    limit = reach * (1.0 + 1e-12)
+    beyond = sensors._wall(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, reach, far, wide, k, ARENA, limit)
+    assert not (beyond < limit and skipped)
 
 
 @njit
