@@ -74,6 +74,9 @@ def pickups(
     quarter = math.pi / 2
     field_bound = math.sqrt(depth * depth + width * width) / 2 + skin
     picked = 0
+    bound = np.empty(centers.shape[1])  # squared: how near a resource's centre must be to the field's
+    for m in range(centers.shape[1]):
+        bound[m] = (half_sides[m] * 1.4143 + field_bound) ** 2
     for w in range(robots.shape[0]):
         for r in range(robots.shape[1]):
             out[w, r, 0] = -1
@@ -84,14 +87,14 @@ def pickups(
             fx, fy = x + offset * ux, y + offset * uy
             nearest, best = np.inf, -1
             for m in range(centers.shape[1]):
-                hs = half_sides[m]
                 dx, dy = centers[w, m, 0] - fx, centers[w, m, 1] - fy
-                if (
-                    not available[w, m]
+                if (  # the distance first: it leaves out the most
+                    dx * dx + dy * dy > bound[m]
+                    or not available[w, m]
                     or (slots[m] > 0 and holders[w, m] >= slots[m])
-                    or dx * dx + dy * dy > (hs * 1.4143 + field_bound) ** 2
                 ):
                     continue
+                hs = half_sides[m]
                 theta = centers[w, m, 2]
                 skew = (h - theta + quarter / 2) % quarter - quarter / 2
                 if abs(skew) > alignment:
