@@ -385,8 +385,7 @@ def sense_options(sim: SimConfig) -> tuple:
 @njit(cache=True, inline="always")
 def _field(x, y, ch, sh, row, radius):
     """A field's apex, axis and edge directions in the world, for a robot at (x, y) whose heading has
-    cosine ch and sine sh; ``row`` holds the first 8 columns of the sensor's cone_table row (a tuple: an
-    array view would cost reference counting in the loop)."""
+    cosine ch and sine sh; ``row`` holds the first 8 columns of the sensor's cone_table row (a tuple)."""
     return (
         x + radius * (ch * row[0] - sh * row[1]), y + radius * (sh * row[0] + ch * row[1]),
         ch * row[2] - sh * row[3], sh * row[2] + ch * row[3],
