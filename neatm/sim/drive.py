@@ -243,11 +243,14 @@ def drive_step(
                 spin[w, r] = new_spin[w, r] * torque_scale
     if not switching:
         return
-    first = 0 if kinematic else n_robots  # the force drive's robots come first, with what the drive set
+    # The force drive's robots come first, with their velocity after the drive's change (not the force
+    # that makes it); the resources follow with theirs.
+    first = 0 if kinematic else n_robots
     for w in range(n_worlds):
         for r in range(first):
-            ground[w, r, 0], ground[w, r, 1] = velocity[w, r, 0], velocity[w, r, 1]
-            ground[w, r, 2] = spin[w, r]
+            ground[w, r, 0] = robots[w, r, 3] + new_velocity[w, r, 0]
+            ground[w, r, 1] = robots[w, r, 4] + new_velocity[w, r, 1]
+            ground[w, r, 2] = robots[w, r, 5] + new_spin[w, r]
         for m in range(resources.shape[1]):
             for c in range(3):
                 ground[w, first + m, c] = resources[w, m, 3 + c]

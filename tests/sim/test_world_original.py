@@ -43,7 +43,7 @@ def test_no_turning_below_a_wheel_difference_of_about_1_47():
     assert 0.3 < spin_rate(FIXED, 1.5) < 1.5  # measured 0.66 rad/s: the threshold is 1.46
     fast = spin_rate(FIXED, 2.0)
     assert 14.0 < fast <= math.pi / 2 * 10  # measured 15.2; cap 15.7
-    # shuffled order: a robot acting twice doubles the couple, so it sometimes turns from about 0.75
+    # shuffled order: a robot acting twice doubles the couple, so it sometimes turns (0.55 rad/s at 1.0)
     assert spin_rate(SHUFFLED, 1.0) > 0.1
 
 
@@ -68,7 +68,7 @@ def test_full_static_friction_would_hold_a_small_resource_against_one_robot():
 
 def test_shuffled_order_lets_three_robots_move_a_large_resource():
     # The report's experiment-3 scores suggest large resources did move (facts sheet (a)); with MASON's
-    # order three welded robots move one at about 0.14 m/s, two hardly (0.008).
+    # order three welded robots move one at about 0.13 m/s, two hardly (0.006).
     sim = world_config("original")
     assert carry(sim, 2, 3) > 0.05 and carry(sim, 2, 2) < 0.03
 
@@ -206,3 +206,13 @@ def test_full_length_episodes_stay_sound_in_both_worlds(world):
     for positions in (batch.robots[..., :2], batch.resources[..., :2]):
         assert np.all((positions > -0.05) & (positions < 20.05))
     assert np.hypot(batch.robots[..., 3], batch.robots[..., 4]).max() <= (0.51 if world == "report" else 1.2)
+
+
+
+def test_ground_friction_decision_reads_the_velocity_not_the_force():
+    # facts sheet (a): the joint holds its static limits while the body's post-force velocity is below
+    # 0.1 m/s and 0.1 rad/s. The force drive once fed this decision the force it applies (mass / 0.1 s
+    # times the velocity change) instead of the velocity: a robot then took the static limits while it
+    # spun up, and with the shuffled order turned at 9.1 rad/s at a wheel difference of 1.4 (now 2.2;
+    # the fixed order's figures are the same either way).
+    assert 1.0 < spin_rate(SHUFFLED, 1.4) < 4.0
