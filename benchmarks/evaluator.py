@@ -30,7 +30,7 @@ step limit; its core-minutes are the sample's CPU per world-step (set-up per epi
 5,000,000.
 
     python benchmarks/evaluator.py [--worlds report,original] [--experiment exp2] [--units 1]
-        [--steps 10000] [--speedup-genomes 20] [--speedup-steps 300] [--workers 2]
+        [--steps 10000] [--speedup-genomes 20] [--speedup-steps 300] [--workers 2] [--start MORPHOLOGY]
 """
 
 from __future__ import annotations
@@ -53,6 +53,7 @@ from numba import njit
 from neatm.evaluate import EvaluatorConfig, GenomeDecoder, make_evaluator, scenario_seeds
 from neatm.evaluate.rollout import TIMING_KEYS, network_commands, single_threaded
 from neatm.morph import morphology_of, with_morphology
+from neatm.morph.population import make_population
 from neatm.neat import InnovationTable, NEATConfig, ReproductionContext
 from neatm.neat.activation import activate
 from neatm.sim import Morphology, Sensor, SensorType, SimConfig, TaskConfig, WorldBatch, task_for
@@ -66,8 +67,12 @@ REPORT_GENERATIONS = 250  # table 12
 PREFIX_STEPS = 500  # what the benchmark used to extrapolate from
 
 
-def population(n: int, seed: int) -> list:
-    """Genomes of evolved size, each with a random morphology of as many sensors as it has inputs."""
+def population(n: int, seed: int, start: str | None = None) -> list:
+    """Genomes of evolved size, each with a random morphology of as many sensors as it has inputs; or,
+    with ``start`` (a morphology name or file), the first ``n`` genomes of generation 0 of a method=neat
+    run from that morphology (minimal networks), which is what a run's first generation costs."""
+    if start is not None:
+        return make_population("neat", NEATConfig(), morphology=start, seed=seed).genomes[:n]
     rng = np.random.default_rng(seed)
     ids = iter(range(n * 1000))
     ctx = ReproductionContext(rng, InnovationTable(1000, 1000), NEATConfig(), 0, lambda: next(ids))
@@ -414,7 +419,7 @@ def timed_generation(config: EvaluatorConfig, genomes, task, sim, seed: int):
 def speedup(args, task: TaskConfig, sim: SimConfig) -> tuple[float, float]:
     """Serial against ``--workers`` processes; returns the wall-clock speedup and the batched serial CPU
     seconds per world-step."""
-    genomes = population(args.speedup_genomes, args.seed)
+    genomes = population(args.speedup_genomes, args.seed, args.start)
     base = EvaluatorConfig(runs=args.runs, progress=False)
     # Rounds alternate serial and parallel; each keeps its fastest: on a shared machine the slower rounds
     # are the ones something else ran beside.
@@ -453,7 +458,7 @@ def speedup(args, task: TaskConfig, sim: SimConfig) -> tuple[float, float]:
 
 def naive(args, task: TaskConfig, sim: SimConfig, batched_per_step: float) -> float:
     """The naive evaluator's CPU per world-step against the batched one's (same episodes' first genome)."""
-    genomes = population(1, args.seed)
+    genomes = population(1, args.seed, args.start)
     seeds = scenario_seeds(args.seed, 1, args.runs)
     steps = 0
     with single_threaded():
@@ -486,17 +491,27 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--knobs", action="store_true", help="also replay with each pymunk knob changed")
+    parser.add_argument(
+        "--start",
+        metavar="MORPHOLOGY",
+        help="generation 0 genomes from this start morphology (e.g. khepera-original), not evolved ones",
+    )
     args = parser.parse_args()
 
     chunk = EvaluatorConfig().chunk_genomes
     decoder = GenomeDecoder.for_run(NEATConfig(), EvaluatorConfig())
-    genomes = population(args.units * chunk, args.seed)
+    genomes = population(args.units * chunk, args.seed, args.start)
     seeds = scenario_seeds(args.seed, 1, args.runs)
     units = [(genomes[i : i + chunk], seeds) for i in range(0, len(genomes), chunk)]
     task = task_for(args.experiment, max_steps=args.steps)
     print(
         f"{args.experiment}, full-length sample: {args.units} unit(s) of {chunk} genomes x {args.runs} runs "
-        f"x {task.n_robots} robots, {args.steps} steps; genomes of evolved size with random morphologies"
+        f"x {task.n_robots} robots, {args.steps} steps; "
+        + (
+            f"generation 0's genomes from morphology {args.start}"
+            if args.start
+            else "genomes of evolved size with random morphologies"
+        )
     )
     figures: dict[str, dict[str, float]] = {}
     first_sim = None
