@@ -27,7 +27,9 @@ side in one run mean anything, and CPU times, not wall times, are what a core wo
 
 The projection: a report-scale generation is 100 genomes x 5 runs x 10,000 steps, every episode to the
 step limit; its core-minutes are the sample's CPU per world-step (set-up per episode included) x
-5,000,000.
+5,000,000, from a first pass of each unit run alone, as the evaluator runs it. The ratios to the bare
+shadows come from the second pass, side by side with them: there each real step finds the caches filled
+by the shadows' worlds, and costs more than in a run.
 
     python benchmarks/evaluator.py [--worlds report,original] [--experiment exp2] [--units 1]
         [--steps 10000] [--speedup-genomes 20] [--speedup-steps 300] [--workers 2] [--start MORPHOLOGY]
@@ -51,7 +53,7 @@ from naive_sensing import isolate_robots, pymunk_observe
 from numba import njit
 
 from neatm.evaluate import EvaluatorConfig, GenomeDecoder, make_evaluator, scenario_seeds
-from neatm.evaluate.rollout import TIMING_KEYS, network_commands, single_threaded
+from neatm.evaluate.rollout import TIMING_KEYS, drive, network_commands, single_threaded
 from neatm.morph import morphology_of, with_morphology
 from neatm.morph.population import make_population
 from neatm.neat import InnovationTable, NEATConfig, ReproductionContext
@@ -205,6 +207,7 @@ def record_events(world, w: int, shadows: list[Shadows]) -> None:
 class Sample:
     world_steps: int = 0
     cpu: float = 0.0  # the evaluator's loop: sensing, activation, act, step (thread CPU seconds)
+    alone_cpu: float = 0.0  # the same loop run first with nothing stepped between its steps
     setup_cpu: float = 0.0  # networks compiled and worlds built
     bare: dict[str, float] = field(default_factory=dict)  # variant -> thread CPU seconds
     # Wall seconds, as the WorldBatch measures them.
@@ -217,8 +220,9 @@ class Sample:
 
     @property
     def per_step(self) -> float:
-        """CPU seconds per world-step, set-up included as it is in a full-length episode."""
-        return (self.cpu + self.setup_cpu) / self.world_steps
+        """CPU seconds per world-step of the loop run alone, as the evaluator runs it, set-up included
+        as it is in a full-length episode: what the projection uses."""
+        return (self.alone_cpu + self.setup_cpu) / self.world_steps
 
 
 def warm_up(units, experiment: str, sim: SimConfig, decoder: GenomeDecoder) -> None:
@@ -245,8 +249,15 @@ def run_sample(
     sample = Sample(bare=dict.fromkeys(bare_sims, 0.0))
     clock = time.thread_time
     for genomes, seeds in units:
-        t = clock()
         runs = len(seeds)
+        # First the loop alone, as the evaluator runs it: beside the shadows below, every real step
+        # finds the caches filled by two other batches of worlds, and costs more than it does in a run.
+        network, morphologies = decoder.decode(genomes)
+        worlds = WorldBatch([m for m in morphologies for _ in range(runs)], seeds * len(genomes), task, sim)
+        t = clock()
+        drive(worlds, network)
+        sample.alone_cpu += clock() - t
+        t = clock()
         network, morphologies = decoder.decode(genomes)
         worlds = WorldBatch([m for m in morphologies for _ in range(runs)], seeds * len(genomes), task, sim)
         sample.setup_cpu += clock() - t
@@ -323,9 +334,10 @@ def report_sample(name: str, source: str, sim: SimConfig, sample: Sample, bucket
           f"{sim.solver_iterations} iterations, slop {sim.collision_slop:g} m")  # fmt: skip
     print(
         f"    {sample.episodes} episodes, {sample.world_steps} world-steps: {1e6 * per_step:.0f} us CPU per "
-        f"world-step (set-up {1e3 * sample.setup_cpu / sample.episodes:.1f} ms per episode); "
+        f"world-step run alone (set-up {1e3 * sample.setup_cpu / sample.episodes:.1f} ms per episode); "
+        f"beside the bare shadows {1e6 * sample.cpu / sample.world_steps:.0f} us, "
         f"bare {1e6 * sample.bare['bare'] / sample.world_steps:.0f} us, "
-        f"floor60 {1e6 * sample.bare['floor60'] / sample.world_steps:.0f} us"
+        f"floor60 {1e6 * sample.bare['floor60'] / sample.world_steps:.0f} us (the ratios: side by side)"
     )
     control = 100 * sample.phases["control"] / wall
     print(f"    time shares (wall, in the loop): {shares}; control phase {control:.1f} %")
