@@ -421,12 +421,20 @@ def _column(fields, s):
 
 
 @njit(cache=True, inline="always")
+def _field_shape(cones, w, s, triangle):
+    """Field s of world w: cos and tan of half its field of view, its range, and (triangle) the far
+    edge's axial distance and half width, inf and 0 for a cone."""
+    cos_half, rng, tan_half = cones[w, s, 8], cones[w, s, 9], cones[w, s, 12]
+    if triangle:
+        return cos_half, rng, tan_half, rng * cos_half, rng * tan_half * cos_half
+    return cos_half, rng, tan_half, np.inf, 0.0
+
+
+@njit(cache=True, inline="always")
 def _wall_reading(w, s, k, cones, now_f, old_f, triangle, original_walls, stale, size, bound):
     """Wall k's reading in field s of world w (sense's columns), or inf: with the original's rule or stale
     contacts when the wall is in the field at the contact poses, measured now; else below ``bound``."""
-    cos_half, rng, tan_half = cones[w, s, 8], cones[w, s, 9], cones[w, s, 12]
-    far = rng * cos_half if triangle else np.inf
-    wide = rng * tan_half * cos_half if triangle else 0.0
+    cos_half, rng, tan_half, far, wide = _field_shape(cones, w, s, triangle)
     ax, ay, dx, dy = old_f[0, s], old_f[1, s], old_f[2, s], old_f[3, s]
     e1x, e1y, e2x, e2y = old_f[4, s], old_f[5, s], old_f[6, s], old_f[7, s]
     if not (original_walls or stale):
@@ -616,9 +624,7 @@ def sense(
                 for s in range(n_fields):
                     if not hit[s]:
                         continue
-                    cos_half, rng, tan_half = cones[w, s, 8], cones[w, s, 9], cones[w, s, 12]
-                    far = rng * cos_half if triangle else np.inf
-                    wide = rng * tan_half * cos_half if triangle else 0.0
+                    cos_half, rng, tan_half, far, wide = _field_shape(cones, w, s, triangle)
                     shape = (cos_half, rng, far, wide)
                     d = _exact(
                         _column(old_f, s), shape, k, old_r, old_s, cos_old, sin_old, half_sides, radius,
