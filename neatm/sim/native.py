@@ -75,6 +75,8 @@ _STATE = 0
 #: No friction switches (``advance``), no poses kept (``state``).
 _NO_SWITCH = np.zeros((0, 0), dtype=bool)
 _NO_POSES = np.zeros((0, 0, 3))
+#: No drive (``read``: the state only).
+_NO_DRIVE, _NO_SPIN = np.zeros((0, 0, 2)), np.zeros((0, 0))
 #: Byte offsets in Chipmunk's ``struct cpBody`` (chipmunk_structs.h: two function pointers, m, m_inv, i,
 #: i_inv, cog, then p, v, f, a, w, t and the transform a, b, c, d, tx, ty); checked below.
 _V, _F, _ANGLE, _SPIN, _TORQUE, _TRANSFORM = 80, 96, 112, 120, 128, 136
@@ -256,8 +258,8 @@ class NativeWorlds:
     def read(self, worlds: np.ndarray) -> None:
         """Every body's state of ``worlds`` into ``records`` (and ``rotations``)."""
         _advance(
-            self.bodies, self.spaces, worlds, self.records, self.rotations, np.zeros((0, 0, 2)),
-            np.zeros((0, 0)), 0, 0, np.inf, False, 0, 0.0, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears,
+            self.bodies, self.spaces, worlds, self.records, self.rotations, _NO_DRIVE, _NO_SPIN,
+            0, 0, np.inf, False, 0, 0.0, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears,
             self.friction_limits, self._clock,
         )  # fmt: skip
 
