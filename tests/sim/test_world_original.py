@@ -214,5 +214,7 @@ def test_ground_friction_decision_reads_the_velocity_not_the_force():
     # 0.1 m/s and 0.1 rad/s. The force drive once fed this decision the force it applies (mass / 0.1 s
     # times the velocity change) instead of the velocity: a robot then took the static limits while it
     # spun up, and with the shuffled order turned at 9.1 rad/s at a wheel difference of 1.4 (now 2.2;
-    # the fixed order's figures are the same either way).
+    # the fixed order's figures are the same either way). The facts sheet gives the rule, not a figure
+    # for the shuffled order: the bounds are this emulation's measurement, the fixed order's "no turn
+    # below about 1.47" (facts sheet (a), Turning) is test_no_turning_below_a_wheel_difference_of_about_1_47.
     assert 1.0 < spin_rate(SHUFFLED, 1.4) < 4.0
