@@ -64,7 +64,18 @@ def assert_every_run_whole(store: Path, sweep: str, generations: int = 3) -> lis
     return runs
 
 
-def overlap(runs: list[Run]) -> bool:
-    """Whether the runs were in flight at the same time (the launcher ran them in parallel)."""
-    first, second = sorted(runs, key=lambda r: r.info.start_time)
-    return second.info.start_time < first.info.end_time
+def start_together(tmp_path: Path, jobs: int = 2) -> list[str]:
+    """Overrides that make every job wait at its start for the others (tests/cluster/start_together.py);
+    ``assert_started_together`` then reads whether they all did, with no clock read."""
+    node = "+hydra.callbacks.together"
+    return [
+        f"{node}._target_=tests.cluster.start_together.StartTogether",
+        f"{node}.dir={tmp_path / 'started'}",
+        f"{node}.jobs={jobs}",
+    ]
+
+
+def assert_started_together(tmp_path: Path, jobs: int = 2) -> None:
+    """Every job saw all the others start before it went on: the launcher ran them at once."""
+    marks = sorted(p.name for p in (tmp_path / "started").glob("together-*"))
+    assert marks == [f"together-{job}" for job in range(jobs)], marks
