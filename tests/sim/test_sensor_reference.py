@@ -6,7 +6,7 @@ import math
 from pathlib import Path
 
 import numpy as np
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from neatm.sim import KHEPERA, Morphology, Sensor, SensorType, SimConfig
@@ -52,12 +52,15 @@ def scatter(centre, robots, resources):
     """Robots and resources (offsets from ``centre``) placed round it, kept in the arena: (robots,
     squares, sizes) for ``scene``. A small spread per object keeps hypothesis's favourite zeros from
     stacking robots exactly (an apex exactly on another robot's rim is a measure-zero tie that the two
-    sides may break differently)."""
+    sides may break differently). The spread comes after the clip into the arena, so that two robots
+    pushed against the same corner are not stacked there either."""
     c = np.array([*centre, 0.0])
     spread = np.array([0.0131, 0.0077, 0.0])
-    robots = np.array(robots) + c + spread * np.arange(len(robots))[:, None]
-    robots = np.clip(robots, [0.16, 0.16, -math.pi], [19.84, 19.84, math.pi])
-    squares = np.clip(np.array(resources) + c - spread * np.arange(len(resources))[:, None], 0.3, 19.7)
+    steps = spread * np.arange(len(robots))[:, None]
+    low, high = [0.16, 0.16, -math.pi], [19.84, 19.84, math.pi] - steps[-1]
+    robots = np.clip(np.array(robots) + c, low, high) + steps
+    steps = spread * np.arange(len(resources))[:, None]
+    squares = np.clip(np.array(resources) + c, 0.3 + steps[-1], 19.7) - steps
     sizes = sorted(((i % 3) for i in range(len(squares))), reverse=True)
     return robots.tolist(), squares.tolist(), sizes
 
@@ -67,6 +70,8 @@ def scatter(centre, robots, resources):
     st.sampled_from(sorted(CONFIGS)),
     *SCENES,
 )
+# Two robots pushed into the same corner (CI found it when the spread came before the clip and stacked them).
+@example("report", (19.0, 1.0), [(1.0, -1.0, 0.0), (1.0, -1.0, -0.890625)], [(0.0, 0.0, 0.0)])
 def test_kernel_matches_the_naive_reference(name, centre, robots, resources):
     """Robots and resources scattered round a point (overlaps and walls included): every reading of every
     robot equals the reference's, under today's fields, each preset and the mixed switches."""

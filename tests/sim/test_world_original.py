@@ -208,7 +208,6 @@ def test_full_length_episodes_stay_sound_in_both_worlds(world):
     assert np.hypot(batch.robots[..., 3], batch.robots[..., 4]).max() <= (0.51 if world == "report" else 1.2)
 
 
-
 def test_ground_friction_decision_reads_the_velocity_not_the_force():
     # facts sheet (a): the joint holds its static limits while the body's post-force velocity is below
     # 0.1 m/s and 0.1 rad/s. The force drive once fed this decision the force it applies (mass / 0.1 s
