@@ -22,7 +22,7 @@ import torch
 from neatm.neat.genome import Genome
 from neatm.nn import BatchedNetwork
 from neatm.sim import EpisodeResult, Morphology, SimConfig, TaskConfig, WorldBatch
-from neatm.sim.physics import place
+from neatm.sim.world import start_layout
 
 from .decoder import GenomeDecoder
 
@@ -129,9 +129,7 @@ def unit_worlds(unit: Unit, morphologies: list[Morphology]) -> WorldBatch:
     n_worlds = len(unit.seeds) * len(unit.genomes)
     starts = None
     if unit.layout is not None:
-        # the placement a world seeded with the layout's seed gets (WorldBatch draws it the same way)
-        layout = place(np.random.default_rng(np.random.SeedSequence(unit.layout)), unit.sim, unit.task)
-        starts = [layout] * n_worlds
+        starts = [start_layout(unit.layout, unit.sim, unit.task)] * n_worlds
     return WorldBatch(
         [m for m in morphologies for _ in unit.seeds],
         unit.seeds * len(unit.genomes),

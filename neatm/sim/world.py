@@ -58,6 +58,11 @@ def _seed_sequence(seed) -> np.random.SeedSequence:
     raise ValueError(f"a world seed must be a non-negative int or a numpy SeedSequence, got {seed!r}")
 
 
+def start_layout(seed, sim: SimConfig, task: TaskConfig) -> tuple[np.ndarray, np.ndarray]:
+    """The start poses, (resources (M, 3), robots (R, 3)), that a world seeded with ``seed`` is given."""
+    return place(np.random.default_rng(_seed_sequence(seed)), sim, task)
+
+
 class WorldBatch:
     """Many foraging worlds advanced together.
 
@@ -118,9 +123,7 @@ class WorldBatch:
             for ss in sequences
         ]
         for w, ss in enumerate(sequences):
-            resources, robots = (
-                starts[w] if starts is not None else place(np.random.default_rng(ss), sim, task)
-            )
+            resources, robots = starts[w] if starts is not None else start_layout(ss, sim, task)
             self.worlds.append(World(sim, task, resources, robots))
 
         # Per-world cone tables, padded to the widest morphology.
