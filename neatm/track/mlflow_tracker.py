@@ -26,6 +26,9 @@ from neatm.checkpoint import FILENAME, Checkpoint, CheckpointError
 from .config import TrackingConfig, tracking_uri
 from .store import ensure_experiment, ui_hint
 
+#: The tag listing each resume that ran other code than the run had: "generation N: <commit>; ...".
+RESUMED_CODE = "resumed_code"
+
 #: A checkpoint is uploaded twice, here and then to ``CHECKPOINT_DIR``: a kill during either copy leaves
 #: the other whole, and a resume reads the newest readable one (``load_checkpoint``).
 CHECKPOINT_DIR, CHECKPOINT_BACKUP = "checkpoint", "checkpoint/backup"
@@ -76,8 +79,13 @@ def describe(tags: Mapping[str, str]) -> str:
     )
     if tags.get("sweep"):
         text += f", sweep `{tags['sweep']}`"
-    dirty = {"true": " (with uncommitted changes)", "false": ""}.get(tags.get("git_dirty", ""), "")
-    return f"{text}. Code {tags.get('git_commit', 'unknown')[:12]}{dirty}."
+    return f"{text}. Code {_code(tags)}."
+
+
+def _code(version: Mapping[str, str]) -> str:
+    """A code version as a reader sees it: the commit's first 12 digits, and whether it had changes."""
+    dirty = {"true": " (with uncommitted changes)", "false": ""}.get(version.get("git_dirty", ""), "")
+    return f"{version.get('git_commit', 'unknown')[:12]}{dirty}"
 
 
 def _chunks(items: list, size: int) -> Iterable[list]:
@@ -108,10 +116,22 @@ class MlflowTracker:
             self.client.log_batch(self.run_id, params=chunk)
         return self.run_id
 
-    def reopen(self, run_id: str) -> None:
-        """Continue an existing run (a resume): its status goes back to RUNNING."""
+    def reopen(self, run_id: str, generation: int) -> None:
+        """Continue an existing run (a resume) at ``generation``: its status goes back to RUNNING. Code
+        other than the version that last wrote the run (another commit, or uncommitted changes) is added
+        to its ``resumed_code`` tag and its description, so that the run shows every version that wrote
+        it; ``git_commit`` stays the version it started with."""
         run = self.client.get_run(run_id)  # a clear MLflow error for an unknown id, before any work
         self.run_id, self.experiment_id = run_id, run.info.experiment_id
+        tags, now = run.data.tags, code_version()
+        entries = [e for e in tags.get(RESUMED_CODE, "").split("; ") if e]
+        last = entries[-1].split(": ", 1)[1] if entries else _code(tags)
+        if _code(now) != last:
+            entries.append(f"generation {generation}: {_code(now)}")
+            note = tags.get("mlflow.note.content", describe(tags))
+            note += f" Resumed at generation {generation} with code {_code(now)}."
+            self.client.set_tag(run_id, RESUMED_CODE, "; ".join(entries))
+            self.client.set_tag(run_id, "mlflow.note.content", note)
         self.client.update_run(run_id, status=RunStatus.to_string(RunStatus.RUNNING))
 
     def logged_generations(self, key: str = "best_fitness") -> set[int]:

@@ -131,7 +131,7 @@ class MlflowRecorder(Recorder):
     def start(self, run: Run, state: Checkpoint, resuming: bool) -> None:
         tracker = self.tracker
         if resuming and state.run_id is not None:
-            tracker.reopen(state.run_id)
+            tracker.reopen(state.run_id, state.generation)
             logged = tracker.logged_generations()
         else:  # a new run, or the resume of a run that had tracking off: its history goes in too
             name = run.config.tracking.run_name or run.name

@@ -10,7 +10,15 @@ from mlflow.tracking import MlflowClient
 from omegaconf import OmegaConf
 
 import neatm
-from neatm.track import MlflowTracker, PrepareStore, TrackingConfig, flatten, tracking_uri, ui_hint
+from neatm.track import (
+    MlflowTracker,
+    PrepareStore,
+    TrackingConfig,
+    flatten,
+    mlflow_tracker,
+    tracking_uri,
+    ui_hint,
+)
 from neatm.track.mlflow_tracker import code_version, describe
 from neatm.track.store import VIEW_KEY
 from neatm.train import run_tags, train
@@ -50,13 +58,40 @@ def test_prepare_store_callback_and_tracker(in_tmp):
     tracker.finish("KILLED")
 
     again = MlflowTracker(TrackingConfig(uri=uri, experiment_name="study"))
-    again.reopen(run_id)
+    again.reopen(run_id, 3)
     assert client.get_run(run_id).info.status == "RUNNING"
     assert again.logged_generations() == {0, 1, 2}
     again.finish()
     run = client.get_run(run_id)
     assert run.info.status == "FINISHED" and len(run.data.params) == 250
     assert run.data.tags["experiment"] == "exp2"
+
+
+def test_a_resume_with_other_code_is_recorded_on_the_run(in_tmp, monkeypatch):
+    uri = f"sqlite:///{in_tmp}/store.db"
+    client = MlflowClient(uri)
+    first = {"git_commit": "a" * 40, "git_dirty": "false"}
+    monkeypatch.setattr(mlflow_tracker, "code_version", lambda: first)
+    run_id = MlflowTracker(TrackingConfig(uri=uri)).start({"experiment": "exp2"}, {}, run_name="r")
+    note = client.get_run(run_id).data.tags["mlflow.note.content"]
+
+    def resume(version: dict[str, str], generation: int) -> dict[str, str]:
+        monkeypatch.setattr(mlflow_tracker, "code_version", lambda: version)
+        MlflowTracker(TrackingConfig(uri=uri)).reopen(run_id, generation)
+        return client.get_run(run_id).data.tags
+
+    assert "resumed_code" not in resume(first, 4)  # the same code: nothing to say
+    tags = resume({"git_commit": "b" * 40, "git_dirty": "true"}, 7)
+    assert tags["resumed_code"] == "generation 7: bbbbbbbbbbbb (with uncommitted changes)"
+    assert tags["mlflow.note.content"] == (
+        f"{note} Resumed at generation 7 with code bbbbbbbbbbbb (with uncommitted changes)."
+    )
+    assert tags["git_commit"] == "a" * 40  # the version the run started with
+    resume({"git_commit": "b" * 40, "git_dirty": "true"}, 9)  # the version that wrote it last: no entry
+    tags = resume(first, 12)  # back to the first version: a switch, said
+    assert tags["resumed_code"] == (
+        "generation 7: bbbbbbbbbbbb (with uncommitted changes); generation 12: aaaaaaaaaaaa"
+    )
 
 
 def test_a_run_reads_back_as_a_researcher_sees_it(in_tmp, capsys):
