@@ -18,6 +18,14 @@ the slope is folded into the weights. The first cycle of a stateless call starts
 just ``sigmoid(c)``; its last cycle updates only the output rows, since nothing reads the hidden
 nodes afterwards (a stateful call keeps them all).
 
+Agent padding: every buffer's agent axis is the agent count rounded up to a multiple of
+``AGENT_BLOCK`` (32), the columns past the count zero. Torch's sigmoid takes its scalar loop (the C
+library's expf, up to 2 ulps from the vector loop's) for the last n % 32 elements of a tensor, and MKL's
+sparse product another kernel (no FMA) for 4, 8, ..., 24 columns (neatm.nn.compiled); unpadded, an
+agent's outputs would depend on its place in the batch and on the batch's width, and a replay of one
+world, or a genome scored in another unit, would drift from the episode it was scored on. Padded, an
+agent's outputs are a function of its own inputs and state alone, on the compiled path and on torch's.
+
 Feed-forward fast path: a node whose sources all stopped changing stops changing one cycle later, so a
 batch whose active-node links form no cycle reaches its final values after as many passes as its
 longest chain of active nodes. When that is fewer than ``cycles``, only that many passes are run; the
@@ -36,6 +44,10 @@ from neatm.neat.activation import STEEPENED_SLOPE
 from neatm.neat.genome import Genome, NodeType
 
 from . import compiled
+
+#: Agent columns per block of every buffer (see the module docstring): torch's vector loop covers two
+#: vectors (2 x 16 float32 lanes with AVX-512, 2 x 8 with AVX2), and 32 is a multiple of both.
+AGENT_BLOCK = 32
 
 
 class BatchedNetwork:
@@ -73,7 +85,7 @@ class BatchedNetwork:
         self._input_weights = input_weights
         self._recurrent_weights = recurrent_weights
         self._output_weights = output_weights  # the output rows of recurrent_weights
-        self._state: torch.Tensor | None = None  # (active nodes, agents), stateful mode only
+        self._state: torch.Tensor | None = None  # (active nodes, buffer width), stateful mode only
         self._buffers: _Buffers | None = None  # for the last agent count seen
         # The two CSR matrices as numpy arrays (views) for the compiled CPU path: (indptr, indices,
         # values) each; the output rows are the first rows of recurrent_weights.
@@ -113,9 +125,10 @@ class BatchedNetwork:
         x = torch.as_tensor(inputs, dtype=self.dtype, device=self.device)
         buffers = self._prepare(tuple(x.shape))
         # (G, A, M) -> (G * M, A): one row per (genome, input column), matching input_weights' columns.
-        buffers.columns.copy_(x[:, :, : self.max_inputs].transpose(1, 2).reshape(-1, buffers.agents))
-        out = self._forward(buffers)
-        return out.view(self.n_genomes, self.n_outputs, -1).transpose(1, 2).contiguous()
+        agents = buffers.agents
+        buffers.columns[:, :agents].copy_(x[:, :, : self.max_inputs].transpose(1, 2).reshape(-1, agents))
+        out = self._forward(buffers)[:, :agents]
+        return out.reshape(self.n_genomes, self.n_outputs, agents).transpose(1, 2).contiguous()
 
     def activate_into(self, inputs: np.ndarray, out: np.ndarray) -> None:
         """``activate`` for the control loop: inputs a numpy array (genomes, agents, >= max_inputs), the
@@ -126,7 +139,7 @@ class BatchedNetwork:
         call made in the loop costs several times what it costs in a tight loop. On the CPU in float32
         with torch on one thread (as in an evaluation unit) the whole call is one compiled kernel that
         reproduces torch's operations exactly (``neatm.nn.compiled``; checked on this machine for the
-        agent count before it is used); otherwise two compiled copies around the torch calls, into
+        buffers' width before it is used); otherwise two compiled copies around the torch calls, into
         buffers kept from call to call.
         """
         buffers = self._buffers
@@ -178,7 +191,7 @@ class BatchedNetwork:
             self._state = self._buffers.post[index]
 
     def _forward(self, b: _Buffers) -> torch.Tensor:
-        """The outputs (genomes * n_outputs, agents) for ``b.columns``: a view of a buffer, valid until
+        """The outputs (genomes * n_outputs, buffer width) for ``b.columns``: a view of a buffer, valid until
         the next call."""
         c = torch.addmm(b.bias, self._input_weights, b.columns, out=b.c)
         if self.stateful:
@@ -214,33 +227,34 @@ class _Buffers:
         like = {"dtype": net.dtype, "device": net.device}
         on_cpu = net.device.type == "cpu"
         self.agents = agents
+        self.width = width = -(-agents // AGENT_BLOCK) * AGENT_BLOCK  # agents, then zero columns
         self.out_shape = (net.n_genomes, agents, net.n_outputs)
         # The compiled CPU path (see BatchedNetwork.activate_into) works in two arrays that hold these
         # buffers too, so that both paths share them (and the carried state).
-        self.compiled = on_cpu and net.dtype == torch.float32 and compiled.matches_torch(agents)
+        self.compiled = on_cpu and net.dtype == torch.float32 and compiled.matches_torch(width)
         # Below torch's grain size its result does not depend on its thread count: no check per call.
-        self.unchecked = self.compiled and n_nodes * agents < compiled.TORCH_GRAIN_SIZE
+        self.unchecked = self.compiled and n_nodes * width < compiled.TORCH_GRAIN_SIZE
         if self.compiled:
             self.floats, self.ints = compiled.pack(
-                n_nodes, agents, n_columns, net._csr_arrays, net.passes, net.n_genomes, n_out, net.stateful,
-                compiled.sigmoid_block(),
+                n_nodes, agents, width, n_columns, net._csr_arrays, net.passes, net.n_genomes, n_out,
+                net.stateful, compiled.sigmoid_block(),
             )  # fmt: skip
             bias, self.c, both, self.columns = map(
                 torch.from_numpy, compiled.unpack(self.floats, self.ints)[:4]
             )
-            self.bias = bias.copy_(net._bias.expand(-1, agents))
+            self.bias = bias.copy_(net._bias.expand(-1, width))
         else:
-            self.bias = net._bias.expand(-1, agents).contiguous()
-            self.c = torch.empty(n_nodes, agents, **like)
-            both = torch.empty(2, n_nodes, agents, **like)
-            self.columns = torch.zeros(n_columns, agents, **like)
+            self.bias = net._bias.expand(-1, width).contiguous()
+            self.c = torch.empty(n_nodes, width, **like)
+            both = torch.empty(2, n_nodes, width, **like)
+            self.columns = torch.zeros(n_columns, width, **like)
         # What the gather kernel writes: the columns themselves on the CPU, a host copy otherwise.
         self.columns_numpy = self.columns.numpy() if on_cpu else None
         self.columns_host = self.columns_numpy if on_cpu else self.columns.cpu().numpy()
         self.c_head = self.c[:n_out]
         self.post = (both[0], both[1])
         self._heads = (self.post[0][:n_out], self.post[1][:n_out])
-        self.out = torch.empty(n_out, agents, **like)
+        self.out = torch.empty(n_out, width, **like)
 
     def other(self, post: torch.Tensor) -> torch.Tensor:
         return self.post[1] if post is self.post[0] else self.post[0]

@@ -171,22 +171,25 @@ def scatter_outputs(outputs, out):
 
 
 # The header of a network's integer array (see pack): sizes and settings, then the two CSR index arrays.
-_NODES, _AGENTS, _COLUMNS, _IN_LINKS, _REC_LINKS, _PASSES, _GENOMES, _N_OUT, _STATEFUL, _BLOCK = range(10)
-_HEADER = 10
+_NODES, _WIDTH, _COLUMNS, _IN_LINKS, _REC_LINKS, _PASSES, _GENOMES, _N_OUT, _STATEFUL = range(9)
+_BLOCK, _AGENTS = 9, 10
+_HEADER = 11
 
 
 def pack(
-    n_nodes: int, agents: int, n_columns: int, csr: tuple[np.ndarray, ...], passes: int, n_genomes: int,
-    n_out: int, stateful: bool, block: int,
+    n_nodes: int, agents: int, width: int, n_columns: int, csr: tuple[np.ndarray, ...], passes: int,
+    n_genomes: int, n_out: int, stateful: bool, block: int,
 ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
     """Everything the kernel reads or writes but the inputs, outputs and state index, in two arrays
     (floats: the buffers and link weights; ints: sizes, settings and link indices), so that a call
     passes four arrays: between two control steps each argument's type check costs a few cache misses.
-    ``csr``: (indptr, indices, values) of the input links, then of the links between active nodes."""
+    ``agents``: the callers' agent count; ``width``: the buffers' (``agents`` and zero columns, see
+    neatm.nn.batched). ``csr``: (indptr, indices, values) of the input links, then of the links between
+    active nodes."""
     in_ptr, in_idx, in_val, rec_ptr, rec_idx, rec_val = csr
     header = [
         n_nodes,
-        agents,
+        width,
         n_columns,
         in_idx.size,
         rec_idx.size,
@@ -195,19 +198,20 @@ def pack(
         n_out,
         stateful,
         block,
+        agents,
     ]
     ints = np.concatenate([np.array(header), in_ptr, in_idx, rec_ptr, rec_idx]).astype(np.int64)
-    scratch = np.zeros((5 * n_nodes + n_columns) * agents, dtype=np.float32)
+    scratch = np.zeros((5 * n_nodes + n_columns) * width, dtype=np.float32)
     return np.concatenate([scratch, in_val, rec_val]).astype(np.float32), ints
 
 
 @njit(cache=True)
 def unpack(floats, ints):
-    """Views of ``pack``'s arrays: bias, c (active nodes, agents), post (2, active nodes, agents),
-    columns (genomes * max inputs, agents), a scratch like c, the two CSR matrices."""
+    """Views of ``pack``'s arrays: bias, c (active nodes, width), post (2, active nodes, width),
+    columns (genomes * max inputs, width), a scratch like c, the two CSR matrices."""
     n_nodes, agents, n_columns, n_in, n_rec = (
         ints[_NODES],
-        ints[_AGENTS],
+        ints[_WIDTH],
         ints[_COLUMNS],
         ints[_IN_LINKS],
         ints[_REC_LINKS],
@@ -237,7 +241,7 @@ REFUSED = -2
 @njit(cache=True, error_model="numpy")
 def forward(inputs, out, floats, ints, state):
     """BatchedNetwork._forward (see there) for the inputs (G, A, >= M), outputs into ``out`` (G, A, O),
-    on the buffers and links of ``pack``'s arrays.
+    on the buffers and links of ``pack``'s arrays (A of their width's columns: the rest stay zero).
 
     ``state`` is the index of the state buffer (post[0] or post[1]) holding the carried state, -1 for
     none. Returns the index of the buffer holding the new state (stateful), else -1, or REFUSED (having
@@ -245,8 +249,7 @@ def forward(inputs, out, floats, ints, state):
     """
     bias, c, post, columns, acc, (in_ptr, in_idx, in_val), (rec_ptr, rec_idx, rec_val) = unpack(floats, ints)
     passes, n_out, stateful, block = ints[_PASSES], ints[_N_OUT], ints[_STATEFUL] != 0, ints[_BLOCK]
-    n_nodes, agents = c.shape
-    n_genomes = ints[_GENOMES]
+    n_nodes, agents, n_genomes = c.shape[0], ints[_AGENTS], ints[_GENOMES]
     if not (
         out.shape[0] == n_genomes and out.shape[1] == agents and n_genomes * out.shape[2] == n_out
         and inputs.shape[0] == n_genomes and inputs.shape[1] == agents

@@ -124,7 +124,7 @@ def test_compiled_activate_into_is_activate_bit_for_bit(
         x = batch_inputs(rng, genomes, agents) * np.float32(scale)
         loop.activate_into(x.astype(np.float64), out)  # the worlds' observations are float64
         assert np.array_equal(bits(out), bits(plain.activate(x)))
-    assert loop._buffers.compiled == compiled.matches_torch(agents)
+    assert loop._buffers.compiled == compiled.matches_torch(loop._buffers.width)
 
 
 def test_activate_and_the_compiled_path_share_the_carried_state():
