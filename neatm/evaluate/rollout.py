@@ -124,15 +124,27 @@ def drive(worlds: WorldBatch, network: BatchedNetwork, on_step: Callable[[], Non
     return activation
 
 
-def unit_worlds(unit: Unit, morphologies: list[Morphology]) -> WorldBatch:
-    """The unit's worlds, genome-major: world g * runs + r is genome g's run r."""
-    n_worlds = len(unit.seeds) * len(unit.genomes)
+def distinct_runs(unit: Unit) -> list[int]:
+    """The seeds of the unit's runs whose episodes can differ: every run's, but the first run's alone
+    where all start from the one fixed layout in a world that draws nothing from its seed afterwards.
+    Those runs are one episode, bit for bit (the physics and the networks are deterministic, and an
+    agent's outputs do not depend on its place in the batch), so one world per genome scores them all."""
+    if unit.layout is not None and not unit.sim.draws_during_episode:
+        return unit.seeds[:1]
+    return unit.seeds
+
+
+def unit_worlds(unit: Unit, morphologies: list[Morphology], seeds: list[int] | None = None) -> WorldBatch:
+    """The unit's worlds for ``seeds`` (default: all its runs'), genome-major: world g * len(seeds) + r
+    is genome g's run r."""
+    seeds = unit.seeds if seeds is None else seeds
+    n_worlds = len(seeds) * len(unit.genomes)
     starts = None
     if unit.layout is not None:
         starts = [start_layout(unit.layout, unit.sim, unit.task)] * n_worlds
     return WorldBatch(
-        [m for m in morphologies for _ in unit.seeds],
-        unit.seeds * len(unit.genomes),
+        [m for m in morphologies for _ in seeds],
+        seeds * len(unit.genomes),
         unit.task,
         unit.sim,
         starts=starts,
@@ -142,13 +154,14 @@ def unit_worlds(unit: Unit, morphologies: list[Morphology]) -> WorldBatch:
 def run_unit(unit: Unit) -> UnitResult:
     with single_threaded():
         start = time.perf_counter()
-        runs, n_genomes = len(unit.seeds), len(unit.genomes)
+        seeds, n_genomes = distinct_runs(unit), len(unit.genomes)
         network, morphologies = unit.decoder.decode(unit.genomes)
-        worlds = unit_worlds(unit, morphologies)
+        worlds = unit_worlds(unit, morphologies, seeds)
         activation = drive(worlds, network)
         results = worlds.results()
         total = time.perf_counter() - start
-    episodes = [results[g * runs : (g + 1) * runs] for g in range(n_genomes)]
+    k, repeats = len(seeds), len(unit.seeds) // len(seeds)
+    episodes = [results[g * k : (g + 1) * k] * repeats for g in range(n_genomes)]
     timings = {key: worlds.timings[key] for key in ("physics", "sensing", "control")}
     timings["activation"] = activation
     timings["other"] = max(0.0, total - sum(timings.values()))

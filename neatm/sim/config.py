@@ -453,6 +453,13 @@ class SimConfig:
         """Spin rate with the wheels at -1 and +1, rad/s."""
         return 2 * self.max_speed / self.axle_length
 
+    @property
+    def draws_during_episode(self) -> bool:
+        """Whether a world draws from its seed after placing its bodies (MASON's shuffled update order,
+        ``shuffled_order``). If not, two worlds placed alike with the same robots run one episode, bit
+        for bit."""
+        return self.shuffled_order
+
     def resource_sides(self) -> tuple[float, float, float]:
         return (self.small_side, self.medium_side, self.large_side)
 

@@ -3,11 +3,13 @@ the held-out layouts no generation is scored on."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
-from neatm.evaluate import EvaluatorConfig, make_evaluator
-from neatm.evaluate.rollout import unit_worlds
+from neatm.evaluate import EvaluatorConfig, make_evaluator, rollout
+from neatm.evaluate.rollout import drive, single_threaded, unit_worlds
 from neatm.evaluate.seeding import heldout_seeds, layout_seed, scenario_seeds
 from neatm.sim import WorldBatch
 
@@ -58,6 +60,31 @@ def test_fixed_layouts_change_the_start_only():
     with evaluator("fixed") as fixed:
         (runs,) = fixed.evaluate([forward_genome()], 2).episodes
     assert len({e.fitness for e in runs}) == 1 and len({e.steps for e in runs}) == 1
+
+
+@pytest.mark.parametrize("shuffled_order", [False, True])
+def test_one_layout_in_a_world_without_noise_is_run_once_per_genome(genomes, monkeypatch, shuffled_order):
+    """A fixed layout in a world that draws nothing after placing its bodies: one world per genome runs,
+    and its episode is, bit for bit, each run's as every world run would give it. With MASON's shuffled
+    order (a draw per step) every run is run."""
+    sim = dataclasses.replace(SIM, shuffled_order=shuffled_order)
+    built, real = [], rollout.WorldBatch
+    monkeypatch.setattr(
+        rollout, "WorldBatch", lambda *args, **kwargs: built.append(real(*args, **kwargs)) or built[-1]
+    )
+    config = EvaluatorConfig(backend="serial", runs=RUNS, progress=False, layouts="fixed", chunk_genomes=4)
+    with make_evaluator(config, TASK, sim, 7, DECODER) as ev:
+        units, scored = ev.units(genomes, 3), ev.evaluate(genomes, 3).episodes
+    assert sum(w.n_worlds for w in built) == len(genomes) * (RUNS if shuffled_order else 1)
+    every = []
+    with single_threaded():
+        for unit in units:
+            network, morphologies = DECODER.decode(unit.genomes)
+            worlds = unit_worlds(unit, morphologies)  # a world for every run
+            drive(worlds, network)
+            results = worlds.results()
+            every += [results[g * RUNS : (g + 1) * RUNS] for g in range(len(unit.genomes))]
+    assert scored == every
 
 
 def test_heldout_layouts_are_their_own_and_score_the_mean():
