@@ -23,7 +23,8 @@ class EvaluatorConfig:
     #: Episodes per genome; fitness is their mean (report section 4.2.6, table 12: 5 runs).
     runs: int = 5
     #: Genomes per unit of work (each with all its runs). The split depends on this alone, never on the
-    #: worker count, so fitness is the same for any number of workers. Documented default: 5 genomes
+    #: worker count; and since an agent's network outputs do not depend on the batch (neatm.nn.batched),
+    #: fitness is the same for any number of workers and any chunk size. Documented default: 5 genomes
     #: (25 worlds, 500 robots) amortise the per-step calls (activation falls from ~14 % of the time with
     #: 1 genome to ~4 %), and population 100 makes 20 units, an even share for 2, 4, 5, 10 or 20 workers.
     chunk_genomes: int = 5
