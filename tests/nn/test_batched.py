@@ -184,24 +184,29 @@ def test_the_control_loop_form_gives_activate_bit_for_bit(shape, stateful):
         assert np.array_equal(out, plain.activate(x).numpy())
 
 
-@pytest.mark.parametrize("stateful", [False, True])
-def test_an_agents_outputs_do_not_depend_on_the_batch(stateful):
+@pytest.mark.parametrize(
+    ("stateful", "dtype"), [(False, torch.float32), (True, torch.float32), (True, torch.float64)]
+)
+def test_an_agents_outputs_do_not_depend_on_the_batch(stateful, dtype):
     """An agent's outputs are a function of its own inputs and state alone: alone, at any place in a
-    batch, in a batch of any width, by activate and by activate_into. Otherwise a replay of one world
-    drifts from the episode it was scored on beside others (neatm.nn.batched, "Agent padding")."""
+    batch, in a batch of any width, by activate and by activate_into (float64: its torch path). Otherwise
+    a replay of one world drifts from the episode it was scored on beside others (neatm.nn.batched,
+    "Agent padding")."""
     genomes = population(31, [6, 9, 4], 2, 60)
     rng = np.random.default_rng(3)
     steps = [batch_inputs(rng, genomes, 100) * np.float32(8.0) for _ in range(3)]
-    whole = compile_genomes(genomes, stateful=stateful)
+    whole = compile_genomes(genomes, stateful=stateful, dtype=dtype)
     expected = [whole.activate(x).numpy() for x in steps]
     for agents in (slice(0, 20), slice(80, 100), slice(96, 100), slice(99, 100), slice(7, 40)):
-        plain, loop = (compile_genomes(genomes, stateful=stateful) for _ in range(2))
+        plain, loop = (compile_genomes(genomes, stateful=stateful, dtype=dtype) for _ in range(2))
         for x, want in zip(steps, expected, strict=True):
             part = x[:, agents]
-            out = np.empty((len(genomes), part.shape[1], 2), dtype=np.float32)
+            out = np.empty((len(genomes), part.shape[1], 2), dtype=want.dtype)
             loop.activate_into(part, out)
             for got in (plain.activate(part).numpy(), out):
-                assert np.array_equal(got.view(np.int32), want[:, agents].view(np.int32)), agents
+                assert np.array_equal(got, want[:, agents]) and got.tobytes() == want[:, agents].tobytes(), (
+                    agents
+                )
 
 
 def test_buffers_follow_the_agent_count():
