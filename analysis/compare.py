@@ -144,7 +144,9 @@ def analyse(client: MlflowClient, query: Query, out: Path, log: bool = True) -> 
     (out / "notes.md").write_text(notes.markdown())
     files += [out / "tables.md", out / "notes.md"]
 
-    result = Analysis(summary, pvalues, notes, files, None, heldout_summary, heldout_pvalues)
+    result = Analysis(
+        summary, pvalues, notes, files, heldout_summary=heldout_summary, heldout_pvalues=heldout_pvalues
+    )
     if log:
         result.run_id = log_analysis(client, query, result, len(records))
     return result

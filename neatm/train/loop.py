@@ -217,6 +217,7 @@ def heldout_due(config: TrainConfig, generation: int, converged: bool) -> bool:
 
 def heldout_metrics(evaluator: BatchedEvaluator, best: Genome) -> dict[str, float]:
     """The best genome on the run's held-out layouts: ``heldout_fitness`` (mean) and its spread."""
-    (runs,) = evaluator.evaluate_heldout([best]).episodes
-    scores = np.array([e.fitness for e in runs])
-    return {"heldout_fitness": float(scores.mean()), "heldout_fitness_std": float(scores.std())}
+    result = evaluator.evaluate_heldout([best])
+    (runs,) = result.episodes
+    spread = np.array([e.fitness for e in runs]).std()
+    return {"heldout_fitness": float(result.fitness[0]), "heldout_fitness_std": float(spread)}
