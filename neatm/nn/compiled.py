@@ -209,21 +209,21 @@ def pack(
 def unpack(floats, ints):
     """Views of ``pack``'s arrays: bias, c (active nodes, width), post (2, active nodes, width),
     columns (genomes * max inputs, width), a scratch like c, the two CSR matrices."""
-    n_nodes, agents, n_columns, n_in, n_rec = (
+    n_nodes, width, n_columns, n_in, n_rec = (
         ints[_NODES],
         ints[_WIDTH],
         ints[_COLUMNS],
         ints[_IN_LINKS],
         ints[_REC_LINKS],
     )
-    size = n_nodes * agents
-    bias = floats[:size].reshape(n_nodes, agents)
-    c = floats[size : 2 * size].reshape(n_nodes, agents)
-    post = floats[2 * size : 4 * size].reshape(2, n_nodes, agents)
+    size = n_nodes * width
+    bias = floats[:size].reshape(n_nodes, width)
+    c = floats[size : 2 * size].reshape(n_nodes, width)
+    post = floats[2 * size : 4 * size].reshape(2, n_nodes, width)
     at = 4 * size
-    columns = floats[at : at + n_columns * agents].reshape(n_columns, agents)
-    at += n_columns * agents
-    acc = floats[at : at + size].reshape(n_nodes, agents)
+    columns = floats[at : at + n_columns * width].reshape(n_columns, width)
+    at += n_columns * width
+    acc = floats[at : at + size].reshape(n_nodes, width)
     in_val = floats[at + size : at + size + n_in]
     rec_val = floats[at + size + n_in : at + size + n_in + n_rec]
     at = _HEADER
