@@ -19,22 +19,10 @@ import time
 from evaluator import population  # the sibling benchmark's genomes of evolved size
 
 from neatm.evaluate import EvaluatorConfig, GenomeDecoder
-from neatm.evaluate.rollout import Unit, drive, run_unit, single_threaded, unit_worlds
+from neatm.evaluate.rollout import Unit, run_seeds, run_unit
 from neatm.neat import NEATConfig
 from neatm.sim import task_for
 from neatm.sim.presets import world_config
-
-
-def every_world(unit: Unit, decoder: GenomeDecoder) -> tuple[float, list]:
-    """A world for every run, as before: seconds and the episodes per genome."""
-    with single_threaded():
-        start = time.perf_counter()
-        network, morphologies = decoder.decode(unit.genomes)
-        worlds = unit_worlds(unit, morphologies)
-        drive(worlds, network)
-        results, runs = worlds.results(), len(unit.seeds)
-        seconds = time.perf_counter() - start
-    return seconds, [results[g * runs : (g + 1) * runs] for g in range(len(unit.genomes))]
 
 
 def main() -> None:
@@ -48,8 +36,9 @@ def main() -> None:
     run_unit(dataclasses.replace(unit, task=dataclasses.replace(task, max_steps=20)))  # compile the kernels
     every, once = [], []
     for _ in range(args.rounds):
-        seconds, episodes = every_world(unit, decoder)
-        every.append(seconds)
+        start = time.perf_counter()
+        episodes = run_seeds(unit, unit.seeds).episodes  # a world for every run, as before
+        every.append(time.perf_counter() - start)
         start = time.perf_counter()
         result = run_unit(unit)
         once.append(time.perf_counter() - start)

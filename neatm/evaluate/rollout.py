@@ -152,9 +152,17 @@ def unit_worlds(unit: Unit, morphologies: list[Morphology], seeds: list[int] | N
 
 
 def run_unit(unit: Unit) -> UnitResult:
+    """The unit's episodes, a world per genome and distinct run (``distinct_runs``)."""
+    return run_seeds(unit, distinct_runs(unit))
+
+
+def run_seeds(unit: Unit, seeds: list[int]) -> UnitResult:
+    """The unit's episodes from a world per genome and seed of ``seeds``: its runs' seeds, or the first of
+    them where that one scores them all (``distinct_runs``); each genome's episodes are repeated to the
+    unit's run count."""
     with single_threaded():
         start = time.perf_counter()
-        seeds, n_genomes = distinct_runs(unit), len(unit.genomes)
+        n_genomes = len(unit.genomes)
         network, morphologies = unit.decoder.decode(unit.genomes)
         worlds = unit_worlds(unit, morphologies, seeds)
         activation = drive(worlds, network)

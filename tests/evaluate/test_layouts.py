@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from neatm.evaluate import EvaluatorConfig, make_evaluator, rollout
-from neatm.evaluate.rollout import drive, single_threaded, unit_worlds
+from neatm.evaluate.rollout import run_seeds, unit_worlds
 from neatm.evaluate.seeding import heldout_seeds, layout_seed, scenario_seeds
 from neatm.sim import WorldBatch
 
@@ -76,14 +76,7 @@ def test_one_layout_in_a_world_without_noise_is_run_once_per_genome(genomes, mon
     with make_evaluator(config, TASK, sim, 7, DECODER) as ev:
         units, scored = ev.units(genomes, 3), ev.evaluate(genomes, 3).episodes
     assert sum(w.n_worlds for w in built) == len(genomes) * (RUNS if shuffled_order else 1)
-    every = []
-    with single_threaded():
-        for unit in units:
-            network, morphologies = DECODER.decode(unit.genomes)
-            worlds = unit_worlds(unit, morphologies)  # a world for every run
-            drive(worlds, network)
-            results = worlds.results()
-            every += [results[g * RUNS : (g + 1) * RUNS] for g in range(len(unit.genomes))]
+    every = [episodes for unit in units for episodes in run_seeds(unit, unit.seeds).episodes]  # every run
     assert scored == every
 
 
