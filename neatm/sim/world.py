@@ -231,12 +231,12 @@ class WorldBatch:
     @property
     def robots(self) -> np.ndarray:
         """(W, R, 6) x, y, heading, vx, vy, spin (a view: do not write)."""
-        return self._state[:, : self.n_robots]
+        return self._robots
 
     @property
     def resources(self) -> np.ndarray:
         """(W, M, 6) x, y, angle, vx, vy, spin (a view: do not write)."""
-        return self._state[:, self.n_robots :]
+        return self._resources
 
     @property
     def done(self) -> np.ndarray:
