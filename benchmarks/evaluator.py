@@ -53,13 +53,13 @@ from naive_sensing import isolate_robots, pymunk_observe
 from numba import njit
 
 from neatm.evaluate import EvaluatorConfig, GenomeDecoder, make_evaluator, scenario_seeds
-from neatm.evaluate.rollout import TIMING_KEYS, drive, network_commands, single_threaded
+from neatm.evaluate.rollout import TIMING_KEYS, Unit, drive, network_commands, single_threaded, unit_worlds
 from neatm.morph import morphology_of, with_morphology
 from neatm.morph.population import make_population
 from neatm.neat import InnovationTable, NEATConfig, ReproductionContext
 from neatm.neat.activation import activate
 from neatm.sim import Morphology, Sensor, SensorType, SimConfig, TaskConfig, WorldBatch, task_for
-from neatm.sim.native import _ITERATORS, _STATE, NativeWorlds, _each_body, _space_step
+from neatm.sim.native import _ITERATORS, _SET, _STATE, NativeWorlds, _each_body, _space_step
 from neatm.sim.physics import _VEL, World
 from neatm.sim.presets import world_config
 
@@ -169,15 +169,16 @@ class Shadows:
 
     def _replay(self, worlds: np.ndarray, substeps: int) -> None:
         n = self.native
-        _replay(n.spaces, _ITERATORS, worlds, n._counts, n._data_addresses, substeps, self.dt)
+        _replay(n.spaces, _ITERATORS[_SET], worlds, n._counts, n._data_addresses, substeps, self.dt)
 
 
 @njit(cache=True)
-def _replay(spaces, iterators, worlds, counts, data, substeps, dt):
-    """Every body of ``worlds`` set to its state record (one bulk write), then ``substeps`` steps."""
+def _replay(spaces, iterator, worlds, counts, data, substeps, dt):
+    """Every body of ``worlds`` set to its state record (one bulk write with pymunk.batch's set
+    ``iterator``), then ``substeps`` steps."""
     for w in worlds:
         counts[_STATE, w, 0] = 0
-        _each_body(spaces[w], iterators[1], data[_STATE, w])
+        _each_body(spaces[w], iterator, data[_STATE, w])
         for _ in range(substeps):
             _space_step(spaces[w], dt)
 
@@ -225,17 +226,18 @@ class Sample:
         return (self.alone_cpu + self.setup_cpu) / self.world_steps
 
 
+def unit_batch(genomes, seeds, task: TaskConfig, sim: SimConfig, decoder: GenomeDecoder):
+    """A unit's network and worlds, built as the evaluator builds them (``rollout.unit_worlds``)."""
+    network, morphologies = decoder.decode(genomes)
+    return network, unit_worlds(Unit(list(genomes), list(seeds), task, sim, decoder), morphologies)
+
+
 def warm_up(units, experiment: str, sim: SimConfig, decoder: GenomeDecoder) -> None:
     """A few steps of the first unit, so that every kernel this world's settings use is compiled (or
     loaded from numba's cache) before anything is timed."""
     genomes, seeds = units[0]
-    network, morphologies = decoder.decode(genomes)
-    worlds = WorldBatch(
-        [m for m in morphologies for _ in seeds], seeds * len(genomes), task_for(experiment, max_steps=3), sim
-    )
-    while not worlds.done.all():
-        worlds.act(network_commands(network, worlds.observe()))
-        worlds.step()
+    network, worlds = unit_batch(genomes, seeds, task_for(experiment, max_steps=3), sim, decoder)
+    drive(worlds, network)
     Shadows((sim, None), worlds.task, [(worlds.resources[0, :, :3], worlds.robots[0, :, :3])]).step(
         np.arange(1)
     )
@@ -249,17 +251,14 @@ def run_sample(
     sample = Sample(bare=dict.fromkeys(bare_sims, 0.0))
     clock = time.thread_time
     for genomes, seeds in units:
-        runs = len(seeds)
         # First the loop alone, as the evaluator runs it: beside the shadows below, every real step
         # finds the caches filled by two other batches of worlds, and costs more than it does in a run.
-        network, morphologies = decoder.decode(genomes)
-        worlds = WorldBatch([m for m in morphologies for _ in range(runs)], seeds * len(genomes), task, sim)
+        network, worlds = unit_batch(genomes, seeds, task, sim, decoder)
         t = clock()
         drive(worlds, network)
         sample.alone_cpu += clock() - t
         t = clock()
-        network, morphologies = decoder.decode(genomes)
-        worlds = WorldBatch([m for m in morphologies for _ in range(runs)], seeds * len(genomes), task, sim)
+        network, worlds = unit_batch(genomes, seeds, task, sim, decoder)
         sample.setup_cpu += clock() - t
         starts = [
             (worlds.resources[w, :, :3].copy(), worlds.robots[w, :, :3].copy())
