@@ -11,7 +11,7 @@ import dataclasses
 import functools
 import re
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -92,10 +92,12 @@ def train(
     output_dir: str | Path,
     *,
     sweep: str | None = None,
+    tags: Mapping[str, str] | None = None,
     extra_recorders: Sequence[Recorder] = (),
 ) -> TrainResult:
     """Run (or, with ``config.resume``, continue) one evolution; returns its outcome.
 
+    ``tags`` are added to the run's MLflow tags (the entry point's ``setup`` and ``command``).
     ``extra_recorders`` get every event after the run's own recorders (tests use one to interrupt a run
     once a generation is fully recorded).
     """
@@ -133,7 +135,7 @@ def train(
         state = resumed
         state.config = to_container(config)
     output_dir.mkdir(parents=True, exist_ok=True)
-    run = Run(config, output_dir, sweep)
+    run = Run(config, output_dir, sweep, dict(tags or {}))
     listeners = [*recorders(open_store() if config.tracking.enabled else None), *extra_recorders]
 
     evaluator = make_evaluator(config.evaluator, config.task, config.sim, config.seed, run.decoder)

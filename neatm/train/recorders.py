@@ -41,8 +41,16 @@ class Run:
     """One run: its settings, its name, where it writes (its folder and the files in it), how its genomes
     decode."""
 
-    def __init__(self, config: TrainConfig, output_dir: Path, sweep: str | None = None) -> None:
+    def __init__(
+        self,
+        config: TrainConfig,
+        output_dir: Path,
+        sweep: str | None = None,
+        tags: dict[str, str] | None = None,
+    ) -> None:
         self.config, self.output_dir, self.sweep = config, output_dir, sweep
+        #: Tags beside the contract's own (``run_tags``): what the entry point knows of the run.
+        self.tags = tags or {}
         self.name = f"{config.experiment}-{config.method}-s{config.seed}"
         self.decoder = GenomeDecoder.for_run(config.neat, config.evaluator)
         self.checkpoint_path, self.config_path = output_dir / FILENAME, output_dir / "config.yaml"
@@ -135,7 +143,8 @@ class MlflowRecorder(Recorder):
             logged = tracker.logged_generations()
         else:  # a new run, or the resume of a run that had tracking off: its history goes in too
             name = run.config.tracking.run_name or run.name
-            state.run_id = tracker.start(run_tags(run.config, run.sweep), state.config, run_name=name)
+            tags = {**run.tags, **run_tags(run.config, run.sweep)}
+            state.run_id = tracker.start(tags, state.config, run_name=name)
             tracker.log_artifact(run.config_path)
             logged = set()
         for g, metrics in enumerate(state.history):
