@@ -56,16 +56,30 @@ class Notes:
 
 @dataclass(frozen=True)
 class Group:
-    """Runs of one method on one morphology in one experiment (a column of table 13 or 15)."""
+    """Runs of one method on one morphology in one experiment, in one world and protocol (a column of
+    table 13 or 15): runs of the two readings are two samples, never pooled."""
 
     experiment: str
     method: str
     morphology: str
+    #: The run's ``world`` and ``protocol`` tags (``report`` where a run has none, the trainer's default).
+    world: str = "report"
+    protocol: str = "report"
+
+    @property
+    def reading(self) -> str:
+        """``""`` for the report's reading (the default), ``setup=original`` for the original's, else both."""
+        if (self.world, self.protocol) == ("report", "report"):
+            return ""
+        if self.world == self.protocol:
+            return f"setup={self.world}"
+        return f"world={self.world}, protocol={self.protocol}"
 
     @property
     def label(self) -> str:
         # A fixed morphology given as a file shows as the file's stem ("exp2-best"), not its full path.
-        return f"{self.method} ({Path(self.morphology).stem or '?'})"
+        reading = f", {self.reading}" if self.reading else ""
+        return f"{self.method} ({Path(self.morphology).stem or '?'}{reading})"
 
 
 @dataclass(frozen=True)
@@ -84,6 +98,9 @@ class RunRecord:
     #: The run's last ``heldout_fitness`` (its final best genome on layouts evolution never saw); NaN
     #: for a run that logged none.
     final_heldout: float = math.nan
+    #: The run's tags and the last value of each of its metrics (``converged``, ``generations``, ...).
+    tags: dict[str, str] = field(default_factory=dict)
+    metrics: dict[str, float] = field(default_factory=dict)
 
     def score(self, name: str) -> float:
         """``final_best`` (the training score, as the report's tables) or ``final_heldout``."""
@@ -219,7 +236,7 @@ def load_runs(client: MlflowClient, query: Query, notes: Notes | None = None) ->
     # One search per sweep: each run carries one sweep tag, so the searches do not overlap.
     for run in (r for f in query.filters() for r in search_all(client, exp_id, f)):
         tags, status = run.data.tags, run.info.status
-        if tags.get("kind") == "analysis":
+        if tags.get("kind"):  # an analysis of ours (kind=analysis, kind=sensitivity), not a training run
             continue
         missing = [k for k in REQUIRED_TAGS if not tags.get(k)]
         if missing:
@@ -248,7 +265,13 @@ def load_runs(client: MlflowClient, query: Query, notes: Notes | None = None) ->
         records.append(
             RunRecord(
                 run_id=run.info.run_id,
-                group=Group(tags["experiment"], tags["method"], tags.get("morphology", "")),
+                group=Group(
+                    tags["experiment"],
+                    tags["method"],
+                    tags.get("morphology", ""),
+                    tags.get("world") or "report",
+                    tags.get("protocol") or "report",
+                ),
                 seed=tags.get("seed", ""),
                 status=status,
                 start_time=run.info.start_time or 0,
@@ -256,6 +279,8 @@ def load_runs(client: MlflowClient, query: Query, notes: Notes | None = None) ->
                 curves=curves,
                 config={k: v for k, v in run.data.params.items() if not k.startswith(PER_RUN_PARAMS)},
                 final_heldout=float(run.data.metrics.get("heldout_fitness", math.nan)),
+                tags=dict(tags),
+                metrics=dict(run.data.metrics),
             )
         )
     records = _latest_per_seed(records, notes)
