@@ -27,7 +27,7 @@ from neatm.track.config import tracking_uri as configured_uri
 #: The two scores tables 13/14 can be made of: the run's best training score, its held-out score.
 TRAINING, HELDOUT = "training", "heldout"
 #: Per-generation metrics the analysis reads (contract: step = generation, 0-based).
-CURVE_METRICS = ("best_fitness", "best_new_child", "coop_share", "best_coop_share")
+CURVE_METRICS = ("best_fitness", "best_new_child", "best_so_far", "coop_share", "best_coop_share")
 MORPHOLOGY_ARTIFACT = "best/morphology.json"
 REQUIRED_TAGS = ("experiment", "method")
 #: Params that differ between the seeds of one study by design (the trainer logs its whole config).

@@ -375,8 +375,16 @@ class Row:
         return summarise(self.deltas).std if self.deltas else math.nan
 
 
+METHOD_NAMES = {"neat": "NEAT", "neatm": "NEAT-M"}
+
+
+def case_label(setup: str, method: str) -> str:
+    """A case of a study: a method under one set-up ("NEAT-M, setup=original")."""
+    return f"{METHOD_NAMES.get(method, method)}, setup={setup}"
+
+
 def case_of(tags: dict[str, str]) -> str:
-    return f"setup={tags.get('setup', '?')} {tags.get('method', '?')}"
+    return case_label(tags.get("setup", "?"), tags.get("method", "?"))
 
 
 def table(client: MlflowClient, query: Query, sources: set[str] | None = None) -> list[Row]:
