@@ -29,8 +29,9 @@ def _terminate(signum, frame) -> None:
 
 
 def check_choices(choices: dict, resume: str | None) -> None:
-    """A new run must name its experiment (a resume takes it from the checkpoint)."""
-    if resume is None and choices.get("experiment") is None:
+    """A new run must name its experiment (a resume takes it from the checkpoint; ``resume=auto`` may
+    start a new run)."""
+    if resume in (None, "auto") and choices.get("experiment") is None:
         raise ConfigError(f"choose an experiment: +experiment=<one of {', '.join(sorted(EXPERIMENTS))}>")
 
 

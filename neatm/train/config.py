@@ -83,7 +83,9 @@ class TrainConfig:
     generations: int = 250
     #: Table 12: stop once a genome scores 110 or more; null never stops early.
     stop_fitness: float | None = 110.0
-    #: Continue a run: a checkpoint file (or the folder holding checkpoint.json) or an MLflow run id.
+    #: Continue a run: a checkpoint file (or the folder holding checkpoint.json) or an MLflow run id;
+    #: ``auto``: the run's own output folder's checkpoint if it has one (a sweep started again with its
+    #: ``hydra.sweep.dir``: stopped jobs go on, finished ones are left alone), else a new run.
     resume: str | None = None
     morphology: MorphologyChoice = field(default_factory=MorphologyChoice)
     neat: NEATConfig = field(default_factory=NEATConfig)

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from neatm.checkpoint import Checkpoint, CheckpointError
+from neatm.checkpoint import FILENAME, Checkpoint, CheckpointError
 from neatm.evaluate import BatchedEvaluator, make_evaluator
 from neatm.morph.population import make_population, population_hooks
 from neatm.neat.genome import Genome
@@ -38,6 +38,8 @@ from .recorders import GenerationRecord, Recorder, Run, recorders
 
 #: Child of the run seed's SeedSequence that seeds evolution (evaluation is child 1: evaluate/seeding.py).
 EVOLUTION_STREAM = 0
+#: ``resume=auto``: continue from the output folder's own checkpoint if it has one, else start a new run.
+AUTO = "auto"
 _RUN_ID = re.compile(r"^[0-9a-f]{32}$")
 
 
@@ -108,6 +110,11 @@ def train(
     # in it first; either way it is opened once.
     open_store = functools.cache(functools.partial(MlflowTracker, config.tracking))
     resumed: Checkpoint | None = None
+    if config.resume == AUTO:
+        # A sweep started again over its own folders: each job goes on from its folder's checkpoint, or
+        # starts there if it has none.
+        has_checkpoint = (output_dir / FILENAME).exists()
+        config = dataclasses.replace(config, resume=str(output_dir) if has_checkpoint else None)
     if config.resume is not None:
         uri = tracking_uri(config.tracking)
         if config.tracking.enabled and not Path(config.resume).exists() and not store_exists(uri):
@@ -117,6 +124,22 @@ def train(
             )
         resumed = load_resume_checkpoint(config.resume, open_store if config.tracking.enabled else None)
         config = resumed_config(resumed, config)
+        if resumed.converged or resumed.generation >= config.generations:
+            # Nothing left to evolve: the run's files and its MLflow run are left as they are.
+            print(
+                f"neatm.train: the run in {config.resume} is already finished ({resumed.generation} "
+                f"generations, best fitness {resumed.best_fitness:.2f}); nothing to do",
+                flush=True,
+            )
+            checkpoint = Path(config.resume)
+            return TrainResult(
+                resumed.run_id,
+                resumed.generation,
+                resumed.best_fitness,
+                resumed.converged,
+                output_dir,
+                checkpoint if checkpoint.is_file() else checkpoint / FILENAME,
+            )
     try:
         get_morphology(config.morphology.name)
     except MorphologyError as e:

@@ -102,3 +102,38 @@ def test_a_checkpoint_copy_cut_short_is_skipped_on_resume(in_tmp, uninterrupted,
     with pytest.raises(CheckpointError, match=f"MLflow run {run_id} has no readable checkpoint artifact"):
         train(invocation, in_tmp / "again")
     assert not (in_tmp / "again").exists()
+
+
+def test_resume_auto_goes_on_in_the_runs_own_folder_and_leaves_a_finished_run_alone(
+    in_tmp, uninterrupted, capsys
+):
+    uri = f"sqlite:///{in_tmp}/mlflow.db"
+    folder = in_tmp / "job"
+    with pytest.raises(Interrupt):
+        train(
+            train_config(*RUN, f"tracking.uri={uri}", "resume=auto"), folder, extra_recorders=[StopAfter(1)]
+        )
+    # The same command again (a sweep restarted over its folders) goes on from generation 2.
+    resumed = train(train_config(*RUN, f"tracking.uri={uri}", "resume=auto"), folder)
+    assert "resuming at generation 2" in capsys.readouterr().out
+    state = json.loads(resumed.checkpoint.read_text())
+    assert state["population"] == uninterrupted["population"]
+    assert without_timing(state["history"]) == without_timing(uninterrupted["history"])
+
+    client = MlflowClient(uri)
+    finished = client.get_run(resumed.run_id)
+    before = (finished.info.end_time, (folder / "checkpoint.json").stat().st_mtime_ns)
+    again = train(train_config(*RUN, f"tracking.uri={uri}", "resume=auto"), folder)
+    assert "already finished" in capsys.readouterr().out
+    assert (again.run_id, again.generations, again.best_fitness) == (resumed.run_id, 4, resumed.best_fitness)
+    run = client.get_run(resumed.run_id)
+    assert (run.info.status, run.info.end_time, (folder / "checkpoint.json").stat().st_mtime_ns) == (
+        "FINISHED",
+        *before,
+    )
+    exp = client.get_experiment(run.info.experiment_id)
+    assert len(client.search_runs([exp.experiment_id])) == 1  # no second run was started
+
+    # Without a checkpoint in its folder, resume=auto is a new run.
+    fresh = train(train_config(*RUN, "tracking=off", "resume=auto"), in_tmp / "new")
+    assert fresh.generations == 4 and fresh.best_fitness == uninterrupted["best_fitness"]
