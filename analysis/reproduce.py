@@ -26,6 +26,7 @@ from mlflow.tracking import MlflowClient
 
 from analysis import sensitivity
 from analysis.runs import (
+    FINISHED,
     HELDOUT,
     TRAINING,
     AnalysisError,
@@ -106,7 +107,8 @@ def runs_table(cases: dict[Case, list[RunRecord]]) -> str:
             generations = int(r.metrics.get("generations", r.curves["best_fitness"].size))
             lines.append(
                 f"| {case.label} | {r.seed} | {generations} "
-                f"| {after if after is not None else 'no'} | {_num(r.final_best)} | {_num(r.final_heldout)} "
+                f"| {after if after is not None else 'no' if r.status == FINISHED else r.status.lower()} "
+                f"| {_num(r.final_best)} | {_num(r.final_heldout)} "
                 f"| `{code}` | `{r.tags.get('command', 'not recorded')}` |"
             )
     return "\n".join(lines) + "\n"

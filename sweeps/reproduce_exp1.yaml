@@ -7,7 +7,10 @@
 # The study (8 runs): 3 seeds of each method under setup=original, 1 of each under setup=report:
 #   python -m neatm.train -m -cd sweeps -cn reproduce_exp1 setup=original 'seed=range(3)'
 #   python -m neatm.train -m -cd sweeps -cn reproduce_exp1 setup=report seed=0
-# then `python -m analysis.reproduce` writes docs/reproduction.md from the store.
+# A study stopped part-way (a killed job, the end of an allocation) goes on with the same commands plus
+# `resume=auto hydra.sweep.dir=<the study's folder>`: stopped jobs resume from their checkpoints, finished
+# ones are left alone. Then `python -m analysis.sensitivity` scores the champions with each set-up switch
+# flipped, and `python -m analysis.reproduce` writes docs/reproduction.md from the store.
 defaults:
   - config
   - experiment: exp1
