@@ -58,7 +58,7 @@ from neatm.morph import morphology_of, with_morphology
 from neatm.morph.population import make_population
 from neatm.neat import InnovationTable, NEATConfig, ReproductionContext
 from neatm.neat.activation import activate
-from neatm.sim import Morphology, Sensor, SensorType, SimConfig, TaskConfig, WorldBatch, task_for
+from neatm.sim import Morphology, Scenario, Sensor, SensorType, SimConfig, TaskConfig, WorldBatch, task_for
 from neatm.sim.native import _ITERATORS, _SET, _STATE, NativeWorlds, _each_body, _space_step
 from neatm.sim.physics import _VEL, World
 from neatm.sim.presets import world_config
@@ -229,7 +229,8 @@ class Sample:
 def unit_batch(genomes, seeds, task: TaskConfig, sim: SimConfig, decoder: GenomeDecoder):
     """A unit's network and worlds, built as the evaluator builds them (``rollout.unit_worlds``)."""
     network, morphologies = decoder.decode(genomes)
-    return network, unit_worlds(Unit(list(genomes), list(seeds), task, sim, decoder), morphologies)
+    unit = Unit(list(genomes), [Scenario(seed) for seed in seeds], task, sim, decoder)
+    return network, unit_worlds(unit, morphologies)
 
 
 def warm_up(units, experiment: str, sim: SimConfig, decoder: GenomeDecoder) -> None:

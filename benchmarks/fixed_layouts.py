@@ -19,9 +19,9 @@ import time
 from evaluator import population  # the sibling benchmark's genomes of evolved size
 
 from neatm.evaluate import EvaluatorConfig, GenomeDecoder
-from neatm.evaluate.rollout import Unit, run_seeds, run_unit
+from neatm.evaluate.rollout import Unit, run_scenarios, run_unit
 from neatm.neat import NEATConfig
-from neatm.sim import task_for
+from neatm.sim import Scenario, task_for
 from neatm.sim.presets import world_config
 
 
@@ -32,12 +32,13 @@ def main() -> None:
     args = parser.parse_args()
     decoder = GenomeDecoder.for_run(NEATConfig(), EvaluatorConfig())
     task = dataclasses.replace(task_for("exp2"), max_steps=args.steps)
-    unit = Unit(population(5, 3), [11, 12, 13, 14, 15], task, world_config("report"), decoder, layout=99)
+    scenarios = [Scenario(seed, layout=99) for seed in (11, 12, 13, 14, 15)]
+    unit = Unit(population(5, 3), scenarios, task, world_config("report"), decoder)
     run_unit(dataclasses.replace(unit, task=dataclasses.replace(task, max_steps=20)))  # compile the kernels
     every, once = [], []
     for _ in range(args.rounds):
         start = time.perf_counter()
-        episodes = run_seeds(unit, unit.seeds).episodes  # a world for every run, as before
+        episodes = run_scenarios(unit, unit.scenarios).episodes  # a world for every run, as before
         every.append(time.perf_counter() - start)
         start = time.perf_counter()
         result = run_unit(unit)

@@ -12,7 +12,13 @@ Examples:
   python -m neatm.replay --seed 3 --morphology khepera --experiment exp2 --steps 300 --out replay.gif
   python -m neatm.replay --seed 3 --world both --commands forward --steps 300 --out worlds.gif
   python -m neatm.replay --seed 3 --morphology my_morph.json --commands 0.8,1 --out last.png
-  python -m neatm.replay --seed 3 --genome outputs/.../best/genome.json --steps 1000 --out best.gif
+  python -m neatm.replay --run outputs/2026-01-01/12-00-00 --steps 1000 --out best.gif
+  python -m neatm.replay --run outputs/.../checkpoint.json --heldout --scenario 2 --out heldout.gif
+  python -m neatm.replay --seed 3 --genome my_genome.json --steps 1000 --out best.gif
+
+A run's replay (``--run``, or a genome inside a run's folder) is the episode it was scored on: its world,
+task and decoder (its protocol's activation), the scenario of ``--generation`` (its layout when the run
+used ``layouts: fixed``) or a held-out layout.
 """
 
 from __future__ import annotations
@@ -31,7 +37,7 @@ from neatm.neat.serialization import load_genome
 from neatm.sim import Morphology, SimConfig, TaskConfig, WorldBatch, get_morphology, task_for
 from neatm.sim.presets import WORLDS, world_config
 from neatm.sim.render import beside, render_frame, save_gif, save_png
-from neatm.sim.world import COLLECTED, Snapshot
+from neatm.sim.world import COLLECTED, Scenario, Snapshot
 
 CommandSource = Callable[[np.ndarray], np.ndarray]
 #: name -> factory(argument, seed, morphology) -> CommandSource; ``argument`` is what follows ``name:``.
@@ -96,17 +102,18 @@ def command_source(spec: str, seed: int, morphology: Morphology) -> CommandSourc
 
 def run_episode(
     morphology: Morphology,
-    seed: int,
+    scenario: Scenario | int,
     source: CommandSource,
     task: TaskConfig,
     sim: SimConfig | None = None,
     steps: int | None = None,
     every: int = 1,
 ) -> tuple[list[Snapshot], WorldBatch]:
-    """Run one world for ``steps`` control steps (default: until it is done); a snapshot every ``every``."""
+    """Run one world of ``scenario`` (or a plain seed) for ``steps`` control steps (default: until it is
+    done); a snapshot every ``every``."""
     if every < 1 or (steps is not None and steps < 1):
         raise ValueError("steps and every must be positive")
-    batch = WorldBatch([morphology], [seed], task, sim)
+    batch = WorldBatch([morphology], [scenario], task, sim)
     snapshots = [batch.snapshot(0)]
     limit = task.max_steps if steps is None else min(steps, task.max_steps)
     for k in range(1, limit + 1):
@@ -168,54 +175,48 @@ def main(argv: list[str] | None = None) -> None:
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("--seed", type=int, default=0, help="episode seed (start positions)")
+    parser.add_argument("--seed", type=int, help="episode seed (start positions; default 0)")
     parser.add_argument("--morphology", default="khepera", help="a named morphology or a JSON file")
-    parser.add_argument("--experiment", default="exp2", help="exp1, exp2 or exp3 (table 5)")
+    parser.add_argument("--experiment", help="exp1, exp2 (the default) or exp3 (table 5)")
     parser.add_argument("--commands", default="wander", help="command source (see above)")
     parser.add_argument(
         "--genome",
         help="a saved genome (genome.json): its network drives every robot, as the evaluator drives it, "
-        "and its sensors are the morphology (replaces --morphology and --commands)",
+        "and its sensors are the morphology (replaces --morphology and --commands). Inside a run's "
+        "folder (RUN/best/genome.json) it is replayed as --run RUN",
     )
+    parser.add_argument(
+        "--run",
+        help="a training run's folder, checkpoint.json or config.yaml: its world, task, decoder and "
+        "scenarios, and its best genome unless --genome is given (replaces --seed, --experiment, --world)",
+    )
+    parser.add_argument(
+        "--generation", type=int, help="--run: the generation whose scenario to replay (default: its last)"
+    )
+    parser.add_argument("--scenario", type=int, default=0, help="--run: which of its runs (default 0)")
+    parser.add_argument("--heldout", action="store_true", help="--run: a held-out layout (--scenario's)")
     parser.add_argument("--steps", type=int, default=300, help="control steps (10 per simulated second)")
     parser.add_argument("--every", type=int, default=2, help="keep one frame every this many steps")
     parser.add_argument("--scale", type=float, default=30.0, help="pixels per metre")
     parser.add_argument("--no-sensors", action="store_true", help="do not draw the sensor fields")
     parser.add_argument("--out", default="replay.gif", help="output .gif (animation) or .png (last frame)")
     parser.add_argument(
-        "--world", default="report", choices=[*WORLDS, "both"], help="conf/world preset, or both side by side"
+        "--world", choices=[*WORLDS, "both"], help="conf/world preset (default report) or both"
     )
     args = parser.parse_args(argv)
     try:
         if Path(args.out).suffix.lower() not in (".gif", ".png"):
             raise ValueError(f"--out {args.out} must end in .gif or .png")
-        if args.seed < 0 or args.steps < 1 or args.every < 1 or not args.scale > 0:
+        if (args.seed or 0) < 0 or args.steps < 1 or args.every < 1 or not args.scale > 0:
             raise ValueError("--seed must be >= 0 and --steps, --every, --scale positive")
-        task = task_for(args.experiment)
-        if args.genome:
-            genome = load_genome(args.genome, SENSOR_CODEC)
-            # Decoded as a run with the default configs decodes it.
-            decoder = GenomeDecoder.for_run(NEATConfig(), EvaluatorConfig())
-            morphology = genome_commands(genome, decoder)[0]
-
-            def make_source():
-                return genome_commands(genome, decoder)[1]
-        else:
-            morphology = get_morphology(args.morphology)
-
-            def make_source():
-                return command_source(args.commands, args.seed, morphology)
-
-            make_source()  # a bad --commands fails here
-    except (ValueError, OSError) as e:  # MorphologyError and PopulationFileError are ValueErrors
+        if args.run is None and args.genome and _run_folder(Path(args.genome)) is not None:
+            args.run = str(_run_folder(Path(args.genome)))
+        episodes, note = _run_episodes(args) if args.run else _free_episodes(args)
+    except (ValueError, OSError) as e:  # MorphologyError, PopulationFileError, ConfigError are ValueErrors
         parser.error(str(e))
-    names = ["report", "original"] if args.world == "both" else [args.world]
     runs, lines = [], []
-    for name in names:
-        sim = world_config(name)
-        snapshots, batch = run_episode(
-            morphology, args.seed, make_source(), task, sim, args.steps, args.every
-        )
+    for name, morphology, scenario, make_source, task, sim in episodes:
+        snapshots, batch = run_episode(morphology, scenario, make_source(), task, sim, args.steps, args.every)
         runs.append((snapshots, sim))
         (result,) = batch.results()
         # Equation 5's time bonus assumes the episode ran to its end; a cut replay would earn it unfairly.
@@ -226,9 +227,64 @@ def main(argv: list[str] | None = None) -> None:
             f"world {name}: {len(snapshots)} snapshot(s), {result.steps} steps, "
             f"value {result.value_collected:g}/{result.value_total:g}, {score}"
         )
+    names = [e[0] for e in episodes]
     path = render_worlds(runs, args.out, args.scale, not args.no_sensors, names if len(names) > 1 else ())
     frames = max(len(s) for s, _ in runs) if path.suffix == ".gif" else 1
-    print(f"{path}: {frames} frame(s); " + "; ".join(lines))
+    print(f"{path}: {frames} frame(s); " + "; ".join(lines) + note)
+
+
+def _run_folder(genome: Path) -> Path | None:
+    """The run folder a saved genome sits in (RUN/best/genome.json), if it is one."""
+    folder = genome.resolve().parent.parent
+    return folder if (folder / "checkpoint.json").exists() or (folder / "config.yaml").exists() else None
+
+
+def _run_episodes(args):
+    """A run's episode: its world, task and decoder, the scenario it scored its genome on."""
+    # The training package is imported only here: neatm.train's own replay imports this module.
+    from neatm.train.replay import load_run, run_decoder, run_scenario
+
+    given = [f"--{n}" for n in ("seed", "experiment", "world") if getattr(args, n) is not None]
+    if given:
+        raise ValueError(f"--run takes the world, task and scenarios from the run: drop {', '.join(given)}")
+    config, done = load_run(args.run)
+    folder = Path(args.run) if Path(args.run).is_dir() else Path(args.run).parent
+    genome = load_genome(args.genome or folder / "best" / "genome.json", SENSOR_CODEC)
+    generation = args.generation if args.generation is not None else max((done or 1) - 1, 0)
+    if generation < 0 or (done is not None and generation >= done):
+        raise ValueError(f"--generation {generation}: the run has generations 0 to {(done or 1) - 1}")
+    scenario = run_scenario(config, generation, args.scenario, args.heldout)
+    decoder = run_decoder(config)
+    morphology = genome_commands(genome, decoder)[0]
+    episode = (config.world, morphology, scenario, lambda: genome_commands(genome, decoder)[1])
+    where = "" if args.heldout else f"generation {generation}, "
+    return [(*episode, config.task, config.sim)], f" ({where}{scenario.describe()})"
+
+
+def _free_episodes(args):
+    """An episode of a named world, a seed and a morphology or a genome decoded as a default run."""
+    if args.generation is not None or args.heldout or args.scenario:
+        raise ValueError("--generation, --scenario and --heldout need --run")
+    seed, task = args.seed or 0, task_for(args.experiment or "exp2")
+    note = ""
+    if args.genome:
+        genome = load_genome(args.genome, SENSOR_CODEC)
+        decoder = GenomeDecoder.for_run(NEATConfig(), EvaluatorConfig())
+        note = " (decoded as a protocol=report run; --run decodes it as its own run did)"
+        morphology = genome_commands(genome, decoder)[0]
+
+        def make_source():
+            return genome_commands(genome, decoder)[1]
+    else:
+        morphology = get_morphology(args.morphology)
+
+        def make_source():
+            return command_source(args.commands, seed, morphology)
+
+        make_source()  # a bad --commands fails here
+    world = args.world or "report"
+    names = ["report", "original"] if world == "both" else [world]
+    return [(name, morphology, seed, make_source, task, world_config(name)) for name in names], note
 
 
 if __name__ == "__main__":

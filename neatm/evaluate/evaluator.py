@@ -24,6 +24,7 @@ from tqdm import tqdm
 from neatm.morph.genes import N_OUTPUTS
 from neatm.neat.genome import Genome
 from neatm.sim import EpisodeResult, SimConfig, TaskConfig
+from neatm.sim.world import Scenario
 
 from .base import GenerationResult
 from .config import EvaluatorConfig
@@ -31,7 +32,7 @@ from .decoder import GenomeDecoder
 from .dispatch import Dispatcher
 from .processes import ProcessGroup
 from .rollout import TIMING_KEYS, Unit, UnitResult, run_unit
-from .seeding import heldout_seeds, layout_seed, scenario_seeds
+from .seeding import generation_scenarios, heldout_scenarios, scenario_seeds
 
 
 def usable_cores() -> int:
@@ -69,15 +70,13 @@ class BatchedEvaluator:
         return [w.pid for w in self._dispatcher.workers]
 
     def units(self, genomes: Sequence[Genome], generation: int) -> list[Unit]:
-        """A generation's units: its scenario seeds, and the run's fixed layout if ``layouts`` is fixed."""
-        seeds = scenario_seeds(self.seed, generation, self.config.runs)
-        layout = layout_seed(self.seed) if self.config.layouts == "fixed" else None
-        return self._units(genomes, seeds, layout)
+        """A generation's units, each with the generation's scenarios (``seeding.generation_scenarios``)."""
+        return self._units(genomes, generation_scenarios(self.config, self.seed, generation))
 
-    def _units(self, genomes: Sequence[Genome], seeds: list[int], layout: int | None) -> list[Unit]:
+    def _units(self, genomes: Sequence[Genome], scenarios: list[Scenario]) -> list[Unit]:
         size = self.config.chunk_genomes
         return [
-            Unit(list(genomes[i : i + size]), seeds, self.task, self.sim, self.decoder, layout)
+            Unit(list(genomes[i : i + size]), scenarios, self.task, self.sim, self.decoder)
             for i in range(0, len(genomes), size)
         ]
 
@@ -86,12 +85,12 @@ class BatchedEvaluator:
         return self._evaluate(genomes, self.units(genomes, generation), f"generation {generation}")
 
     def evaluate_heldout(self, genomes: list[Genome]) -> GenerationResult:
-        """``genomes`` on the run's ``heldout_layouts`` held-out layouts (``seeding.heldout_seeds``), which
-        no generation is scored on; fitness is the mean over them, episodes one per layout."""
+        """``genomes`` on the run's ``heldout_layouts`` held-out layouts (``seeding.heldout_scenarios``),
+        which no generation is scored on; fitness is the mean over them, episodes one per layout."""
         if self.config.heldout_layouts < 1:
             raise ValueError("evaluate_heldout needs EvaluatorConfig.heldout_layouts >= 1")
         self._check(genomes, 0)
-        units = self._units(genomes, heldout_seeds(self.seed, self.config.heldout_layouts), None)
+        units = self._units(genomes, heldout_scenarios(self.config, self.seed))
         return self._evaluate(genomes, units, "held-out")
 
     def _evaluate(self, genomes: list[Genome], units: list[Unit], desc: str) -> GenerationResult:
@@ -101,7 +100,7 @@ class BatchedEvaluator:
         episodes: list[list[EpisodeResult] | None] = [None] * len(genomes)
         timings = dict.fromkeys(TIMING_KEYS, 0.0)
         bar = tqdm(
-            total=sum(len(unit.genomes) * len(unit.seeds) for unit in units),
+            total=sum(len(unit.genomes) * len(unit.scenarios) for unit in units),
             desc=desc,
             unit="episode",
             leave=False,

@@ -22,7 +22,7 @@ import torch
 from neatm.neat.genome import Genome
 from neatm.nn import BatchedNetwork
 from neatm.sim import EpisodeResult, Morphology, SimConfig, TaskConfig, WorldBatch
-from neatm.sim.world import start_layout
+from neatm.sim.world import Scenario
 
 from .decoder import GenomeDecoder
 
@@ -35,13 +35,12 @@ TIMING_KEYS = ("physics", "sensing", "control", "activation", "other")
 @dataclass(frozen=True)
 class Unit:
     genomes: list[Genome]
-    seeds: list[int]  # one scenario per run, the same for every genome (common random numbers)
+    #: One per run, the same for every genome (common random numbers): ``seeding.generation_scenarios``
+    #: or ``seeding.heldout_scenarios``.
+    scenarios: list[Scenario]
     task: TaskConfig
     sim: SimConfig
     decoder: GenomeDecoder
-    #: None: each run starts where its seed places it. A seed: every run starts from the one layout this
-    #: seed places (EvaluatorConfig.layouts = fixed), its own seed drawing only the world's noise.
-    layout: int | None = None
 
 
 @dataclass
@@ -124,51 +123,46 @@ def drive(worlds: WorldBatch, network: BatchedNetwork, on_step: Callable[[], Non
     return activation
 
 
-def distinct_runs(unit: Unit) -> list[int]:
-    """The seeds of the unit's runs whose episodes can differ: every run's, but the first run's alone
-    where all start from the one fixed layout in a world that draws nothing from its seed afterwards.
-    Those runs are one episode, bit for bit (the physics and the networks are deterministic, and an
-    agent's outputs do not depend on its place in the batch), so one world per genome scores them all."""
-    if unit.layout is not None and not unit.sim.draws_during_episode:
-        return unit.seeds[:1]
-    return unit.seeds
+def distinct_runs(unit: Unit) -> list[Scenario]:
+    """The unit's scenarios whose episodes can differ: every run's, but the first run's alone where all
+    start from one shared layout in a world that draws nothing from its seed afterwards. Those runs are
+    one episode, bit for bit (the physics and the networks are deterministic, and an agent's outputs do
+    not depend on its place in the batch), so one world per genome scores them all."""
+    first = unit.scenarios[0]
+    shared = first.layout is not None and all(s.layout == first.layout for s in unit.scenarios)
+    if shared and not unit.sim.draws_during_episode:
+        return unit.scenarios[:1]
+    return unit.scenarios
 
 
-def unit_worlds(unit: Unit, morphologies: list[Morphology], seeds: list[int] | None = None) -> WorldBatch:
-    """The unit's worlds for ``seeds`` (default: all its runs'), genome-major: world g * len(seeds) + r
-    is genome g's run r."""
-    seeds = unit.seeds if seeds is None else seeds
-    n_worlds = len(seeds) * len(unit.genomes)
-    starts = None
-    if unit.layout is not None:
-        starts = [start_layout(unit.layout, unit.sim, unit.task)] * n_worlds
-    return WorldBatch(
-        [m for m in morphologies for _ in seeds],
-        seeds * len(unit.genomes),
-        unit.task,
-        unit.sim,
-        starts=starts,
-    )
+def unit_worlds(
+    unit: Unit, morphologies: list[Morphology], scenarios: list[Scenario] | None = None
+) -> WorldBatch:
+    """The unit's worlds for ``scenarios`` (default: all its runs'), genome-major: world
+    g * len(scenarios) + r is genome g's run r."""
+    scenarios = unit.scenarios if scenarios is None else scenarios
+    worlds = [m for m in morphologies for _ in scenarios]
+    return WorldBatch(worlds, scenarios * len(unit.genomes), unit.task, unit.sim)
 
 
 def run_unit(unit: Unit) -> UnitResult:
     """The unit's episodes, a world per genome and distinct run (``distinct_runs``)."""
-    return run_seeds(unit, distinct_runs(unit))
+    return run_scenarios(unit, distinct_runs(unit))
 
 
-def run_seeds(unit: Unit, seeds: list[int]) -> UnitResult:
-    """The unit's episodes from a world per genome and seed of ``seeds``: its runs' seeds, or the first of
-    them where that one scores them all (``distinct_runs``); each genome's episodes are repeated to the
-    unit's run count."""
+def run_scenarios(unit: Unit, scenarios: list[Scenario]) -> UnitResult:
+    """The unit's episodes from a world per genome and scenario of ``scenarios``: its runs', or the first
+    of them where that one scores them all (``distinct_runs``); each genome's episodes are repeated to
+    the unit's run count."""
     with single_threaded():
         start = time.perf_counter()
         n_genomes = len(unit.genomes)
         network, morphologies = unit.decoder.decode(unit.genomes)
-        worlds = unit_worlds(unit, morphologies, seeds)
+        worlds = unit_worlds(unit, morphologies, scenarios)
         activation = drive(worlds, network)
         results = worlds.results()
         total = time.perf_counter() - start
-    k, repeats = len(seeds), len(unit.seeds) // len(seeds)
+    k, repeats = len(scenarios), len(unit.scenarios) // len(scenarios)
     episodes = [results[g * k : (g + 1) * k] * repeats for g in range(n_genomes)]
     timings = {key: worlds.timings[key] for key in ("physics", "sensing", "control")}
     timings["activation"] = activation

@@ -12,6 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from neatm.sim.world import Scenario
+
+from .config import EvaluatorConfig
+
 #: Children of the run seed: 0 is evolution's (neatm.train.loop.EVOLUTION_STREAM).
 EVALUATION_STREAM = 1
 LAYOUT_STREAM = 2
@@ -45,3 +49,16 @@ def heldout_seeds(seed: int, n: int) -> list[int]:
     """The run's ``n`` held-out layouts: the first ``n`` of one sequence, so 20 extend 10."""
     _check(seed=(seed, 0), n=(n, 1))
     return _seeds(seed, (HELDOUT_STREAM,), n)
+
+
+def generation_scenarios(config: EvaluatorConfig, seed: int, generation: int) -> list[Scenario]:
+    """The scenarios every genome of ``generation`` is scored on: one per run, each run's seed seeding
+    its world, all starting from the run's one layout when ``layouts`` is ``fixed``. The evaluator and
+    the run's replay both take them from here."""
+    layout = layout_seed(seed) if config.layouts == "fixed" else None
+    return [Scenario(s, layout) for s in scenario_seeds(seed, generation, config.runs)]
+
+
+def heldout_scenarios(config: EvaluatorConfig, seed: int) -> list[Scenario]:
+    """The run's ``heldout_layouts`` held-out scenarios, each its own layout."""
+    return [Scenario(s, heldout=True) for s in heldout_seeds(seed, config.heldout_layouts)]

@@ -12,7 +12,7 @@ from .morphology import (
     SensorType,
     get_morphology,
 )
-from .world import COLLECTED, PUSHED_OUT, UNCOLLECTED, Snapshot, WorldBatch
+from .world import COLLECTED, PUSHED_OUT, UNCOLLECTED, Scenario, Snapshot, WorldBatch
 
 __all__ = [
     "COLLECTED",
@@ -27,6 +27,7 @@ __all__ = [
     "MorphologyError",
     "Sensor",
     "SensorType",
+    "Scenario",
     "SimConfig",
     "Snapshot",
     "TaskConfig",

@@ -63,6 +63,41 @@ def start_layout(seed, sim: SimConfig, task: TaskConfig) -> tuple[np.ndarray, np
     return place(np.random.default_rng(_seed_sequence(seed)), sim, task)
 
 
+@dataclass(frozen=True)
+class Scenario:
+    """One episode's circumstances, all a world needs besides its robots, task and physics.
+
+    ``seed`` seeds the world's own draws (MASON's update order) and, unless ``layout`` is given, its start
+    layout; ``layout``: the seed of a start layout shared with other scenarios (``EvaluatorConfig.layouts``
+    = ``fixed``). ``heldout``: one of a run's held-out layouts (``evaluate.seeding``), which no generation
+    is scored on; it changes nothing in the world and names where the scenario comes from.
+    """
+
+    seed: int
+    layout: int | None = None
+    heldout: bool = False
+
+    def __post_init__(self) -> None:
+        for name in ("seed", "layout"):
+            value = getattr(self, name)
+            if value is not None:
+                _seed_sequence(value)  # refuses what no world could be seeded with
+
+    @property
+    def placed_by(self) -> int:
+        """The seed the start layout is drawn from."""
+        return self.seed if self.layout is None else self.layout
+
+    def describe(self) -> str:
+        where = f"layout {self.layout}" if self.layout is not None else "its own layout"
+        return f"{'held-out ' if self.heldout else ''}scenario seed {self.seed}, {where}"
+
+
+def as_scenario(scenario) -> Scenario:
+    """A Scenario, or a plain world seed as the Scenario it stands for."""
+    return scenario if isinstance(scenario, Scenario) else Scenario(scenario)
+
+
 class WorldBatch:
     """Many foraging worlds advanced together.
 
@@ -76,35 +111,42 @@ class WorldBatch:
     def __init__(
         self,
         morphologies: Sequence[Morphology],
-        seeds: Sequence,
+        scenarios: Sequence,
         task: TaskConfig,
         sim: SimConfig | None = None,
         starts: Sequence[tuple[np.ndarray, np.ndarray]] | None = None,
     ):
-        """``starts``: optional start poses per world, (resources (M, 3), robots (R, 3)) rows of
-        (x, y, angle), instead of drawing them from the seed (scripted scenes, calibration tests)."""
+        """One world per morphology and scenario (a ``Scenario``, or a plain seed for ``Scenario(seed)``):
+        the only way into a world, for the evaluator, held-out scoring and every replay alike.
+
+        ``starts``: optional start poses per world, (resources (M, 3), robots (R, 3)) rows of
+        (x, y, angle), instead of the scenarios' layouts (scripted scenes, calibration tests)."""
         sim = sim if sim is not None else SimConfig()
         morphologies = list(morphologies)
-        seeds = list(seeds)
+        scenarios = [as_scenario(s) for s in scenarios]
         if not morphologies:
             raise ValueError("WorldBatch needs at least one world")
-        if len(morphologies) != len(seeds):
+        if len(morphologies) != len(scenarios):
             raise ValueError(
-                f"{len(morphologies)} morphologies but {len(seeds)} seeds: give one of each per world"
+                f"{len(morphologies)} morphologies but {len(scenarios)} scenarios: give one of each per world"
             )
         for m in morphologies:
             if not isinstance(m, Morphology):
                 raise ValueError(f"morphologies must be Morphology objects, got {type(m).__name__}")
         if not isinstance(task, TaskConfig) or not isinstance(sim, SimConfig):
             raise ValueError("task must be a TaskConfig and sim a SimConfig")
-        sequences = [_seed_sequence(s) for s in seeds]
+        sequences = [_seed_sequence(s.seed) for s in scenarios]
         if starts is not None:
             starts = [(np.asarray(a, dtype=float), np.asarray(b, dtype=float)) for a, b in starts]
             want = ((task.n_resources, 3), (task.n_robots, 3))
-            if len(starts) != len(seeds) or any((a.shape, b.shape) != want for a, b in starts):
+            if len(starts) != len(scenarios) or any((a.shape, b.shape) != want for a, b in starts):
                 raise ValueError(f"starts must give, per world, poses of shapes {want}")
+        else:  # a layout shared by many scenarios is placed once
+            layouts = {s.placed_by: None for s in scenarios}
+            layouts = {seed: start_layout(seed, sim, task) for seed in layouts}
+            starts = [layouts[s.placed_by] for s in scenarios]
 
-        self.sim, self.task, self.morphologies = sim, task, morphologies
+        self.sim, self.task, self.morphologies, self.scenarios = sim, task, morphologies, scenarios
         n_worlds, n_robots, n_res = len(morphologies), task.n_robots, task.n_resources
         self.n_worlds, self.n_robots, self.n_resources = n_worlds, n_robots, n_res
         self.max_inputs = max(m.n_inputs for m in morphologies)
@@ -122,8 +164,7 @@ class WorldBatch:
             )
             for ss in sequences
         ]
-        for w, ss in enumerate(sequences):
-            resources, robots = starts[w] if starts is not None else start_layout(ss, sim, task)
+        for resources, robots in starts:
             self.worlds.append(World(sim, task, resources, robots))
 
         # Per-world cone tables, padded to the widest morphology.

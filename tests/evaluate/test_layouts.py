@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from neatm.evaluate import EvaluatorConfig, make_evaluator, rollout
-from neatm.evaluate.rollout import run_seeds, unit_worlds
-from neatm.evaluate.seeding import heldout_seeds, layout_seed, scenario_seeds
+from neatm.evaluate.rollout import run_scenarios, unit_worlds
+from neatm.evaluate.seeding import heldout_scenarios, heldout_seeds, layout_seed, scenario_seeds
 from neatm.sim import WorldBatch
 
 from .evaluate_scene import DECODER, RUNS, SIM, TASK, forward_genome
@@ -54,8 +54,8 @@ def test_fixed_layouts_change_the_start_only():
     # the seeds of the runs stay the generation's (they seed the world's noise): only the layout is shared
     with evaluator("fixed") as fixed, evaluator() as today:
         a, b = fixed.units([forward_genome()], 2)[0], today.units([forward_genome()], 2)[0]
-    assert a.seeds == b.seeds == scenario_seeds(7, 2, RUNS)
-    assert (a.layout, b.layout) == (layout_seed(7), None)
+    assert [s.seed for s in a.scenarios] == [s.seed for s in b.scenarios] == scenario_seeds(7, 2, RUNS)
+    assert {s.layout for s in a.scenarios} == {layout_seed(7)} and {s.layout for s in b.scenarios} == {None}
     # today's world has no noise of its own, so the runs of a fixed layout are one episode repeated
     with evaluator("fixed") as fixed:
         (runs,) = fixed.evaluate([forward_genome()], 2).episodes
@@ -76,7 +76,7 @@ def test_one_layout_in_a_world_without_noise_is_run_once_per_genome(genomes, mon
     with make_evaluator(config, TASK, sim, 7, DECODER) as ev:
         units, scored = ev.units(genomes, 3), ev.evaluate(genomes, 3).episodes
     assert sum(w.n_worlds for w in built) == len(genomes) * (RUNS if shuffled_order else 1)
-    every = [episodes for unit in units for episodes in run_seeds(unit, unit.seeds).episodes]  # every run
+    every = [episodes for unit in units for episodes in run_scenarios(unit, unit.scenarios).episodes]
     assert scored == every
 
 
@@ -85,9 +85,10 @@ def test_heldout_layouts_are_their_own_and_score_the_mean():
     assert seeds[:10] == heldout_seeds(7, 10) and len(set(seeds)) == 20
     seen = {layout_seed(7), *(s for g in range(50) for s in scenario_seeds(7, g, 5))}
     assert not seen & set(seeds)
+    assert [s.seed for s in heldout_scenarios(EvaluatorConfig(heldout_layouts=4), 7)] == seeds[:4]
     with evaluator(heldout_layouts=4) as ev:
         result = ev.evaluate_heldout([forward_genome(0), forward_genome(1)])
-        units = ev._units([forward_genome()], heldout_seeds(7, 4), None)
+        units = ev._units([forward_genome()], heldout_scenarios(ev.config, 7))
     assert [len(runs) for runs in result.episodes] == [4, 4]
     assert result.fitness[0] == pytest.approx(np.mean([e.fitness for e in result.episodes[0]]))
     assert len(set(starts(units))) == 4  # four distinct layouts

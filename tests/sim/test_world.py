@@ -35,7 +35,7 @@ def test_crowded_arena_refused():
 
 def test_bad_arguments_refused():
     task = task_for("exp1")
-    with pytest.raises(ValueError, match="seeds"):
+    with pytest.raises(ValueError, match="scenarios"):
         WorldBatch([KHEPERA, KHEPERA], [1], task)
     with pytest.raises(ValueError, match="seed"):
         WorldBatch([KHEPERA], [-3], task)
