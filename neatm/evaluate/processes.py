@@ -1,13 +1,16 @@
 """Local worker processes for the dispatcher: one pipe each, started with spawn or forkserver.
 
 A worker ignores SIGINT (Ctrl-C reaches the whole process group; the parent alone decides how to stop)
-and exits by itself when its pipe closes, so a parent that dies leaves no worker behind for long.
+and exits by itself when its pipe closes, so a parent that dies leaves no worker behind for long. A busy
+worker is stopped with SIGTERM, on which it exits through Python, so that its semaphores are released
+(a SIGKILL leaves them to the resource tracker's "leaked semaphore" warning); SIGKILL only if it hangs.
 """
 
 from __future__ import annotations
 
 import multiprocessing as mp
 import signal
+import sys
 import traceback
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -20,8 +23,13 @@ from .dispatch import Outcome
 JOIN_TIMEOUT = 5.0
 
 
+def _exit(signum, frame) -> None:
+    sys.exit(0)
+
+
 def _serve(conn: Connection, function: Callable[[Any], Any]) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, _exit)
     conn.send(("ready", None))
     while True:
         try:
@@ -115,7 +123,9 @@ class ProcessGroup:
                 worker.conn.send(None)
             except (BrokenPipeError, OSError):
                 pass
-            worker.process.join(JOIN_TIMEOUT)
+        elif worker.process.is_alive():
+            worker.process.terminate()
+        worker.process.join(JOIN_TIMEOUT)
         if worker.process.is_alive():
             worker.process.kill()
             worker.process.join(JOIN_TIMEOUT)

@@ -2,9 +2,10 @@
 
 Uncollected resources are yellow, collected ones cyan, collected then pushed out magenta; robots are
 green circles with a black heading mark (darker green while the pickup heuristic holds a resource);
-sensor fields are translucent grey cones or triangles, as the SimConfig's ``sensor_field``; a free
-robot's pickup field is a red outline (where it really is); the
-target area is a pale band along its wall.
+sensor fields are translucent cones or triangles, as the SimConfig's ``sensor_field``: the IR's blue,
+the ultrasonic's (4 m, wide) a faint grey, so that they do not hide the arena; a free robot's pickup
+field is a red outline (where it really is); the target area is a pale band along its wall. A frame's
+label sits inside it, top left, on a pale box.
 """
 
 from __future__ import annotations
@@ -13,9 +14,10 @@ import math
 from collections.abc import Sequence
 from pathlib import Path
 
-from PIL import Image, ImageDraw
+from PIL import Image, ImageDraw, ImageFont
 
 from .config import SimConfig
+from .morphology import SensorType
 from .sensors import field_outline, sensor_model
 from .world import COLLECTED, PUSHED_OUT, Snapshot
 
@@ -26,7 +28,10 @@ ROBOT = (40, 170, 60)
 ROBOT_HOLDING = (10, 100, 30)
 HEADING = (0, 0, 0)
 RESOURCE = {0: (255, 220, 0), COLLECTED: (0, 220, 230), PUSHED_OUT: (230, 0, 200)}  # 0: uncollected
-SENSOR_FIELD = (90, 90, 90, 40)
+SENSOR_FIELD = {SensorType.IR: (40, 90, 200, 110), SensorType.ULTRASONIC: (90, 90, 90, 14)}
+LABEL_BOX = (255, 255, 255, 200)
+#: Pixels between the image's edge and the arena's wall.
+MARGIN = 4
 PICKUP_FIELD = (200, 60, 60)
 
 
@@ -36,7 +41,7 @@ def render_frame(
     """One RGB frame of a world; ``scale`` pixels per metre."""
     if not scale > 0:
         raise ValueError(f"scale must be positive, got {scale!r}")
-    margin = 4
+    margin = MARGIN
     size = int(round(sim.arena_size * scale)) + 2 * margin
 
     def px(x: float, y: float) -> tuple[float, float]:
@@ -50,15 +55,20 @@ def render_frame(
     if sensors and snapshot.morphology.sensors:
         overlay = Image.new("RGBA", image.size, (0, 0, 0, 0))
         fields = ImageDraw.Draw(overlay)
-        models = [sensor_model(s, sim) for s in snapshot.morphology.sensors]
+        shown = snapshot.morphology.sensors
+        models = [sensor_model(s, sim) for s in shown]
+        colours = [SENSOR_FIELD[s.type] for s in shown]
         r = sim.robot_radius
         outlines = [field_outline(*model[:4], sim) for model in models]
+        # The wide fields first, so that the IR's small ones stay visible on top.
+        order = sorted(range(len(shown)), key=lambda k: shown[k].type is SensorType.IR)
         for x, y, h in snapshot.robots:
             c, s = math.cos(h), math.sin(h)
-            for (bearing, orientation, reach, fov, *_), outline in zip(models, outlines, strict=True):
+            for k in order:
+                (bearing, orientation, reach, fov, *_), outline, colour = models[k], outlines[k], colours[k]
                 if outline is not None:
                     fields.polygon(
-                        [px(x + c * u - s * v, y + s * u + c * v) for u, v in outline], fill=SENSOR_FIELD
+                        [px(x + c * u - s * v, y + s * u + c * v) for u, v in outline], fill=colour
                     )
                     continue
                 ax, ay = x + r * math.cos(h + bearing), y + r * math.sin(h + bearing)
@@ -67,7 +77,7 @@ def render_frame(
                 box = [cx - reach * scale, cy - reach * scale, cx + reach * scale, cy + reach * scale]
                 half = math.degrees(fov) / 2
                 # PIL measures angles clockwise on screen: the world's angle a is -a there.
-                fields.pieslice(box, -axis - half, -axis + half, fill=SENSOR_FIELD)
+                fields.pieslice(box, -axis - half, -axis + half, fill=colour)
         image = Image.alpha_composite(image.convert("RGBA"), overlay).convert("RGB")
         draw = ImageDraw.Draw(image)
 
@@ -104,19 +114,33 @@ def render_frame(
 
 def beside(frames: Sequence[Image.Image], labels: Sequence[str] = (), gap: int = 6) -> Image.Image:
     """Frames side by side, left to right, on the background colour, each with its label (if given)
-    in its top-left corner."""
+    inside its top-left corner."""
     if len(frames) == 1 and not labels:
         return frames[0]
     width = sum(f.width for f in frames) + gap * (len(frames) - 1)
     image = Image.new("RGB", (width, max(f.height for f in frames)), BACKGROUND)
-    draw = ImageDraw.Draw(image)
     x = 0
     for k, frame in enumerate(frames):
-        image.paste(frame, (x, 0))
-        if k < len(labels):
-            draw.text((x + 8, 8), labels[k], fill=WALL)
+        image.paste(label(frame, labels[k]) if k < len(labels) and labels[k] else frame, (x, 0))
         x += frame.width + gap
     return image
+
+
+def label(frame: Image.Image, text: str) -> Image.Image:
+    """``frame`` with ``text`` inside its top-left corner on a pale box, in the largest font up to 1/32 of
+    the frame's width that keeps every line inside the frame."""
+    inset = MARGIN + 4
+    room = frame.width - 2 * inset - 8
+    for size in range(max(10, frame.width // 32), 7, -1):
+        font = ImageFont.load_default(size=size)
+        box = ImageDraw.Draw(frame).multiline_textbbox((0, 0), text, font=font)
+        if box[2] - box[0] <= room:
+            break
+    overlay = Image.new("RGBA", frame.size, (0, 0, 0, 0))
+    ImageDraw.Draw(overlay).rectangle([inset, inset, inset + box[2] + 8, inset + box[3] + 8], fill=LABEL_BOX)
+    out = Image.alpha_composite(frame.convert("RGBA"), overlay).convert("RGB")
+    ImageDraw.Draw(out).multiline_text((inset + 4, inset + 4), text, font=font, fill=WALL)
+    return out
 
 
 def save_png(frame: Image.Image, path: str | Path) -> Path:

@@ -18,13 +18,13 @@ from neatm.checkpoint import CheckpointError
 from neatm.sim.config import EXPERIMENTS
 
 from .config import ConfigError, to_train_config
-from .loop import train
+from .loop import Stopped, train
 
 
 def _terminate(signum, frame) -> None:
     # A scheduler's SIGTERM (SLURM cancel or preemption, `kill`) stops the run like Ctrl-C: the workers
     # are stopped and the MLflow run is marked KILLED instead of staying RUNNING; resume goes on from it.
-    raise KeyboardInterrupt(f"signal {signum}")
+    raise KeyboardInterrupt(signal.Signals(signum).name)
 
 
 def check_choices(choices: dict, resume: str | None) -> None:
@@ -47,6 +47,9 @@ def main(cfg: DictConfig) -> float:
     except (ConfigError, CheckpointError) as e:
         print(f"neatm.train: {e}", file=sys.stderr)
         sys.exit(2)
+    except Stopped as e:  # one line, no traceback: the stop was asked for
+        print(f"neatm.train: {e}", file=sys.stderr)
+        sys.exit(130)
     return result.best_fitness
 
 

@@ -56,8 +56,8 @@ class ReplayConfig:
     #: One frame every this many control steps: 10 is one frame per simulated second (10 Hz control,
     #: s. 4.1.6), which keeps a 10,000-step episode to 1,000 frames (played at 10 per second).
     every: int = 10
-    #: Pixels per metre: 15 draws the 20 m arena in about 300 x 300 pixels.
-    scale: float = 15.0
+    #: Pixels per metre: 30 draws the 20 m arena in about 600 x 600 pixels, a robot 9 pixels across.
+    scale: float = 30.0
 
     def __post_init__(self) -> None:
         if self.steps is not None:

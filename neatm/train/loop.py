@@ -41,6 +41,24 @@ EVOLUTION_STREAM = 0
 _RUN_ID = re.compile(r"^[0-9a-f]{32}$")
 
 
+class Stopped(KeyboardInterrupt):
+    """Ctrl-C or a signal stopped the run: its workers are stopped and its MLflow run is marked KILLED.
+    The message is the one line to show: the generation it stopped in, what was kept, how to resume."""
+
+
+def stopped_line(config: TrainConfig, run: Run, generation: int, why: str) -> str:
+    """What a stop leaves: the checkpoint on disk (what a resume continues from), and the command."""
+    done = Checkpoint.load(run.checkpoint_path).generation if run.checkpoint_path.exists() else 0
+    where = f"stopped by {why} in generation {generation + 1}/{config.generations}"
+    if done == 0:
+        return f"{where}; nothing was kept (no generation completed): start it again with the same command"
+    uri = f" tracking.uri={config.tracking.uri}" if config.tracking.enabled and config.tracking.uri else ""
+    return (
+        f"{where}; kept the checkpoint after generation {done} ({run.checkpoint_path}); resume with: "
+        f"python -m neatm.train resume={run.output_dir.resolve()}{uri}"
+    )
+
+
 @dataclass
 class TrainResult:
     run_id: str | None
@@ -160,9 +178,10 @@ def train(
         for recorder in listeners:
             recorder.finish(run, population, state, final)
         status = "FINISHED"
-    except KeyboardInterrupt:
-        status = "KILLED"
-        raise
+    except KeyboardInterrupt as e:
+        status, why = "KILLED", str(e) or "Ctrl-C"  # neatm.train's SIGTERM handler names the signal
+        stopped = Stopped(stopped_line(config, run, state.generation, why))
+        raise stopped from e
     finally:
         evaluator.close()
         for recorder in listeners:

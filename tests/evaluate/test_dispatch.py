@@ -14,9 +14,9 @@ import psutil
 import pytest
 
 from neatm.evaluate.dispatch import Dispatcher, UnitError, WorkerError
-from neatm.evaluate.processes import ProcessGroup
+from neatm.evaluate.processes import JOIN_TIMEOUT, ProcessGroup
 
-from ._evaluate_helpers import always_die, die_once, fail, square
+from ._evaluate_helpers import always_die, die_once, fail, sleep, square
 
 #: What make_evaluator preloads: workers fork from a server that has torch imported already.
 PRELOAD = ["neatm.evaluate.rollout"]
@@ -82,7 +82,7 @@ def test_ctrl_c_stops_cleanly_with_no_orphan_workers(tmp_path: Path):
         sys.path.insert(0, {str(Path(__file__).parent)!r})
         from _evaluate_helpers import sleep
         from neatm.evaluate.dispatch import Dispatcher
-        from neatm.evaluate.processes import ProcessGroup
+        from neatm.evaluate.processes import JOIN_TIMEOUT, ProcessGroup
 
         d = Dispatcher(ProcessGroup(sleep, "forkserver"), 2, 2)
         pids = lambda: print(" ".join(str(w.pid) for w in d.workers), flush=True)
@@ -125,3 +125,20 @@ def test_abandoned_map_stops_its_workers_and_the_next_map_is_clean():
         assert dict(d.map_unordered([2, 3])) == {0: 4, 1: 9}
     finally:
         d.close()
+
+
+def test_a_busy_worker_stopped_at_once_exits_through_python():
+    """A stop mid-unit (Ctrl-C, SIGTERM, a failed generation) sends SIGTERM: the worker exits through
+    Python, so its libraries' semaphores are released instead of left to the resource tracker's
+    "leaked semaphore" warning (a SIGKILL, what it got before, is only for one that hangs)."""
+    group = ProcessGroup(sleep, "forkserver", PRELOAD)
+    worker = group.start()
+    group.submit(worker, 0, 30.0)
+    deadline = time.monotonic() + 60
+    while not worker.conn.poll(0.1) and time.monotonic() < deadline:  # its "ready": it is in the unit
+        pass
+    time.sleep(0.5)
+    process, started = worker.process, time.monotonic()
+    process.close = lambda: None  # stop() closes the process object: keep its exit code readable
+    group.stop(worker, force=True)
+    assert process.exitcode == 0 and time.monotonic() - started < JOIN_TIMEOUT  # not -SIGKILL

@@ -5,8 +5,8 @@ import pytest
 from PIL import Image
 
 from neatm.replay import clock, command_source, main, render, run_episode
-from neatm.sim import KHEPERA, MINIMAL, SimConfig, task_for
-from neatm.sim.render import RESOURCE, ROBOT, render_frame
+from neatm.sim import KHEPERA, MINIMAL, SensorType, SimConfig, task_for
+from neatm.sim.render import MARGIN, RESOURCE, ROBOT, SENSOR_FIELD, label, render_frame
 
 
 def colours(image: Image.Image) -> set[tuple[int, int, int]]:
@@ -116,3 +116,16 @@ def test_each_frame_says_when_it_is_and_what_is_collected():
     snap.status[:] = 0
     snap.status[:2] = 1
     assert clock(snap, sim) == f"t 12 s, 2/{len(snap.status)} collected"  # 120 steps at 10 Hz
+
+
+def test_a_label_stays_inside_its_frame_and_the_wide_fields_stay_faint():
+    sim = SimConfig()
+    snapshots, _ = run_episode(KHEPERA, 1, command_source("0,0", 1, KHEPERA), task_for("exp2"), sim, steps=1)
+    frame = render_frame(snapshots[-1], sim, scale=15)
+    text = "exp2 x neatm, seed 12: generation 249 best\nt 1000 s, 15/15 collected"
+    shown = np.asarray(label(frame, text))
+    assert shown.shape == np.asarray(frame).shape
+    # the text is drawn (dark pixels near the top left) and the right edge is untouched: it fits
+    assert (shown[MARGIN:40, MARGIN:60] < 60).any()
+    np.testing.assert_array_equal(shown[:, -MARGIN - 2 :], np.asarray(frame)[:, -MARGIN - 2 :])
+    assert SENSOR_FIELD[SensorType.ULTRASONIC][3] < SENSOR_FIELD[SensorType.IR][3] / 4

@@ -181,8 +181,15 @@ def test_sigterm_stops_the_run_and_marks_it_killed(tmp_path):
     checkpoint = tmp_path / "term" / "checkpoint.json"
     _wait_for_generations(run, checkpoint, 1)
     run.send_signal(signal.SIGTERM)
-    run.communicate(timeout=HUNG)
+    out, _ = run.communicate(timeout=HUNG)
     assert run.returncode != 0
+    # one line says where it stopped, what was kept and how to go on; no traceback, no warning
+    assert "Traceback" not in out and "leaked" not in out
+    last = out.strip().splitlines()[-1]
+    assert re.match(
+        r"neatm.train: stopped by SIGTERM in generation \d/4; kept the checkpoint after generation \d ", last
+    )
+    assert last.endswith(f"resume with: python -m neatm.train resume={(tmp_path / 'term').resolve()}")
     run_id = json.loads(checkpoint.read_text())["run_id"]
     # A scheduler's SIGTERM must not leave the run RUNNING for ever in the store.
     assert MlflowClient(f"sqlite:///{tmp_path}/mlflow.db").get_run(run_id).info.status == "KILLED"

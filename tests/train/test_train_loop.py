@@ -10,7 +10,7 @@ import pytest
 from mlflow.tracking import MlflowClient
 
 from neatm.checkpoint import CheckpointError
-from neatm.train import Recorder, train
+from neatm.train import Recorder, Stopped, train
 
 from .helpers import RUN, train_config, without_timing
 
@@ -32,7 +32,10 @@ class StopAfter(Recorder):
 
 def test_interrupted_and_resumed_equals_uninterrupted(in_tmp, uninterrupted):
     uri = f"sqlite:///{in_tmp}/mlflow.db"
-    with pytest.raises(Interrupt):
+    stop = r"stopped by Ctrl-C in generation 2/4; kept the checkpoint after generation 1 \(.*first"
+    with pytest.raises(
+        Stopped, match=stop + r".*resume with: python -m neatm.train resume=.*first tracking.uri"
+    ):
         train(train_config(*RUN, f"tracking.uri={uri}"), in_tmp / "first", extra_recorders=[StopAfter(0)])
     first = json.loads((in_tmp / "first" / "checkpoint.json").read_text())
     assert first["generation"] == 1
@@ -79,7 +82,7 @@ def _artifact_file(client: MlflowClient, run_id: str, path: str) -> Path:
 
 def test_a_checkpoint_copy_cut_short_is_skipped_on_resume(in_tmp, uninterrupted, capsys):
     uri = f"sqlite:///{in_tmp}/mlflow.db"
-    with pytest.raises(Interrupt):
+    with pytest.raises(Stopped):
         train(train_config(*RUN, f"tracking.uri={uri}"), in_tmp / "first", extra_recorders=[StopAfter(1)])
     run_id = json.loads((in_tmp / "first" / "checkpoint.json").read_text())["run_id"]
     client = MlflowClient(uri)
