@@ -1,4 +1,4 @@
-# neatm's root config: `python -m neatm.train +experiment=exp2 method=neatm` (see README "Training runs").
+# neatm's root config: `python -m neatm.train +experiment=exp2 method=neatm` (see docs/training.md).
 # Every part's values come from its typed schema (neatm.train.config.TrainConfig): the defaults are the
 # report's values, so the group files below only say what differs. `--cfg job` prints the whole config.
 # The experiment has no default on purpose: a run must say which task it is (+experiment=exp1|exp2|exp3).

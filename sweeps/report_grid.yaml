@@ -1,6 +1,6 @@
 # The report's grid (section 4.3): 3 experiments x 2 methods x 10 seeds = 60 runs.
 #   python -m neatm.train -m -cd sweeps -cn report_grid            (basic launcher: one run after another)
-# Add scale=quick to try it small; see the README for joblib, SLURM (submitit) and Ray launchers.
+# Add scale=quick to try it small; see docs/training.md for joblib, SLURM (submitit) and Ray launchers.
 defaults:
   - config
   - _self_

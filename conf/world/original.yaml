@@ -1,7 +1,7 @@
 # @package _global_
 # world=original: the report's own simulator as it ran (hons-simulator java7 @ 8d3385f with the JBox2D
 # topdown fork), bugs included. Only SimConfig fields; each is documented in neatm/sim/config.py and
-# listed in the README ("Two worlds") beside world=report. Facts-sheet sections in brackets.
+# listed in docs/worlds.md ("Two worlds") beside world=report. Facts-sheet sections in brackets.
 world: original
 sim:
   # --- physics [(a)]: JBox2D, one 0.1 s step per control step, 6 velocity iterations

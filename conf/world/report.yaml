@@ -1,7 +1,7 @@
 # @package _global_
 # world=report (the default): the report's text; where it is silent, the original's intended values
-# (not its bugs). Only SimConfig fields; each is documented in neatm/sim/config.py and listed in the
-# README ("Two worlds") beside world=original. What is not set here is neatm's own value (SimConfig()).
+# (not its bugs). Only SimConfig fields; each is documented in neatm/sim/config.py and listed in
+# docs/worlds.md ("Two worlds") beside world=original. What is not set here is neatm's own value (SimConfig()).
 world: report
 sim:
   # --- physics: neatm's calibrated world (table 2's 1/2/3 rule holds sharply: 2 N/kg static and

@@ -96,7 +96,7 @@ class SimConfig:
 
     # ------------------------------------------------------------------ physics (facts sheet (a))
     # Every value below is neatm's as it was before the two worlds (``SimConfig()``); conf/world/original.yaml
-    # and conf/world/report.yaml set the two readings (README "Two worlds").
+    # and conf/world/report.yaml set the two readings (docs/worlds.md, "Two worlds").
 
     #: Ground friction of a resource, N per kg, before it moves (static) and while it slides (kinetic).
     #: Report: "simplified friction" (4.1.6), table 2's one/two/three robots. neatm: 2.0 for both, the

@@ -1,6 +1,6 @@
 """``python -m neatm.train +experiment=exp2 method=neatm [scale=quick] [seed=3] [resume=...]``.
 
-Hydra composes conf/ (typed by ``TrainConfig``); ``-m`` runs sweeps (see sweeps/ and the README).
+Hydra composes conf/ (typed by ``TrainConfig``); ``-m`` runs sweeps (see sweeps/ and docs/training.md).
 """
 
 from __future__ import annotations
