@@ -128,11 +128,12 @@ def train(
     # in it first; either way it is opened once.
     open_store = functools.cache(functools.partial(MlflowTracker, config.tracking))
     resumed: Checkpoint | None = None
+    auto = False
     if config.resume == AUTO:
         # A sweep started again over its own folders: each job goes on from its folder's checkpoint, or
         # starts there if it has none.
-        has_checkpoint = (output_dir / FILENAME).exists()
-        config = dataclasses.replace(config, resume=str(output_dir) if has_checkpoint else None)
+        auto = (output_dir / FILENAME).exists()
+        config = dataclasses.replace(config, resume=str(output_dir) if auto else None)
     if config.resume is not None:
         uri = tracking_uri(config.tracking)
         if config.tracking.enabled and not Path(config.resume).exists() and not store_exists(uri):
@@ -142,22 +143,6 @@ def train(
             )
         resumed = load_resume_checkpoint(config.resume, open_store if config.tracking.enabled else None)
         config = resumed_config(resumed, config)
-        if resumed.converged or resumed.generation >= config.generations:
-            # Nothing left to evolve: the run's files and its MLflow run are left as they are.
-            print(
-                f"neatm.train: the run in {config.resume} is already finished ({resumed.generation} "
-                f"generations, best fitness {resumed.best_fitness:.2f}); nothing to do",
-                flush=True,
-            )
-            checkpoint = Path(config.resume)
-            return TrainResult(
-                resumed.run_id,
-                resumed.generation,
-                resumed.best_fitness,
-                resumed.converged,
-                output_dir,
-                checkpoint if checkpoint.is_file() else checkpoint / FILENAME,
-            )
     try:
         get_morphology(config.morphology.name)
     except MorphologyError as e:
@@ -175,6 +160,21 @@ def train(
             raise CheckpointError(f"resume={config.resume}: its population: {e}") from None
         state = resumed
         state.config = to_container(config)
+        if auto and (resumed.converged or resumed.generation >= config.generations):
+            # A finished job of a restarted sweep: its files and its MLflow run are left as they are.
+            print(
+                f"neatm.train: the run in {config.resume} is already finished ({resumed.generation} "
+                f"generations, best fitness {resumed.best_fitness:.2f}); nothing to do",
+                flush=True,
+            )
+            return TrainResult(
+                resumed.run_id,
+                resumed.generation,
+                resumed.best_fitness,
+                resumed.converged,
+                output_dir,
+                output_dir / FILENAME,
+            )
     output_dir.mkdir(parents=True, exist_ok=True)
     run = Run(config, output_dir, sweep, dict(tags or {}))
     listeners = [*recorders(open_store() if config.tracking.enabled else None), *extra_recorders]
