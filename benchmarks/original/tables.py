@@ -1,6 +1,7 @@
 """Turn the original's harness output (markdown rows) into the JSON that neatm's calibration reads.
 
-    python benchmarks/original/tables.py benchmarks/original/calib.txt "COMMAND" > neatm/sim/data/original_calibration.json
+    python benchmarks/original/tables.py benchmarks/original/calib.txt "COMMAND" \
+        > neatm/sim/data/original_calibration.json
 
 Each row ``| label | mean [min, max] | fixed |`` becomes ``{"shuffled": {"mean", "min", "max"}, "fixed"}``
 (a one-number cell has min = max = mean); pickup-probe lines are kept as parsed counts and steps.

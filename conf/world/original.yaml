@@ -51,6 +51,7 @@ sim:
   sticky_side: true
   anchor_reach: 0.375
   joint: weld
+  weld_bounce: true  # JBox2D leaves a welded pair separating (contacts solved after joints)
   pickup_max_force: null
   steering: quadrant
   # --- sensors [(c)]: the original's ranges, fields of view and response curves; triangular fields;

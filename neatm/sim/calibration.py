@@ -10,14 +10,17 @@ the scenes' start.
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import replace
+from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
 from .config import SimConfig, TaskConfig
 from .morphology import KHEPERA, Morphology, Sensor, SensorType
-from .pickup import TOP
+from .pickup import LEFT, TOP
 from .presets import world_config
 from .world import WorldBatch
 
@@ -31,6 +34,7 @@ def scene(
     sim: SimConfig | None = None,
     morphology: Morphology = KHEPERA,
     max_steps: int = 10_000,
+    seed: int = 0,
 ) -> WorldBatch:
     """One world with robots (x, y, heading) and resources (x, y, angle) of the given sizes (0/1/2).
 
@@ -42,7 +46,7 @@ def scene(
         n_small=counts[0], n_medium=counts[1], n_large=counts[2], n_robots=len(robots), max_steps=max_steps
     )
     starts = [(np.array(resources, dtype=float), np.array(robots, dtype=float))]
-    return WorldBatch([morphology], [0], task, sim or SimConfig(), starts=starts)
+    return WorldBatch([morphology], [seed], task, sim or SimConfig(), starts=starts)
 
 
 def drive(batch: WorldBatch, wheels, steps: int) -> None:
@@ -61,15 +65,15 @@ def speed_over(batch: WorldBatch, wheels, warmup: int, steps: int, body: str = "
     return float(np.hypot(*(getattr(batch, body)[0, 0, :2] - start))) * batch.sim.control_hz / steps
 
 
-def top_speed(sim: SimConfig, heading: float) -> float:
+def top_speed(sim: SimConfig, heading: float, seed: int = 0) -> float:
     """Mean speed of a lone robot with both wheels at +1, facing ``heading`` (radians), after 2 s."""
-    batch = scene([[10.0, 10.0, heading]], [FAR], sim=sim)
+    batch = scene([[10.0, 10.0, heading]], [FAR], sim=sim, seed=seed)
     return speed_over(batch, (1.0, 1.0), 20, 30)
 
 
-def spin_rate(sim: SimConfig, difference: float) -> float:
+def spin_rate(sim: SimConfig, difference: float, seed: int = 0) -> float:
     """Mean turn rate (rad/s) of a lone robot with wheels (-difference / 2, +difference / 2)."""
-    batch = scene([[10.0, 10.0, math.pi / 2]], [FAR], sim=sim)
+    batch = scene([[10.0, 10.0, math.pi / 2]], [FAR], sim=sim, seed=seed)
     wheels = (-difference / 2, difference / 2)
     drive(batch, wheels, 10)
     turned, previous = 0.0, batch.robots[0, 0, 2]
@@ -80,22 +84,31 @@ def spin_rate(sim: SimConfig, difference: float) -> float:
     return turned / 2.0
 
 
-def carry(sim: SimConfig, size: int, n: int, steps: int = 30) -> float:
+def carry(sim: SimConfig, size: int, n: int, steps: int = 30, seed: int = 0) -> float:
     """Speed (m/s) of a resource with n robots joined to its north face as a pickup joins them, guided
     south by the heuristic; NaN when the resource has fewer slots than n."""
     if 0 < sim.slots()[size] < n:
         return math.nan
     side = sim.resource_sides()[size]
     robots = [[10.0 + (i - (n - 1) / 2) * 0.35, 12.0 + side / 2 + 0.3, -math.pi / 2] for i in range(n)]
-    batch = scene(robots, [[10.0, 12.0, 0.0]], sizes=(size,), sim=sim)
+    batch = scene(robots, [[10.0, 12.0, 0.0]], sizes=(size,), sim=sim, seed=seed)
     for r in range(n):
         batch.attach(0, r, 0, TOP, r if sim.slots()[size] else -1)
     return speed_over(batch, (1.0, 1.0), 0, steps, body="resources")
 
 
-def push(sim: SimConfig, size: int, n: int, line: bool = False, steps: int = 30, error: float = 0.0) -> float:
+def push(
+    sim: SimConfig, size: int, n: int, line: bool = False, steps: int = 30, error: float = 0.0, seed: int = 0
+) -> float:
     """Speed (m/s) at which n robots abreast (or nose to tail) push a resource north, unattached, each
     heading ``error`` radians off north."""
+    return push_bound(sim, size, n, line, steps, error, seed)[0]
+
+
+def push_bound(
+    sim: SimConfig, size: int, n: int, line: bool = False, steps: int = 30, error: float = 0.0, seed: int = 0
+) -> tuple[float, int]:
+    """``push``'s speed and how many of the pushers the pickup has bound at the end (``sim.guidance``)."""
     side = sim.resource_sides()[size]
     robots = []
     for i in range(n):
@@ -104,9 +117,37 @@ def push(sim: SimConfig, size: int, n: int, line: bool = False, steps: int = 30,
         else:
             x, y = 10.0 + (i - (n - 1) / 2) * 0.302, 12.0 - side / 2 - 0.152
         robots.append([x, y, math.pi / 2 + error])
-    batch = scene(robots, [[10.0, 12.0, 0.0]], sizes=(size,), sim=sim)
+    batch = scene(robots, [[10.0, 12.0, 0.0]], sizes=(size,), sim=sim, seed=seed)
     drive(batch, (1.0, 1.0), steps)
-    return float(np.hypot(*(batch.resources[0, 0, :2] - [10.0, 12.0]))) * sim.control_hz / steps
+    speed = float(np.hypot(*(batch.resources[0, 0, :2] - [10.0, 12.0]))) * sim.control_hz / steps
+    return speed, int((batch.attached[0] >= 0).sum())
+
+
+def carrier_east(sim: SimConfig, seed: int = 0, steps: int = 100) -> tuple[float, float]:
+    """A robot welded to the west face of a small resource at (10, 12), facing east (the quadrant rule
+    asks for (1, 0)): its heading change (rad) and the resource's displacement (m) after ``steps``."""
+    r = sim.robot_radius
+    batch = scene([[10.0 - 0.2 - r - 0.01, 12.0, 0.0]], [[10.0, 12.0, 0.0]], sim=sim, seed=seed)
+    batch.attach(0, 0, 0, LEFT, 0 if sim.slots()[0] else -1)
+    heading, turned = batch.robots[0, 0, 2], 0.0
+    for _ in range(steps):
+        drive(batch, (0.0, 0.0), 1)  # the heuristic drives a carrier
+        turned += (batch.robots[0, 0, 2] - heading + math.pi) % (2 * math.pi) - math.pi
+        heading = batch.robots[0, 0, 2]
+    return turned, float(np.hypot(*(batch.resources[0, 0, :2] - [10.0, 12.0])))
+
+
+def pickup_probe(sim: SimConfig, heading: float, seed: int = 0, steps: int = 200) -> int:
+    """A robot driving (1, 1) at a small resource's face from 0.5 m away, facing ``heading``: the step
+    at which the pickup binds it, or 0 if it does not within ``steps``."""
+    d = 0.2 + sim.robot_radius + 0.5
+    start = [10.0 - d * math.cos(heading), 10.0 - d * math.sin(heading), heading]
+    batch = scene([start], [[10.0, 10.0, 0.0]], sim=sim, seed=seed)
+    for t in range(1, steps + 1):
+        drive(batch, (1.0, 1.0), 1)
+        if batch.attached[0, 0] >= 0:
+            return t
+    return 0
 
 
 def figures() -> list[tuple[str, str, str, str]]:
@@ -138,6 +179,105 @@ def figures() -> list[tuple[str, str, str, str]]:
         fixed, shuffled, report = (measure(sim) for sim in worlds)
         rows.append((label, fact, f"{fixed:.3f} ({shuffled:.3f})", f"{report:.3f}"))
     rows = [tuple(cell.replace("nan", "capped") for cell in row) for row in rows]
+    return rows
+
+
+#: The running original's figures (benchmarks/original: its Calib harness on hons-simulator 8d3385f, with
+#: the command that measured them), read as data: neatm never calls Java.
+ORIGINAL_DATA = Path(__file__).with_name("data") / "original_calibration.json"
+#: Seeds of neatm's shuffled order per figure, as many as the original's MASON seeds (1..10).
+SEEDS = 10
+#: What "matches" means per unit: within 15 % of the original's shuffled mean or this far from it.
+TOLERANCE = {"m/s": 0.04, "rad/s": 0.3, "robots": 0.3, "rad": 0.3, "m": 0.3, "share": 0.2}
+_SIZES = ("small", "medium", "large")
+_PROBES = {"west": math.pi, "east": 0.0, "south": -math.pi / 2, "north": math.pi / 2}
+
+
+@lru_cache(maxsize=1)
+def original_data() -> dict:
+    """The running original's table: {"command", "rows": {label: {"shuffled": {mean, min, max},
+    "fixed"}}, "probes": [...]} (benchmarks/original/tables.py made it)."""
+    return json.loads(ORIGINAL_DATA.read_text())
+
+
+def original_figures() -> list[tuple[str, str, object]]:
+    """(the original's row label, unit, measure(sim, seed) -> float) for every figure compared."""
+    rows: list[tuple[str, str, object]] = []
+    for name, heading in (("west", math.pi), ("east", 0.0), ("north", math.pi / 2), ("south", -math.pi / 2),
+                          ("45 deg (NE)", math.pi / 4)):  # fmt: skip
+        rows.append((f"top speed facing {name} (m/s)", "m/s",
+                     lambda s, k, h=heading: top_speed(s, h, seed=k)))  # fmt: skip
+    for d in (0.5, 1.0, 1.4, 1.5, 1.6, 2.0):
+        rows.append((f"turn rate, wheels ({-d / 2:.3f}, {d / 2:.3f}) (rad/s)", "rad/s",
+                     lambda s, k, d=d: spin_rate(s, d, seed=k)))  # fmt: skip
+    for size, name in enumerate(_SIZES):
+        for n in range(1, size + 2):
+            rows.append((f"{name}, {n} joined robot(s), at weld pose, steps 0-30 (m/s)", "m/s",
+                         lambda s, k, size=size, n=n: carry(s, size, n, seed=k)))  # fmt: skip
+    for size, name in enumerate(_SIZES):
+        for n in range(1, 4):
+            rows.append(
+                (
+                    f"{name}, {n} robot(s) pushing, pickup off (m/s)",
+                    "m/s",
+                    lambda s, k, size=size, n=n: push(replace(s, guidance=False), size, n, seed=k),
+                )
+            )
+            rows.append((f"{name}, {n} robot(s) pushing, pickup on: robots bound after 30 steps", "robots",
+                         lambda s, k, size=size, n=n: push_bound(s, size, n, seed=k)[1]))  # fmt: skip
+    rows.append(("carrier facing east (face normal east), heading change over 100 steps (rad)", "rad",
+                 lambda s, k: carrier_east(s, seed=k)[0]))  # fmt: skip
+    rows.append(("carrier facing east, resource displacement over 100 steps (m)", "m",
+                 lambda s, k: carrier_east(s, seed=k)[1]))  # fmt: skip
+    for name, heading in _PROBES.items():
+        rows.append((f"pickup probe, driving {name}: bound within 200 steps", "share",
+                     lambda s, k, h=heading: float(pickup_probe(s, h, seed=k) > 0)))  # fmt: skip
+    return rows
+
+
+def original_row(label: str) -> dict:
+    """The original's {"shuffled": {mean, min, max}, "fixed"} for a label (probes as shares)."""
+    data = original_data()
+    if label in data["rows"]:
+        return data["rows"][label]
+    heading = label.split("driving ")[1].split(":")[0]
+    by_order = {p["order"]: p["bound"] / p["runs"] for p in data["probes"] if p["heading"] == heading}
+    shares = [p["bound"] / p["runs"] for p in data["probes"] if p["heading"] == heading and p["runs"] > 1]
+    return {"shuffled": {"mean": by_order["shuffled"], "min": min(shares), "max": max(shares)},
+            "fixed": by_order["fixed"]}  # fmt: skip
+
+
+def matches(unit: str, value: float, original: float) -> bool:
+    """Within 15 % of the original's figure, or TOLERANCE[unit] of it."""
+    return abs(value - original) <= max(0.15 * abs(original), TOLERANCE[unit])
+
+
+def measure_original(label: str, sim: SimConfig | None = None, seeds: int = SEEDS) -> list[float]:
+    """A figure of ``original_figures`` in ``sim`` (default world=original) over seeds 0..seeds-1."""
+    measure = {lab: m for lab, _, m in original_figures()}[label]
+    sim = sim if sim is not None else world_config("original")
+    return [float(measure(sim, k)) for k in range(seeds)]
+
+
+def comparison(seeds: int = SEEDS) -> list[tuple[str, ...]]:
+    """Rows of (figure, the original shuffled mean [min, max], the original fixed, world=original
+    shuffled mean [min, max], world=original fixed, ratio of the shuffled means, match)."""
+    shuffled, fixed = world_config("original"), world_config("original", shuffled_order=False)
+    rows = []
+    for label, unit, _ in original_figures():
+        ref = original_row(label)
+        ours = measure_original(label, shuffled, seeds)
+        mine, theirs = float(np.mean(ours)), ref["shuffled"]["mean"]
+        ratio = f"{mine / theirs:.2f}" if theirs else "-"
+        rows.append((
+            label,
+            f"{theirs:.3f} [{ref['shuffled']['min']:.3f}, {ref['shuffled']['max']:.3f}]",
+            f"{ref['fixed']:.3f}",
+            f"{mine:.3f} [{min(ours):.3f}, {max(ours):.3f}]",
+            f"{measure_original(label, fixed, 1)[0]:.3f}",
+            ratio,
+            "yes" if matches(unit, mine, theirs) else "NO",
+        ))  # fmt: skip
     return rows
 
 
@@ -203,6 +343,16 @@ def sensor_figures() -> list[tuple[str, str, str, str]]:
 
 
 def main() -> None:
+    print(f"world=original against the running original ({original_data()['command']})")
+    print(f"shuffled: mean [min, max] over the original's MASON seeds 1-10 and neatm's seeds 0-{SEEDS - 1};")
+    print("fixed: one run in insertion order; ratio: neatm's shuffled mean over the original's")
+    print()
+    print("| figure | original, shuffled | original, fixed | world=original, shuffled | world=original, fixed"
+          " | ratio | within 15 % or tolerance |")  # fmt: skip
+    print("| --- | --- | --- | --- | --- | --- | --- |")
+    for row in comparison():
+        print("| " + " | ".join(row) + " |")
+    print()
     print("| figure | facts sheet | world=original: fixed order (shuffled) | world=report |")
     print("| --- | --- | --- | --- |")
     for row in figures():

@@ -311,6 +311,18 @@ class SimConfig:
     #: face with its front point (r + 0.01 m) at its slot (the face's middle without slots) and welded
     #: there; the pair still collides (facts sheet (b), Joint).
     joint: Joint = Joint.tow_bar
+    #: The weld as JBox2D's solver leaves it. JBox2D solves joints before contacts in each velocity
+    #: iteration, and a welded robot's rim, 1 cm off the face, touches it through Box2D's 1 cm polygon
+    #: skin; so the contact has the last word: each step the pair leaves the solver separating along the
+    #: robot's heading at restitution (1.0 for robot on resource) x the robot's approach on the face as
+    #: the step starts (measured: 0.176 m/s for a small resource; benchmarks/original/README.md), the
+    #: position solver keeps the weld's distance, and the robot's next readings (the torque ramp, the
+    #: forward-damping impulse, 80 % of its momentum) see it that much slower than the resource. pymunk
+    #: (contacts first, then joints; no skin) leaves the pair moving together. True (world=original): a
+    #: welded robot's drive reads its velocity less its share of that separation (the pair's mass but its
+    #: own over the pair's), so less of the pair's momentum is damped away (force drive and weld only).
+    #: False (neatm, world=report): the pymunk pair's common velocity.
+    weld_bounce: bool = False
     #: Strength of the pickup joint, N; None: unbreakable (the original's weld). neatm's tow bar: 200 N,
     #: far above what 20 robots can pull apart.
     pickup_max_force: Optional[float] = 200.0  # noqa: UP045

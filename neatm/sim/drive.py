@@ -119,16 +119,36 @@ def force_drive(
     period,  # the time the wheels' force acts, s
     change,  # out (W, R, 2): the robots' velocity change before the solver
     spin_change,  # out (W, R)
+    bounce_e,  # SimConfig.weld_bounce: the welded pair's restitution (0: off)
+    attached,  # (W, R) resource index or -1
+    masses,  # (M,) the resources' masses
+    holders,  # (W, M) robots holding each resource
+    bounce,  # (W, R) in/out: how fast each welded robot left the last step separating from its face
 ):
     """Each act adds the two wheels' forces (held for ``period``) and applies the damping impulse and
     spin cut at once, as the original's robot step does: the change they make to the velocity that the
-    next physics step's solver starts from (before damping)."""
+    next physics step's solver starts from (before damping).
+
+    With ``bounce_e`` a welded robot's own readings (ramp, damping) see it ``bounce`` slower along its
+    heading than its resource, by its share of the pair's mass, as JBox2D's solver leaves the pair
+    (SimConfig.weld_bounce); the change applied to the pair in pymunk is the same impulse."""
     for w in range(robots.shape[0]):
         if done[w]:
             continue
         for r in range(robots.shape[1]):
             ux, uy = rotations[w, r, 0], rotations[w, r, 1]
             vx, vy, om = robots[w, r, 3], robots[w, r, 4], robots[w, r, 5]
+            lag = 0.0
+            if bounce_e > 0.0:
+                m = attached[w, r]
+                if m < 0:
+                    bounce[w, r] = 0.0
+                else:
+                    pair = masses[m] + holders[w, m] * mass
+                    lag = (pair - mass) / pair * bounce[w, r]
+                    vx -= lag * ux
+                    vy -= lag * uy
+            vx0, vy0 = vx, vy
             left, right = wheels[w, r, 0], wheels[w, r, 1]
             f_left = f_right = 0.0
             for _ in range(acts[w, r]):
@@ -141,8 +161,17 @@ def force_drive(
                 vy += j * uy / mass
                 om -= spin_cut * om
             kick = period * (f_left + f_right) / mass
-            change[w, r, 0] = vx + kick * ux - robots[w, r, 3]
-            change[w, r, 1] = vy + kick * uy - robots[w, r, 4]
+            if lag == 0.0:  # (the same numbers as before weld_bounce when it is off)
+                change[w, r, 0] = vx + kick * ux - robots[w, r, 3]
+                change[w, r, 1] = vy + kick * uy - robots[w, r, 4]
+            else:
+                change[w, r, 0] = vx - vx0 + kick * ux
+                change[w, r, 1] = vy - vy0 + kick * uy
+            if bounce_e > 0.0 and attached[w, r] >= 0:
+                # the robot's approach on its face as the solver starts: its change minus the lead the
+                # resource kept; the contact sends it back at restitution x that (none if it recedes)
+                approach = (vx - vx0 + kick * ux) * ux + (vy - vy0 + kick * uy) * uy - bounce[w, r]
+                bounce[w, r] = bounce_e * approach if approach > 0.0 else 0.0
             spin_change[w, r] = om + period * half_axle * (f_right - f_left) / inertia - robots[w, r, 5]
 
 
@@ -211,6 +240,10 @@ def drive_step(
     ground,  # work (W, N, 3): the ground-tied bodies' velocities as the step starts (robots first, force)
     kinetic,  # (W, N) bool, in/out (ground_states)
     changed,  # out (W, N) bool
+    bounce_e,  # force drive: SimConfig.weld_bounce's restitution, 0 off
+    masses,  # (M,) the resources' masses
+    holders,  # (W, M) robots holding each resource
+    bounce,  # (W, R) in/out (force_drive)
 ):
     """A control step's drive phase for every live world: the heuristic's wheel commands, the update
     order, the drive law and the ground-friction decision for the next physics step."""
@@ -234,7 +267,8 @@ def drive_step(
     else:
         force_drive(
             robots, rotations, wheels, acts, done, mass, inertia, full, half_axle, ramp_start, max_speed,
-            world_x, damping, cap, spin_cut, period, new_velocity, new_spin,
+            world_x, damping, cap, spin_cut, period, new_velocity, new_spin, bounce_e, attached, masses,
+            holders, bounce,
         )  # fmt: skip
         for w in range(n_worlds):
             for r in range(n_robots):

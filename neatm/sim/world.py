@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from .config import Drive, SimConfig, Steering, TaskConfig
+from .config import Drive, Joint, SimConfig, Steering, TaskConfig
 from .drive import QUADRANT, TURN_TO_TARGET, drive_step
 from .episode import EpisodeResult
 from .morphology import Morphology
@@ -164,6 +164,11 @@ class WorldBatch:
         self._taken = np.zeros((n_worlds, n_res, max(1, max(sim.slots()))), dtype=bool)
 
         self.attached = np.full((n_worlds, n_robots), -1, dtype=np.int64)
+        # SimConfig.weld_bounce: the welded pair's restitution (Box2D's max rule), and each welded robot's
+        # separation from its face as the last step left it.
+        welds = sim.weld_bounce and sim.joint is Joint.weld and sim.drive is Drive.force
+        self._bounce_e = max(sim.robot_restitution, sim.resource_restitution) if welds else 0.0
+        self._bounce = np.zeros((n_worlds, n_robots))
         self.status = np.full((n_worlds, n_res), UNCOLLECTED, dtype=np.int8)
         self.collected_by = np.zeros((n_worlds, n_res), dtype=np.int64)
         self.steps = np.zeros(n_worlds, dtype=np.int64)
@@ -207,7 +212,8 @@ class WorldBatch:
             sim.ramp_world_x, sim.forward_damping, sim.forward_damping_cap, sim.spin_cut, self._force_scale,
             self._torque_scale, self._switching, self._decay, sim.static_speed, sim.static_spin,
             self._wheels, self._new_velocity, self._new_spin, self._velocity, self._spin,
-            self._ground_velocity, self._kinetic, self._changed,
+            self._ground_velocity, self._kinetic, self._changed, self._bounce_e,
+            np.array(sim.resource_masses())[sizes], self.holders, self._bounce,
         )  # fmt: skip
         self._advance_args = (
             self._velocity, self._spin, self._driven_row, not kinematic, self._spin_cap, sim.substeps,

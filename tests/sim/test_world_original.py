@@ -1,7 +1,9 @@
-"""Calibration of world=original against the figures of the facts sheet.
+"""Calibration of world=original against the running original and the facts sheet.
 
-The facts sheet's figures are emulations of the original without MASON's shuffled update order, so each
-is checked with ``shuffled_order=False``; what the shuffled order (the preset's) changes is shown beside.
+The running original's figures (MASON's shuffled order and a fixed one) are data measured by its own
+harness (neatm/sim/data/original_calibration.json, benchmarks/original): each calibration figure is
+checked against them. The facts sheet's emulated drive figures have no shuffled order, so those are
+checked with ``shuffled_order=False``.
 """
 
 import math
@@ -10,6 +12,7 @@ import numpy as np
 import pytest
 
 from neatm.sim import COLLECTED, KHEPERA, WorldBatch, task_for
+from neatm.sim.calibration import matches, measure_original, original_figures, original_row
 from neatm.sim.pickup import BOTTOM, LEFT, TOP, pickups
 from neatm.sim.presets import world_config
 
@@ -47,16 +50,71 @@ def test_no_turning_below_a_wheel_difference_of_about_1_47():
     assert spin_rate(SHUFFLED, 1.0) > 0.1
 
 
+#: Figures world=original does not reach (measured by ``python -m neatm.sim.calibration``; the issue-19
+#: report says why): strict, so that reaching one fails here until it is moved out of this set.
+MISSES = {
+    # one robot on a medium box: the original's weld pose starts static (fixed order: 0) and its static
+    # friction holds part of the shuffled runs; pymunk's Coulomb limit (static_friction_scale 1/3) lets
+    # go sooner and the bounce then carries it at the large boxes' pace: 0.254 vs 0.172
+    "medium, 1 joined robot(s), at weld pose, steps 0-30 (m/s)",
+    # elastic pushing of a box that pymunk's static limit holds longer: 0.203 vs 0.305, 0.422 vs 0.504,
+    # 0.020 vs 0.062
+    "medium, 1 robot(s) pushing, pickup off (m/s)",
+    "medium, 3 robot(s) pushing, pickup off (m/s)",
+    "large, 1 robot(s) pushing, pickup off (m/s)",
+    # neatm's pickup test binds pushers 1.5-7 times as often (the original's fires only on deep overlaps
+    # after bouncing): not addressed here
+    *(
+        f"{size}, {n} robot(s) pushing, pickup on: robots bound after 30 steps"
+        for size in ("small", "medium", "large")
+        for n in (1, 2, 3)
+    ),  # fmt: skip
+    "carrier facing east, resource displacement over 100 steps (m)",  # 0.94 vs 1.47 m
+    "pickup probe, driving south: bound within 200 steps",  # 0.9 vs 0.3
+}
+
+
 @pytest.mark.parametrize(
-    "size, n, low, high",
-    # facts sheet (a), "Can n robots move a resource": small moves with one at about 0.45 m/s (measured
-    # 0.40); medium needs two (measured 0 with one, 0.24 with two); large barely creeps with three,
-    # 0 to 0.016 m/s (measured 0.006, 0 with two)
-    [(0, 1, 0.3, 0.6), (1, 1, 0.0, 0.01), (1, 2, 0.15, 0.5), (2, 2, 0.0, 0.01), (2, 3, 0.0, 0.03)],
+    "label, unit",
+    [
+        pytest.param(label, unit, marks=[pytest.mark.xfail(strict=True)] if label in MISSES else [])
+        for label, unit, _ in original_figures()
+    ],  # fmt: skip
 )
-def test_robots_needed_to_move_a_resource(size, n, low, high):
-    sim = world_config("original", shuffled_order=False)
-    assert low <= carry(sim, size, n) <= high
+def test_figure_against_the_running_original(label, unit):
+    """Each calibration figure of world=original (shuffled, neatm seeds 0-9) within 15 % or the unit's
+    tolerance of the running original's shuffled mean (neatm/sim/data/original_calibration.json)."""
+    mine = float(np.mean(measure_original(label)))
+    theirs = original_row(label)["shuffled"]["mean"]
+    assert matches(unit, mine, theirs), f"world=original {mine:.3f}, the original {theirs:.3f}"
+
+
+@pytest.mark.parametrize(
+    "label", [label for label, _, _ in original_figures() if label.startswith(("top speed", "turn rate"))]
+)
+def test_fixed_order_drive_figures_match_the_original(label):
+    # The fixed order's drive figures matched the original to three digits before issue 19; the weld
+    # and friction changes must leave them so (top speeds within 0.01 m/s, turning within 0.2 rad/s).
+    mine = measure_original(label, world_config("original", shuffled_order=False), 1)[0]
+    theirs = original_row(label)["fixed"]
+    assert mine == pytest.approx(theirs, abs=0.01 if label.startswith("top") else 0.2)
+
+
+def test_weld_bounce_is_what_carries_a_large_resource():
+    # Measured in the original (benchmarks/original/harness/WeldTrace.java): a welded carrier leaves each
+    # step separating from its face (0.55 m/s on a large box) and the forward-damping impulse then reads
+    # it moving backwards. Without weld_bounce pymunk's pair moves together, its momentum is damped away
+    # and two robots barely move a large box (0.008 m/s against the original's 0.216).
+    label = "large, 2 joined robot(s), at weld pose, steps 0-30 (m/s)"
+    assert np.mean(measure_original(label, world_config("original", weld_bounce=False), 5)) < 0.03
+    assert np.mean(measure_original(label, world_config("original"), 5)) > 0.15
+
+
+def test_weld_bounce_leaves_pushing_alone():
+    # weld_bounce only changes what a welded robot's drive reads: unwelded pushers are bit for bit the same
+    label = "large, 2 robot(s) pushing, pickup off (m/s)"
+    off = world_config("original", weld_bounce=False)
+    assert measure_original(label, off, 3) == measure_original(label, world_config("original"), 3)
 
 
 def test_full_static_friction_would_hold_a_small_resource_against_one_robot():
@@ -64,13 +122,6 @@ def test_full_static_friction_would_hold_a_small_resource_against_one_robot():
     # never breaks a small resource loose, which JBox2D's per-iteration test does (facts sheet (a)).
     sim = world_config("original", shuffled_order=False, static_friction_scale=1.0)
     assert carry(sim, 0, 1) < 0.01
-
-
-def test_shuffled_order_lets_three_robots_move_a_large_resource():
-    # The report's experiment-3 scores suggest large resources did move (facts sheet (a)); with MASON's
-    # order three welded robots move one at about 0.13 m/s, two hardly (0.006).
-    sim = world_config("original")
-    assert carry(sim, 2, 3) > 0.05 and carry(sim, 2, 2) < 0.03
 
 
 def test_carrier_cannot_turn():
