@@ -5,6 +5,7 @@
 
 Each row ``| label | mean [min, max] | fixed |`` becomes ``{"shuffled": {"mean", "min", "max"}, "fixed"}``
 (a one-number cell has min = max = mean); pickup-probe lines are kept as parsed counts and steps.
+A file named *behaviours* is Behaviours.java's output: one record per measurement and seed.
 """
 
 import json
@@ -49,9 +50,25 @@ def parse(lines) -> dict:
     return {"rows": rows, "probes": probes, "notes": notes}
 
 
+def parse_behaviours(lines) -> dict:
+    """Behaviours.java's lines: ``KIND [NAME...] seed N key value ...`` -> {KIND: {NAME: [{key: value}]}}."""
+    out: dict = {}
+    for line in lines:
+        words = line.split()
+        if not words or words[0] not in ("carrier", "wall", "approach", "episode"):
+            continue
+        at = words.index("seed")
+        name = " ".join(words[1:at]) or "-"
+        record = {"seed": int(words[at + 1])}
+        for key, value in zip(words[at + 2 :: 2], words[at + 3 :: 2], strict=True):
+            record[key] = float(value)
+        out.setdefault(words[0], {}).setdefault(name, []).append(record)
+    return out
+
+
 if __name__ == "__main__":
     with open(sys.argv[1]) as f:
-        table = parse(f)
+        table = parse_behaviours(f) if "behaviours" in sys.argv[1] else parse(f)
     table = {"command": sys.argv[2], "source": sys.argv[1], **table}
     json.dump(table, sys.stdout, indent=1)
     print()

@@ -12,17 +12,18 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from dataclasses import replace
 from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
-from .config import SimConfig, TaskConfig
+from .config import SimConfig, TaskConfig, task_for
 from .morphology import KHEPERA, Morphology, Sensor, SensorType
-from .pickup import LEFT, TOP
+from .pickup import BOTTOM, LEFT, RIGHT, TOP
 from .presets import world_config
-from .world import WorldBatch
+from .world import COLLECTED, WorldBatch
 
 FAR = [18.0, 18.0, 0.0]  # a task needs a resource: one out of the way
 
@@ -182,6 +183,78 @@ def figures() -> list[tuple[str, str, str, str]]:
     return rows
 
 
+def carrier_delivery(sim: SimConfig, facing: str, seed: int = 0, steps: int = 3000) -> int:
+    """A robot welded (the pickup's joint) to a small resource at (10, 12), facing ``facing``: "east",
+    "west", "north", or "east-wall" (facing east, the resource against the east wall); the heuristic
+    steers it. The control step at which the resource is collected, 0 if not within ``steps``."""
+    heading = {"east": 0.0, "east-wall": 0.0, "west": math.pi, "north": math.pi / 2}[facing]
+    side = {"east": LEFT, "east-wall": LEFT, "west": RIGHT, "north": BOTTOM}[facing]
+    x = sim.arena_size - 0.2 - 0.001 if facing == "east-wall" else 10.0
+    off = 0.2 + sim.robot_radius + 0.01
+    start = [x - off * math.cos(heading), 12.0 - off * math.sin(heading), heading]
+    batch = scene([start], [[x, 12.0, 0.0]], sim=sim, seed=seed, max_steps=steps)
+    batch.attach(0, 0, 0, side, 0 if sim.slots()[0] else -1)
+    for t in range(1, steps + 1):
+        drive(batch, (0.0, 0.0), 1)  # the heuristic drives a carrier
+        if batch.status[0, 0] == COLLECTED:
+            return t
+    return 0
+
+
+def wall_squaring(sim: SimConfig, seed: int = 0) -> tuple[float, float]:
+    """A robot at (10, 19.5) driving (1, 1) at the north wall 11 degrees off square: after 500 steps its
+    heading's distance from square (rad) and how far it moved over steps 100-500 (m)."""
+    batch = scene([[10.0, 19.5, math.pi / 2 - math.radians(11)]], [FAR], sim=sim, seed=seed)
+    drive(batch, (1.0, 1.0), 100)
+    start = batch.robots[0, 0, :2].copy()
+    drive(batch, (1.0, 1.0), 400)
+    off = (batch.robots[0, 0, 2] - math.pi / 2 + math.pi) % (2 * math.pi) - math.pi
+    return abs(off), float(np.hypot(*(batch.robots[0, 0, :2] - start)))
+
+
+def approach(sim: SimConfig, size: int, n: int, seed: int = 0) -> tuple[int, float]:
+    """n robots abreast 0.5 m south of a resource at (10, 12), driving (1, 1) north with the pickup on:
+    after 100 steps how many are bound and the resource's displacement (m)."""
+    side = sim.resource_sides()[size]
+    y = 12.0 - side / 2 - 0.152 - 0.5
+    robots = [[10.0 + (i - (n - 1) / 2) * 0.302, y, math.pi / 2] for i in range(n)]
+    batch = scene(robots, [[10.0, 12.0, 0.0]], sizes=(size,), sim=sim, seed=seed)
+    drive(batch, (1.0, 1.0), 100)
+    return int((batch.attached[0] >= 0).sum()), float(np.hypot(*(batch.resources[0, 0, :2] - [10.0, 12.0])))
+
+
+def wander_episode(sim: SimConfig, experiment: str, seed: int, steps: int = 10_000) -> dict:
+    """One episode of ``experiment`` (its layout from ``seed``) under a wandering controller: each
+    robot's wheels redrawn uniformly in [-1, 1] every 20 steps from its own stream (seed, robot).
+    Returns pickups (robots becoming bound), collected, value, cooperative (collected with 2+ robots
+    joined), steps and fitness."""
+    task = task_for(experiment, max_steps=steps)
+    batch = WorldBatch([KHEPERA], [seed], task, sim)
+    streams = [np.random.default_rng([seed, r]) for r in range(task.n_robots)]
+    commands = np.zeros((1, task.n_robots, 2))
+    pickups, held = 0, batch.attached[0] >= 0
+    for t in range(steps):
+        if batch.done[0]:
+            break
+        if t % 20 == 0:
+            commands[0] = [rng.uniform(-1.0, 1.0, 2) for rng in streams]
+        batch.act(commands)
+        batch.step()
+        now = batch.attached[0] >= 0
+        pickups += int((now & ~held).sum())
+        held = now
+    result = batch.results()[0]
+    collected = batch.status[0] == COLLECTED
+    return {
+        "pickups": pickups,
+        "collected": int(collected.sum()),
+        "value": result.value_collected,
+        "cooperative": int((batch.collected_by[0][collected] >= 2).sum()),
+        "steps": result.steps,
+        "fitness": result.fitness,
+    }
+
+
 #: The running original's figures (benchmarks/original: its Calib harness on hons-simulator 8d3385f, with
 #: the command that measured them), read as data: neatm never calls Java.
 ORIGINAL_DATA = Path(__file__).with_name("data") / "original_calibration.json"
@@ -281,6 +354,56 @@ def comparison(seeds: int = SEEDS) -> list[tuple[str, ...]]:
     return rows
 
 
+ORIGINAL_BEHAVIOURS = Path(__file__).with_name("data") / "original_behaviours.json"
+
+
+@lru_cache(maxsize=1)
+def original_behaviours() -> dict:
+    """The running original's behaviour records (benchmarks/original/harness/Behaviours.java), by kind
+    and scene: {"carrier": {"east": [{"seed", "delivered_at"}...]}, "wall", "approach", "episode"}."""
+    return json.loads(ORIGINAL_BEHAVIOURS.read_text())
+
+
+def behaviour_records(kind: str, name: str, sim: SimConfig | None = None, seeds: int = SEEDS) -> list[dict]:
+    """neatm's records of one of Behaviours.java's scenes (seeds 0..seeds-1), with the original's keys."""
+    sim = sim if sim is not None else world_config("original")
+    out = []
+    for k in range(seeds):
+        if kind == "carrier":
+            out.append({"delivered_at": carrier_delivery(sim, name, seed=k)})
+        elif kind == "wall":
+            off, moved = wall_squaring(sim, seed=k)
+            out.append({"off_square": off, "moved": moved})
+        elif kind == "approach":
+            size, n = name.split()
+            bound, moved = approach(sim, _SIZES.index(size), int(n), seed=k)
+            out.append({"bound": bound, "moved": moved})
+        else:
+            out.append(wander_episode(sim, name, k))
+    return out
+
+
+def _summary(kind: str, records: list[dict]) -> str:
+    if kind == "carrier":
+        steps = [r["delivered_at"] for r in records if r["delivered_at"] > 0]
+        median = f", median step {np.median(steps):.0f}" if steps else ""
+        return f"delivered {len(steps)} of {len(records)}{median}"
+    keys = [k for k in records[0] if k not in ("seed", "steps", "team_fitness", "value_total", "fitness")]
+    return ", ".join(f"{k} {np.mean([r[k] for r in records]):.3f}" for k in keys)
+
+
+def behaviour_comparison(episodes: bool = True) -> list[tuple[str, str, str]]:
+    """Rows of (scene, the original (shuffled, seeds 1-10), world=original (seeds 0-9)): means."""
+    rows = []
+    for kind, scenes in original_behaviours().items():
+        if kind in ("command", "source") or (kind == "episode" and not episodes):
+            continue
+        for name, theirs in scenes.items():
+            mine = behaviour_records(kind, name, seeds=len(theirs))
+            rows.append((f"{kind} {name}", _summary(kind, theirs), _summary(kind, mine)))
+    return rows
+
+
 US = Morphology((Sensor(SensorType.ULTRASONIC, 0.0),), name="us")
 IR = Morphology((Sensor(SensorType.IR, 0.0),), name="ir")
 APEX = (10.15, 10.0)  # the forward apex of a robot at (10, 10) facing +x
@@ -351,6 +474,14 @@ def main() -> None:
           " | ratio | within 15 % or tolerance |")  # fmt: skip
     print("| --- | --- | --- | --- | --- | --- | --- |")
     for row in comparison():
+        print("| " + " | ".join(row) + " |")
+    print()
+    print(f"Behaviours ({original_behaviours()['command']}); means over 10 seeds each; episodes: the")
+    print("wandering controller, 10,000 steps (pickups, collected, value, cooperative collections)")
+    print()
+    print("| scene | the original (shuffled) | world=original (shuffled) |")
+    print("| --- | --- | --- |")
+    for row in behaviour_comparison(episodes="--no-episodes" not in sys.argv):
         print("| " + " | ".join(row) + " |")
     print()
     print("| figure | facts sheet | world=original: fixed order (shuffled) | world=report |")

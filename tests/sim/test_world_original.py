@@ -12,7 +12,14 @@ import numpy as np
 import pytest
 
 from neatm.sim import COLLECTED, KHEPERA, WorldBatch, task_for
-from neatm.sim.calibration import matches, measure_original, original_figures, original_row
+from neatm.sim.calibration import (
+    behaviour_records,
+    matches,
+    measure_original,
+    original_behaviours,
+    original_figures,
+    original_row,
+)
 from neatm.sim.pickup import BOTTOM, LEFT, TOP, pickups
 from neatm.sim.presets import world_config
 
@@ -268,3 +275,56 @@ def test_ground_friction_decision_reads_the_velocity_not_the_force():
     # for the shuffled order: the bounds are this emulation's measurement, the fixed order's "no turn
     # below about 1.47" (facts sheet (a), Turning) is test_no_turning_below_a_wheel_difference_of_about_1_47.
     assert 1.0 < spin_rate(SHUFFLED, 1.4) < 4.0
+
+
+def _behaviour(kind, name):
+    theirs = original_behaviours()[kind][name]
+    return theirs, behaviour_records(kind, name, seeds=len(theirs))
+
+
+@pytest.mark.parametrize(
+    "facing",
+    # the original's east / west carriers drift off the quadrant rule's (1, 0) / (0, -1) line and deliver
+    # (10 of 10, median step 391 / 397); world=original's hold their heading into the east wall: 0 of 10
+    [
+        "north",
+        *(pytest.param(f, marks=pytest.mark.xfail(strict=True)) for f in ("east", "west", "east-wall")),
+    ],
+)
+def test_carriers_deliver_as_the_original_does(facing):
+    theirs, mine = _behaviour("carrier", facing)
+    delivered = [[r["delivered_at"] for r in rs if r["delivered_at"] > 0] for rs in (theirs, mine)]
+    assert len(delivered[1]) == len(delivered[0])
+    assert np.median(delivered[1]) == pytest.approx(np.median(delivered[0]), rel=0.15)
+
+
+@pytest.mark.xfail(
+    strict=True
+)  # the original squares up (0.000 rad, 0.07 m); world=original 0.192 rad, 6.3 m
+def test_walls_square_the_robot_as_in_the_original():
+    theirs, mine = _behaviour("wall", "-")
+    for key, tolerance in (("off_square", 0.05), ("moved", 0.3)):
+        assert np.mean([r[key] for r in mine]) == pytest.approx(
+            np.mean([r[key] for r in theirs]), abs=tolerance
+        )
+
+
+@pytest.mark.parametrize(
+    "name",
+    # neatm binds the approaching robots more readily (2.0 / 2.7 of 2 / 3 on a large box against 1.5 / 1.7)
+    [
+        "medium 3",
+        *(pytest.param(n, marks=pytest.mark.xfail(strict=True)) for n in ("medium 2", "large 2", "large 3")),
+    ],
+)
+def test_robots_approaching_a_box_bind_as_in_the_original(name):
+    theirs, mine = _behaviour("approach", name)
+    assert matches("robots", np.mean([r["bound"] for r in mine]), np.mean([r["bound"] for r in theirs]))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("experiment", ["exp2", "exp3"])
+@pytest.mark.xfail(strict=True)  # pickups 11.7 / 11.9 per episode against the original's 7.2 / 8.7
+def test_wandering_episodes_pick_up_as_often_as_the_original(experiment):
+    theirs, mine = _behaviour("episode", experiment)
+    assert matches("robots", np.mean([r["pickups"] for r in mine]), np.mean([r["pickups"] for r in theirs]))

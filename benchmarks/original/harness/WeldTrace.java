@@ -12,9 +12,21 @@ import za.redbridge.simulator.object.RobotObject;
  * A welded carrier's and its resource's velocity after each physics step (fixed order, Mechanism's
  * stepper): whether the pair leaves the solver moving together (a rigid weld) or apart (the contact,
  * which still acts between welded bodies, left the robot slower than the box).
- * usage: WeldTrace SIZE ROBOT_RESTITUTION STEPS   prints step, box vy, robot vy, robot vy - box vy
+ * usage: WeldTrace SIZE ROBOT_RESTITUTION STEPS   prints step, box vy, robot vy, robot vy - box vy, the
+ * centres' distance and each body's ground-friction state at the end of the step
  */
 public class WeldTrace {
+    /** The state a body's TopDownFrictionJoint ended the last step's velocity iterations in. */
+    static String frictionType(org.jbox2d.dynamics.Body body) {
+        for (org.jbox2d.dynamics.joints.Joint j = body.getWorld().getJointList(); j != null; j = j.getNext()) {
+            if (j instanceof org.jbox2d.dynamics.joints.TopDownFrictionJoint && j.getBodyA() == body) {
+                return String.valueOf(Mechanism.field(j, org.jbox2d.dynamics.joints.TopDownFrictionJoint.class,
+                        "frictionType"));
+            }
+        }
+        return "none";
+    }
+
     public static void main(String[] args) {
         Locale.setDefault(Locale.ROOT);
         int size = Integer.parseInt(args[0]);
@@ -36,7 +48,8 @@ public class WeldTrace {
             st.step(1);
             float vb = res.getBody().getLinearVelocity().y, vr = robot.getBody().getLinearVelocity().y;
             float gap = robot.getBody().getPosition().y - res.getBody().getPosition().y;
-            System.out.printf("%d %.4f %.4f %.4f gap %.4f%n", t, vb, vr, vr - vb, gap);
+            System.out.printf("%d %.4f %.4f %.4f gap %.4f friction box %s robot %s%n", t, vb, vr, vr - vb, gap,
+                    frictionType(res.getBody()), frictionType(robot.getBody()));
         }
     }
 }
