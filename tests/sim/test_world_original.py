@@ -17,8 +17,10 @@ from neatm.sim.calibration import (
     matches,
     measure_original,
     original_behaviours,
+    original_data,
     original_figures,
     original_row,
+    pickup_probe,
 )
 from neatm.sim.pickup import BOTTOM, LEFT, TOP, pickups
 from neatm.sim.presets import world_config
@@ -69,15 +71,12 @@ MISSES = {
     "medium, 1 robot(s) pushing, pickup off (m/s)",
     "medium, 3 robot(s) pushing, pickup off (m/s)",
     "large, 1 robot(s) pushing, pickup off (m/s)",
-    # neatm's pickup test binds pushers 1.5-7 times as often (the original's fires only on deep overlaps
-    # after bouncing): not addressed here
-    *(
-        f"{size}, {n} robot(s) pushing, pickup on: robots bound after 30 steps"
-        for size in ("small", "medium", "large")
-        for n in (1, 2, 3)
-    ),  # fmt: skip
+    # robots pushing with the pickup on: world=original binds twice as many (0.6 / 0.8 / 1.0 of 2 / 2 / 3
+    # pushing small / medium / medium, against 0.2 / 0.4 / 0.5)
+    "small, 2 robot(s) pushing, pickup on: robots bound after 30 steps",
+    "medium, 2 robot(s) pushing, pickup on: robots bound after 30 steps",
+    "medium, 3 robot(s) pushing, pickup on: robots bound after 30 steps",
     "carrier facing east, resource displacement over 100 steps (m)",  # 0.94 vs 1.47 m
-    "pickup probe, driving south: bound within 200 steps",  # 0.9 vs 0.3
 }
 
 
@@ -310,12 +309,9 @@ def test_walls_square_the_robot_as_in_the_original():
 
 
 @pytest.mark.parametrize(
+    # three on a large box: 2.0 bound against 1.7, just over the 0.3 tolerance
     "name",
-    # neatm binds the approaching robots more readily (2.0 / 2.7 of 2 / 3 on a large box against 1.5 / 1.7)
-    [
-        "medium 3",
-        *(pytest.param(n, marks=pytest.mark.xfail(strict=True)) for n in ("medium 2", "large 2", "large 3")),
-    ],
+    ["medium 2", "medium 3", "large 2", pytest.param("large 3", marks=pytest.mark.xfail(strict=True))],
 )
 def test_robots_approaching_a_box_bind_as_in_the_original(name):
     theirs, mine = _behaviour("approach", name)
@@ -324,7 +320,31 @@ def test_robots_approaching_a_box_bind_as_in_the_original(name):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("experiment", ["exp2", "exp3"])
-@pytest.mark.xfail(strict=True)  # pickups 11.7 / 11.9 per episode against the original's 7.2 / 8.7
+@pytest.mark.xfail(strict=True)  # pickups 5.3 / 5.9 per episode against the original's 7.2 / 8.7
 def test_wandering_episodes_pick_up_as_often_as_the_original(experiment):
     theirs, mine = _behaviour("episode", experiment)
     assert matches("robots", np.mean([r["pickups"] for r in mine]), np.mean([r["pickups"] for r in theirs]))
+
+
+@pytest.mark.parametrize(
+    "heading",
+    # east: world=original binds sooner (median step 53 against 89.5)
+    ["west", "south", "north", pytest.param("east", marks=pytest.mark.xfail(strict=True))],
+)
+def test_pickup_binds_as_late_as_in_the_original(heading):
+    # Measured in the original (Calib's probe): a robot driving into a box face bounces off it for up to
+    # 200 steps before the pickup (its field inside the body) binds it; world=original binds as late,
+    # within 15 % or 20 steps of the original's median step, once its 2 cm skin is off (pickup_skin 0)
+    (probe,) = [p for p in original_data()["probes"] if p["heading"] == heading and p["order"] == "shuffled"]
+    angle = {"west": math.pi, "east": 0.0, "south": -math.pi / 2, "north": math.pi / 2}[heading]
+    sim = world_config("original")
+    steps = [t for t in (pickup_probe(sim, angle, seed=k) for k in range(probe["runs"])) if t > 0]
+    assert abs(np.median(steps) - np.median(probe["steps"])) <= max(20, 0.15 * np.median(probe["steps"]))
+
+
+def test_the_skin_made_pickups_too_eager():
+    # With the facts sheet's 2 cm of JBox2D polygon skin the field fires at the first impacts: a robot
+    # driving north into a box face is bound by step 114 in every run, the original's median is 162
+    sim = world_config("original", pickup_skin=0.02)
+    steps = [pickup_probe(sim, math.pi / 2, seed=k) for k in range(10)]
+    assert max(steps) < 120
