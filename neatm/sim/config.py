@@ -128,6 +128,18 @@ class SimConfig:
     #: about 0.4 m/s, a medium one needs two, three make a large one creep; see tests/sim). 1: exact
     #: Coulomb static friction (neatm, where static and kinetic are equal anyway).
     static_friction_scale: float = 1.0
+    #: Where ground friction acts. False (neatm, world=report): pymunk joints in the solver (a pivot and a
+    #: gear per body, limits switched between control steps); Chipmunk solves them after the contacts in
+    #: every iteration, so they have the last word on each step's velocities. True: as the original's
+    #: TopDownFrictionJoint, applied once to each body's velocity after the drive and before the solver
+    #: (force drive only): static (the body stopped) while its velocity is below ``static_speed`` and
+    #: ``static_spin`` and the force that would stop it within the step is below the static limit, else
+    #: the kinetic limits (``static_friction_scale`` is not used). The contacts and joints then have the
+    #: last word, as in JBox2D, which solves the friction joints before the contacts in each iteration:
+    #: an impact's friction spin survives the step and welded pairs keep what the contact leaves them.
+    #: Measured in the original, one velocity iteration gives the same figures as its 6
+    #: (benchmarks/original/README.md), so one application stands for them.
+    friction_before_solve: bool = False
 
     #: Contact friction of each material; a pair's coefficient is sqrt(a b) (Box2D's rule). Report: silent.
     #: neatm: 0.5 for every pair. Original: robot 0.7, resource 0.3, wall 0.8 (facts sheet (a)).
@@ -399,6 +411,8 @@ class SimConfig:
         check_number("ramp_start", self.ramp_start, low=0.0, high=self.max_speed)
         for name in ("small_slots", "medium_slots", "large_slots"):
             check_number(name, getattr(self, name), low=0, integer=True)
+        if self.friction_before_solve and self.drive is not Drive.force:
+            raise ValueError("friction_before_solve needs the force drive (drive: force)")
         if self.sticky_side and 0 in self.slots():
             raise ValueError("sticky_side needs slots: small_slots, medium_slots and large_slots >= 1")
         if self.pickup_max_force is not None:

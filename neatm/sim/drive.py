@@ -175,6 +175,33 @@ def force_drive(
             spin_change[w, r] = om + period * half_axle * (f_right - f_left) / inertia - robots[w, r, 5]
 
 
+@njit(cache=True, inline="always")
+def _ground_friction(vx, vy, om, mass, inertia, limits, dt, static_speed, static_spin):
+    """The change the original's ground friction makes to a body's velocity (after the drive and the
+    damping) over one solve of ``dt``; ``limits`` (static, kinetic) x (force, torque)."""
+    static = vx * vx + vy * vy < static_speed * static_speed and abs(om) < static_spin
+    speed = math.sqrt(vx * vx + vy * vy)
+    dvx = dvy = dom = 0.0
+    # linear: static holds (stops the body) while the force that stops it is within the static limit
+    if static and mass * speed / dt > limits[0, 0]:
+        static = False
+    if static:
+        dvx, dvy = -vx, -vy
+    elif speed > 0.0:
+        cut = min(speed, limits[1, 0] * dt / mass) / speed
+        dvx, dvy = -vx * cut, -vy * cut
+        left = speed - cut * speed
+        static = left * left < static_speed * static_speed and abs(om) < static_spin  # slowed to rest
+    # angular, in the state the linear part left
+    if static and inertia * abs(om) / dt > limits[0, 1]:
+        static = False
+    if static:
+        dom = -om
+    elif om != 0.0:
+        dom = -min(abs(om), limits[1, 1] * dt / inertia) * (1.0 if om > 0.0 else -1.0)
+    return dvx, dvy, dom
+
+
 @njit(cache=True)
 def ground_states(
     velocity,  # (W, N, 3) vx, vy, spin of the ground-tied bodies as the next physics step starts
@@ -196,6 +223,41 @@ def ground_states(
             if moving != kinetic[w, k]:
                 kinetic[w, k] = moving
                 changed[w, k] = True
+
+
+@njit(cache=True)
+def _friction_forces(
+    robots, resources, change, spin_change, done, decay, period, static_speed, static_spin, limits,
+    ground_inertia, scale, velocity, spin,
+):  # fmt: skip
+    """SimConfig.friction_before_solve: each robot's drive change gains its ground friction's, found on the
+    velocity the drive and the damping leave it; each resource's friction goes into its force row of
+    ``velocity`` / ``spin`` (after the robots'), as the force that makes the change."""
+    n_robots = robots.shape[1]
+    for w in range(robots.shape[0]):
+        if done[w]:
+            continue
+        for r in range(n_robots):
+            vx = (robots[w, r, 3] + change[w, r, 0]) * decay
+            vy = (robots[w, r, 4] + change[w, r, 1]) * decay
+            om = (robots[w, r, 5] + spin_change[w, r]) * decay
+            dvx, dvy, dom = _ground_friction(
+                vx, vy, om, ground_inertia[r, 0], ground_inertia[r, 1], limits[r], period, static_speed,
+                static_spin,
+            )  # fmt: skip
+            change[w, r, 0] += dvx / decay
+            change[w, r, 1] += dvy / decay
+            spin_change[w, r] += dom / decay
+        for m in range(resources.shape[1]):
+            k = n_robots + m
+            vx, vy, om = resources[w, m, 3] * decay, resources[w, m, 4] * decay, resources[w, m, 5] * decay
+            dvx, dvy, dom = _ground_friction(
+                vx, vy, om, ground_inertia[k, 0], ground_inertia[k, 1], limits[k], period, static_speed,
+                static_spin,
+            )  # fmt: skip
+            f = ground_inertia[k, 0] * scale / decay
+            velocity[w, k, 0], velocity[w, k, 1] = dvx * f, dvy * f
+            spin[w, k] = dom * ground_inertia[k, 1] * scale / decay
 
 
 @njit(cache=True)
@@ -244,6 +306,10 @@ def drive_step(
     masses,  # (M,) the resources' masses
     holders,  # (W, M) robots holding each resource
     bounce,  # (W, R) in/out (force_drive)
+    before_solve,  # SimConfig.friction_before_solve: ground friction applied here, as forces
+    limits,  # (N, 2, 2) the ground-tied bodies' (static, kinetic) x (force, torque) limits
+    ground_inertia,  # (N, 2) their masses and moments of inertia
+    scale,  # decay / physics dt: a velocity change -> the force per kg that makes it
 ):
     """A control step's drive phase for every live world: the heuristic's wheel commands, the update
     order, the drive law and the ground-friction decision for the next physics step."""
@@ -270,6 +336,11 @@ def drive_step(
             world_x, damping, cap, spin_cut, period, new_velocity, new_spin, bounce_e, attached, masses,
             holders, bounce,
         )  # fmt: skip
+        if before_solve:
+            _friction_forces(
+                robots, resources, new_velocity, new_spin, done, decay, period, static_speed, static_spin,
+                limits, ground_inertia, scale, velocity, spin,
+            )  # fmt: skip
         for w in range(n_worlds):
             for r in range(n_robots):
                 velocity[w, r, 0] = new_velocity[w, r, 0] * force_scale

@@ -256,10 +256,15 @@ class World:
             material(pymunk.Segment(space.static_body, a, b, t), WALL, sim.wall_friction)
 
         # Every body starts static: its static limits hold until it moves (NativeWorlds.advance).
-        k = sim.static_friction_scale
+        k = 1.0 if sim.friction_before_solve else sim.static_friction_scale
         limits = [[[fs * k, ts * k], [fk, tk]] for _, fs, fk, ts, tk in ground]
         self.friction_limits = np.array(limits).reshape(-1, 2, 2)  # (bodies, static/kinetic, force/torque)
-        self.ground = [self._tie(space.static_body, g[0], *limits[i][0]) for i, g in enumerate(ground)]
+        #: Mass and moment of inertia of each ground-tied body (SimConfig.friction_before_solve).
+        self.ground_inertia = np.array([[g[0].mass, g[0].moment] for g in ground]).reshape(-1, 2)
+        if sim.friction_before_solve:  # the drive kernel applies it: no joints
+            self.ground = []
+        else:
+            self.ground = [self._tie(space.static_body, g[0], *limits[i][0]) for i, g in enumerate(ground)]
 
         self.n_bodies = self._check_order()
         self.joints: dict[tuple[int, int], list[pymunk.Constraint]] = {}

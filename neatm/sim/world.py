@@ -141,10 +141,12 @@ class WorldBatch:
         self._obs = np.zeros((n_worlds, n_robots, self.max_inputs), dtype=np.float32)
         self._commands = np.zeros((n_worlds, n_robots, 2))
         self._wheels = np.zeros((n_worlds, n_robots, 2))
-        self._velocity = np.zeros((n_worlds, n_robots, 2))
-        self._spin = np.zeros((n_worlds, n_robots))
-        self._new_velocity = np.zeros_like(self._velocity)
-        self._new_spin = np.zeros_like(self._spin)
+        # The drive's output rows: robots, then (friction_before_solve) the resources' friction forces.
+        driven = n_robots + n_res if sim.friction_before_solve else n_robots
+        self._velocity = np.zeros((n_worlds, driven, 2))
+        self._spin = np.zeros((n_worlds, driven))
+        self._new_velocity = np.zeros((n_worlds, n_robots, 2))
+        self._new_spin = np.zeros((n_worlds, n_robots))
         # Update order: how often each robot acts before the next physics step, and whether it acted
         # after the last one (SimConfig.shuffled_order).
         self._acts = np.ones((n_worlds, n_robots), dtype=np.int64)
@@ -153,7 +155,7 @@ class WorldBatch:
         self._pickup = np.full((n_worlds, n_robots, 3), -1, dtype=np.int64)
         # Ground friction that switches between static and kinetic limits (the original's joint).
         limits = self.worlds[0].friction_limits
-        self._switching = bool(np.any(limits[:, 0] != limits[:, 1]))
+        self._switching = bool(np.any(limits[:, 0] != limits[:, 1])) and not sim.friction_before_solve
         self._kinetic = np.zeros((n_worlds, len(limits)), dtype=bool)
         self._changed = np.zeros_like(self._kinetic)
         self._ground_velocity = np.zeros((n_worlds, len(limits), 3))
@@ -213,7 +215,8 @@ class WorldBatch:
             self._torque_scale, self._switching, self._decay, sim.static_speed, sim.static_spin,
             self._wheels, self._new_velocity, self._new_spin, self._velocity, self._spin,
             self._ground_velocity, self._kinetic, self._changed, self._bounce_e,
-            np.array(sim.resource_masses())[sizes], self.holders, self._bounce,
+            np.array(sim.resource_masses())[sizes], self.holders, self._bounce, sim.friction_before_solve,
+            limits, self.worlds[0].ground_inertia, self._decay / self._physics_dt,
         )  # fmt: skip
         self._advance_args = (
             self._velocity, self._spin, self._driven_row, not kinematic, self._spin_cap, sim.substeps,
