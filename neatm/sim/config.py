@@ -140,6 +140,12 @@ class SimConfig:
     #: Measured in the original, one velocity iteration gives the same figures as its 6
     #: (benchmarks/original/README.md), so one application stands for them.
     friction_before_solve: bool = False
+    #: When the force drive's change reaches the solver. False: as a force (pymunk adds it to the velocity
+    #: after computing its contacts' restitution from the velocities before it). True: as the velocity it
+    #: leaves the robot with (written before the step; needs ``friction_before_solve``), so a contact's
+    #: bounce sees this step's kick, as Box2D's does (it computes restitution after integrating forces):
+    #: a robot pressed against a box bounces it off at restitution x its kick every step.
+    kick_before_solve: bool = False
 
     #: Contact friction of each material; a pair's coefficient is sqrt(a b) (Box2D's rule). Report: silent.
     #: neatm: 0.5 for every pair. Original: robot 0.7, resource 0.3, wall 0.8 (facts sheet (a)).
@@ -411,6 +417,8 @@ class SimConfig:
         check_number("ramp_start", self.ramp_start, low=0.0, high=self.max_speed)
         for name in ("small_slots", "medium_slots", "large_slots"):
             check_number(name, getattr(self, name), low=0, integer=True)
+        if self.kick_before_solve and not self.friction_before_solve:
+            raise ValueError("kick_before_solve needs friction_before_solve")
         if self.friction_before_solve and self.drive is not Drive.force:
             raise ValueError("friction_before_solve needs the force drive (drive: force)")
         if self.sticky_side and 0 in self.slots():

@@ -261,6 +261,30 @@ def _friction_forces(
 
 
 @njit(cache=True)
+def _as_velocities(robots, resources, done, decay, scale, ground_inertia, velocity, spin, also_force):
+    """SimConfig.kick_before_solve: each row's force and torque (what the drive and friction make) turned
+    into the velocity they leave the body with, damping included, written before the step (so that its
+    contacts see it, as Box2D's do), and the force that keeps pymunk's own damping from taking it again."""
+    n_robots = robots.shape[1]
+    keep = (1.0 - decay) * scale / decay  # the force per kg and m/s that offsets one step's damping
+    for w in range(robots.shape[0]):
+        if done[w]:
+            continue
+        for k in range(velocity.shape[1]):
+            body = robots[w, k] if k < n_robots else resources[w, k - n_robots]
+            m, inertia = ground_inertia[k, 0], ground_inertia[k, 1]
+            tx = decay * (body[3] + velocity[w, k, 0] / (m * scale))
+            ty = decay * (body[4] + velocity[w, k, 1] / (m * scale))
+            tw = decay * (body[5] + spin[w, k] / (inertia * scale))
+            velocity[w, k, 0], velocity[w, k, 1], spin[w, k] = tx, ty, tw
+            also_force[w, k, 0], also_force[w, k, 1], also_force[w, k, 2] = (
+                m * tx * keep,
+                m * ty * keep,
+                inertia * tw * keep,
+            )
+
+
+@njit(cache=True)
 def drive_step(
     robots,  # (W, R, 6) x, y, heading, vx, vy, spin
     rotations,  # (W, R, 2) cos and sin of the heading
@@ -310,6 +334,8 @@ def drive_step(
     limits,  # (N, 2, 2) the ground-tied bodies' (static, kinetic) x (force, torque) limits
     ground_inertia,  # (N, 2) their masses and moments of inertia
     scale,  # decay / physics dt: a velocity change -> the force per kg that makes it
+    as_velocity,  # SimConfig.kick_before_solve: velocity / spin become every row's velocities ...
+    also_force,  # (W, R + M, 3) out: ... and this their force and torque against pymunk's damping
 ):
     """A control step's drive phase for every live world: the heuristic's wheel commands, the update
     order, the drive law and the ground-friction decision for the next physics step."""
@@ -346,6 +372,8 @@ def drive_step(
                 velocity[w, r, 0] = new_velocity[w, r, 0] * force_scale
                 velocity[w, r, 1] = new_velocity[w, r, 1] * force_scale
                 spin[w, r] = new_spin[w, r] * torque_scale
+        if as_velocity:
+            _as_velocities(robots, resources, done, decay, scale, ground_inertia, velocity, spin, also_force)
     if not switching:
         return
     # The force drive's robots come first, with their velocity after the drive's change (not the force

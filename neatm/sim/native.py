@@ -77,6 +77,8 @@ _NO_SWITCH = np.zeros((0, 0), dtype=bool)
 _NO_POSES = np.zeros((0, 0, 3))
 #: No drive (``read``: the state only).
 _NO_DRIVE, _NO_SPIN = np.zeros((0, 0, 2)), np.zeros((0, 0))
+#: No force beside the velocities (``advance``).
+_NO_FORCE = np.zeros((0, 0, 3))
 #: Byte offsets in Chipmunk's ``struct cpBody`` (chipmunk_structs.h: two function pointers, m, m_inv, i,
 #: i_inv, cog, then p, v, f, a, w, t and the transform a, b, c, d, tx, ty); checked below.
 _V, _F, _ANGLE, _SPIN, _TORQUE, _TRANSFORM = 80, 96, 112, 120, 128, 136
@@ -260,7 +262,7 @@ class NativeWorlds:
         _advance(
             self.bodies, self.spaces, worlds, self.records, self.rotations, _NO_DRIVE, _NO_SPIN,
             0, 0, np.inf, False, 0, 0.0, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears,
-            self.friction_limits, self._clock,
+            self.friction_limits, self._clock, _NO_FORCE,
         )  # fmt: skip
 
     def advance(
@@ -275,6 +277,7 @@ class NativeWorlds:
         dt: float,
         changed: np.ndarray | None = None,
         kinetic: np.ndarray | None = None,
+        also_force: np.ndarray | None = None,
     ) -> float:
         """One control step of ``worlds``: switch the ground friction, write the drive, take ``substeps``
         physics steps, read back.
@@ -287,6 +290,8 @@ class NativeWorlds:
         physics step itself to bring them into the caches.
         With ``changed``, ground-tied body k of world w first gets its kinetic (``kinetic[w, k]``) or
         static limits (``World.friction_limits``) wherever ``changed[w, k]``.
+        With ``also_force`` (W, rows, 3), velocities (not ``force``) and each driven row also gets that
+        force and torque (SimConfig.kick_before_solve).
         Returns the seconds spent in the physics steps themselves.
         """
         if changed is None:
@@ -295,6 +300,7 @@ class NativeWorlds:
             self.bodies, self.spaces, worlds, self.records, self.rotations, drive, spin, driven,
             drive.shape[1], spin_cap,
             force, substeps, dt, changed, kinetic, self.pivots, self.gears, self.friction_limits, self._clock,
+            _NO_FORCE if also_force is None else also_force,
         )  # fmt: skip
 
     def state(self, worlds: np.ndarray, out: np.ndarray, poses: np.ndarray | None = None) -> int:
@@ -322,7 +328,7 @@ def _iterate(spaces, iterator, worlds, counts, data):
 @njit(cache=True)
 def _advance(
     bodies, spaces, worlds, records, rotations, drive, spin, driven, n_driven, spin_cap, force, substeps, dt,
-    changed, kinetic, pivots, gears, limits, clock,
+    changed, kinetic, pivots, gears, limits, clock, also_force,
 ):  # fmt: skip
     physics = 0.0
     rows = bodies.shape[1]
@@ -347,6 +353,10 @@ def _advance(
                 elif om < -spin_cap:
                     om = -spin_cap
                 _store(bodies[w, b], _SPIN, om)
+                if also_force.shape[0] > 0:
+                    _store(bodies[w, b], _F, also_force[w, b - driven, 0])
+                    _store(bodies[w, b], _F + 8, also_force[w, b - driven, 1])
+                    _store(bodies[w, b], _TORQUE, also_force[w, b - driven, 2])
         for b in range(rows):  # every other body keeps its velocity (as read), its spin capped
             if (force or not driven <= b < driven + n_driven) and abs(records[w, b, _VEL + 2]) > spin_cap:
                 _store(bodies[w, b], _SPIN, spin_cap if records[w, b, _VEL + 2] > 0.0 else -spin_cap)

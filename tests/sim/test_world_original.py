@@ -14,6 +14,7 @@ import pytest
 from neatm.sim import COLLECTED, KHEPERA, WorldBatch, task_for
 from neatm.sim.calibration import (
     behaviour_records,
+    carrier_delivery,
     matches,
     measure_original,
     original_behaviours,
@@ -21,6 +22,7 @@ from neatm.sim.calibration import (
     original_figures,
     original_row,
     pickup_probe,
+    wall_squaring,
 )
 from neatm.sim.pickup import BOTTOM, LEFT, TOP, pickups
 from neatm.sim.presets import world_config
@@ -348,3 +350,50 @@ def test_the_skin_made_pickups_too_eager():
     sim = world_config("original", pickup_skin=0.02)
     steps = [pickup_probe(sim, math.pi / 2, seed=k) for k in range(10)]
     assert max(steps) < 120
+
+
+#: The two solver-order switches (off in world=original; measured trade-offs in the README).
+BEFORE = {"friction_before_solve": True}
+KICK = {"friction_before_solve": True, "kick_before_solve": True, "weld_bounce": False}
+
+
+@pytest.mark.parametrize("switches", [BEFORE, KICK], ids=["friction_before_solve", "kick_before_solve"])
+def test_solver_order_switches_keep_the_fixed_drive_figures(switches):
+    fixed = world_config("original", shuffled_order=False, **switches)
+    for heading, figure in ((math.pi, 0.637), (0.0, 0.256), (math.pi / 4, 0.363)):
+        assert top_speed(fixed, heading) == pytest.approx(figure, abs=0.002)
+    assert [spin_rate(fixed, d) for d in (0.5, 1.0, 1.4)] == [0.0, 0.0, 0.0]
+
+
+def test_kick_before_solve_turns_exactly_as_the_original_in_fixed_order():
+    # the original's fixed order: 0.672 / 3.965 / 15.396 rad/s at wheel differences 1.5 / 1.6 / 2.0
+    # (pymunk's force path: 0.658 / 3.886 / 15.237): Box2D moves a body after its solve, with the
+    # velocity the drive and friction leave it
+    fixed = world_config("original", shuffled_order=False, **KICK)
+    got = [spin_rate(fixed, d) for d in (1.5, 1.6, 2.0)]
+    assert got == pytest.approx([0.672, 3.965, 15.396], abs=0.002)
+
+
+def test_friction_before_solve_squares_a_robot_at_a_wall():
+    # the impact's contact friction spins the robot and, with the ground friction before the solve,
+    # the spin survives the step as in JBox2D (the original: 0.000 rad off square, 0.07 m moved)
+    sim = world_config("original", **BEFORE)
+    off, moved = zip(*(wall_squaring(sim, seed=k) for k in range(5)), strict=True)
+    assert max(off) < 0.01 and np.mean(moved) < 0.3
+
+
+@pytest.mark.parametrize("switches", [BEFORE, KICK], ids=["friction_before_solve", "kick_before_solve"])
+def test_solver_order_switches_let_an_east_facing_carrier_deliver(switches):
+    # world=original's carrier facing east never delivers; with either switch it does, slower than the
+    # original's (median step 1177 / 670 against 391)
+    sim = world_config("original", **switches)
+    assert all(carrier_delivery(sim, "east", seed=k) > 0 for k in range(3))
+
+
+def test_kick_before_solve_carries_as_the_original_without_weld_bounce():
+    # the contact's bounce sees the kick, so the welded pair's separation comes from pymunk's own contact
+    sim = world_config("original", **KICK)
+    for size, n in ((0, 1), (1, 1), (1, 2), (2, 1), (2, 2), (2, 3)):
+        label = f"{('small', 'medium', 'large')[size]}, {n} joined robot(s), at weld pose, steps 0-30 (m/s)"
+        mine = float(np.mean(measure_original(label, sim)))
+        assert matches("m/s", mine, original_row(label)["shuffled"]["mean"]), (label, mine)
