@@ -332,10 +332,11 @@ def measure_original(label: str, sim: SimConfig | None = None, seeds: int = SEED
     return [float(measure(sim, k)) for k in range(seeds)]
 
 
-def comparison(seeds: int = SEEDS) -> list[tuple[str, ...]]:
+def comparison(seeds: int = SEEDS, **overrides) -> list[tuple[str, ...]]:
     """Rows of (figure, the original shuffled mean [min, max], the original fixed, world=original
     shuffled mean [min, max], world=original fixed, ratio of the shuffled means, match)."""
-    shuffled, fixed = world_config("original"), world_config("original", shuffled_order=False)
+    shuffled = world_config("original", **overrides)
+    fixed = world_config("original", **{**overrides, "shuffled_order": False})
     rows = []
     for label, unit, _ in original_figures():
         ref = original_row(label)
@@ -392,14 +393,14 @@ def _summary(kind: str, records: list[dict]) -> str:
     return ", ".join(f"{k} {np.mean([r[k] for r in records]):.3f}" for k in keys)
 
 
-def behaviour_comparison(episodes: bool = True) -> list[tuple[str, str, str]]:
+def behaviour_comparison(episodes: bool = True, **overrides) -> list[tuple[str, str, str]]:
     """Rows of (scene, the original (shuffled, seeds 1-10), world=original (seeds 0-9)): means."""
     rows = []
     for kind, scenes in original_behaviours().items():
         if kind in ("command", "source") or (kind == "episode" and not episodes):
             continue
         for name, theirs in scenes.items():
-            mine = behaviour_records(kind, name, seeds=len(theirs))
+            mine = behaviour_records(kind, name, world_config("original", **overrides), len(theirs))
             rows.append((f"{kind} {name}", _summary(kind, theirs), _summary(kind, mine)))
     return rows
 
@@ -466,6 +467,11 @@ def sensor_figures() -> list[tuple[str, str, str, str]]:
 
 
 def main() -> None:
+    """``python -m neatm.sim.calibration [--no-episodes] [FIELD=VALUE ...]``: the overrides change
+    world=original (e.g. ``friction_before_solve=true``) in the comparison with the running original."""
+    overrides = dict(arg.split("=", 1) for arg in sys.argv[1:] if "=" in arg)
+    if overrides:
+        print(f"world=original with {overrides}")
     print(f"world=original against the running original ({original_data()['command']})")
     print(f"shuffled: mean [min, max] over the original's MASON seeds 1-10 and neatm's seeds 0-{SEEDS - 1};")
     print("fixed: one run in insertion order; ratio: neatm's shuffled mean over the original's")
@@ -473,7 +479,7 @@ def main() -> None:
     print("| figure | original, shuffled | original, fixed | world=original, shuffled | world=original, fixed"
           " | ratio | within 15 % or tolerance |")  # fmt: skip
     print("| --- | --- | --- | --- | --- | --- | --- |")
-    for row in comparison():
+    for row in comparison(**overrides):
         print("| " + " | ".join(row) + " |")
     print()
     print(f"Behaviours ({original_behaviours()['command']}); means over 10 seeds each; episodes: the")
@@ -481,7 +487,7 @@ def main() -> None:
     print()
     print("| scene | the original (shuffled) | world=original (shuffled) |")
     print("| --- | --- | --- |")
-    for row in behaviour_comparison(episodes="--no-episodes" not in sys.argv):
+    for row in behaviour_comparison("--no-episodes" not in sys.argv, **overrides):
         print("| " + " | ".join(row) + " |")
     print()
     print("| figure | facts sheet | world=original: fixed order (shuffled) | world=report |")
