@@ -223,8 +223,8 @@ class WorldBatch:
         self._advance_args = (
             self._velocity, self._spin, self._driven_row, not kinematic and not sim.kick_before_solve,
             self._spin_cap, sim.substeps, self._physics_dt,
-            *((self._changed, self._kinetic) if self._switching else (None, None)),
-            self._also_force if sim.kick_before_solve else None,
+            *((self._changed, self._kinetic) if self._switching else ()),
+            *((None, None, self._also_force) if sim.kick_before_solve else ()),  # (never switching then)
         )  # fmt: skip
         self._kept_poses = self._contacts if sim.stale_contacts else None
         self._tally_args = (
