@@ -19,7 +19,7 @@ sim:
   robot_spin_friction_kinetic: 0.5886  # 0.06 g
   static_speed: 0.1
   static_spin: 0.1
-  static_friction_scale: 0.3333333333333333  # pymunk emulation of JBox2D's per-iteration static test
+  static_friction_scale: 0.3333333333333333  # pymunk's static limit (measured: the original's hardly matters)
   robot_friction: 0.7
   resource_friction: 0.3
   wall_friction: 0.8

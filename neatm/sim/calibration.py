@@ -1,11 +1,13 @@
 """Calibration scenes and figures of the two worlds: ``python -m neatm.sim.calibration``.
 
-Scripted one-world scenes (given start poses), the measurements the calibration tests check (top speed
-by heading, turning, how many robots move a resource) and a table of them for ``world=report`` and
-``world=original`` beside the facts sheet's figures (sections (a)-(b)). The
-original's figures are given with the fixed update order, as the facts sheet emulated it, and with
-MASON's shuffled order, the preset's. A second table gives the sensors' figures (section (c)), read at
-the scenes' start.
+Scripted one-world scenes (given start poses) and the measurements the calibration tests check (top speed
+by heading, turning, how many robots move a resource, pushing, binding, carriers, walls, wandering
+episodes). The first tables put ``world=original`` beside the running original's figures, measured in
+the report's own Java system (benchmarks/original) and read here as data (``data/*.json``): its shuffled
+order (mean and range over seeds) and a fixed one, with the ratio. Then a table of both worlds beside the
+facts sheet's figures (sections (a)-(b); the original's with the fixed update order, as the facts sheet
+emulated it, and with MASON's shuffled order), and the sensors' figures (section (c)), read at the
+scenes' start.
 """
 
 from __future__ import annotations
