@@ -43,7 +43,7 @@ sim:
   # --- pickup heuristic [(b)]: the field inside the body, no alignment, pushingBots slots on one
   # sticky side, a weld, the quadrant rule toward compass -pi/2
   pickup_in_front: false
-  pickup_skin: 0.0  # measured: the original binds as if its 2 cm of polygon skins were not there (README)
+  pickup_skin: 0.005  # measured: the original binds later than its 2 cm of polygon skins suggest (README)
   pickup_alignment: 0.7853981633974483  # pi/4: any heading
   small_slots: 1
   medium_slots: 2

@@ -308,11 +308,13 @@ class SimConfig:
     pickup_in_front: bool = True
     #: Tolerance of the overlap test, m: JBox2D's polygon skins (0.01 m on the field and on the resource)
     #: make the original's field touch a resource 0.02 m away (the facts sheet's reading). neatm and the
-    #: report: 0 (exact). world=original: 0 too, measured: with 0.02 a robot driving into a box face is
+    #: report: 0 (exact). world=original: 0.005, measured: with 0.02 a robot driving into a box face is
     #: bound at its first impacts (39 of 40 probes, steps 8-114), where the original bounces off for up to
-    #: 200 steps first (32 of 40, median step 162-167); with 0 world=original binds as late (29 of 40,
-    #: median 163-164). pymunk's positions after a step still hold the impact's overlap, which JBox2D's
-    #: position iterations have partly removed when its sensor's contacts are next updated.
+    #: 200 steps first (32 of 40, median step 162-167), and a wandering team picks up 11.7 / 11.9 times
+    #: per exp2 / exp3 episode against 7.2 / 8.7; with 0.005, 31 of 40 (median 146 west, 145.5 north)
+    #: and 7.5 / 7.6 (0: 29 of 40, 5.3 / 5.9). pymunk's positions after a step still hold the impact's
+    #: overlap, which JBox2D's position iterations have partly removed when its sensor's contacts are
+    #: next updated.
     pickup_skin: float = 0.0
     #: "Properly aligned" (4.1.5) is not defined: the heading must be within this angle of a face normal.
     #: pi/4 means any heading: the original has no alignment condition (facts sheet (b)).

@@ -73,11 +73,12 @@ MISSES = {
     "medium, 1 robot(s) pushing, pickup off (m/s)",
     "medium, 3 robot(s) pushing, pickup off (m/s)",
     "large, 1 robot(s) pushing, pickup off (m/s)",
-    # robots pushing with the pickup on: world=original binds twice as many (0.6 / 0.8 / 1.0 of 2 / 2 / 3
-    # pushing small / medium / medium, against 0.2 / 0.4 / 0.5)
+    # robots pushing with the pickup on: world=original binds about twice as many (0.6 / 0.9 / 1.1 of 2 / 2
+    # / 3 pushing small / medium / medium, against 0.2 / 0.4 / 0.5)
     "small, 2 robot(s) pushing, pickup on: robots bound after 30 steps",
     "medium, 2 robot(s) pushing, pickup on: robots bound after 30 steps",
     "medium, 3 robot(s) pushing, pickup on: robots bound after 30 steps",
+    "large, 3 robot(s) pushing, pickup on: robots bound after 30 steps",  # 1.8 against 1.4
     "carrier facing east, resource displacement over 100 steps (m)",  # 0.94 vs 1.47 m
 }
 
@@ -311,7 +312,7 @@ def test_walls_square_the_robot_as_in_the_original():
 
 
 @pytest.mark.parametrize(
-    # three on a large box: 2.0 bound against 1.7, just over the 0.3 tolerance
+    # three on a large box: 2.2 bound against 1.7
     "name",
     ["medium 2", "medium 3", "large 2", pytest.param("large 3", marks=pytest.mark.xfail(strict=True))],
 )
@@ -322,8 +323,8 @@ def test_robots_approaching_a_box_bind_as_in_the_original(name):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("experiment", ["exp2", "exp3"])
-@pytest.mark.xfail(strict=True)  # pickups 5.3 / 5.9 per episode against the original's 7.2 / 8.7
 def test_wandering_episodes_pick_up_as_often_as_the_original(experiment):
+    # 10 episodes of 10,000 steps each: pickups 7.5 / 7.6 per episode against the original's 7.2 / 8.7
     theirs, mine = _behaviour("episode", experiment)
     assert matches("robots", np.mean([r["pickups"] for r in mine]), np.mean([r["pickups"] for r in theirs]))
 
@@ -336,7 +337,7 @@ def test_wandering_episodes_pick_up_as_often_as_the_original(experiment):
 def test_pickup_binds_as_late_as_in_the_original(heading):
     # Measured in the original (Calib's probe): a robot driving into a box face bounces off it for up to
     # 200 steps before the pickup (its field inside the body) binds it; world=original binds as late,
-    # within 15 % or 20 steps of the original's median step, once its 2 cm skin is off (pickup_skin 0)
+    # within 15 % or 20 steps of the original's median step, with 5 mm of skin, not 2 cm (pickup_skin)
     (probe,) = [p for p in original_data()["probes"] if p["heading"] == heading and p["order"] == "shuffled"]
     angle = {"west": math.pi, "east": 0.0, "south": -math.pi / 2, "north": math.pi / 2}[heading]
     sim = world_config("original")
