@@ -146,6 +146,30 @@ class SimConfig:
     #: bounce sees this step's kick, as Box2D's does (it computes restitution after integrating forces):
     #: a robot pressed against a box bounces it off at restitution x its kick every step.
     kick_before_solve: bool = False
+    #: With ``kick_before_solve``: where a kicked body moves in its step. False: pymunk moves each body
+    #: (before it detects contacts and solves) with the velocity written, the kick included, so a robot
+    #: pressed on a box sinks up to 10 cm into it. True: each body written is first moved back by what
+    #: its velocity's change adds to that move, so it moves with the velocity the last solve left it, as
+    #: Box2D's bodies do (it moves them after its solve); only the contacts and their restitution see
+    #: the kick. neatm, world=report: False (unused).
+    kick_keeps_positions: bool = False
+    #: With ``friction_before_solve``: how the friction is found. False: one test over the whole step
+    #: (static while the force that stops the body within the step is below the static limit, else the
+    #: kinetic limit for the step). True: the original's TopDownFrictionJoint as JBox2D runs it, in
+    #: ``solver_iterations`` passes of dt / solver_iterations (the joint's dt), each testing the static
+    #: limit against the force that stops the body within the pass, kinetic at most its limit per pass,
+    #: and static again from the pass that leaves the body below ``static_speed`` and ``static_spin``, so
+    #: the passes left stop it (its bytecode, JBox2D fork 2.3.1-SNAPSHOT; PushTrace: a box slowing from
+    #: 0.17 m/s is stopped within the step). neatm, world=report: False (unused).
+    friction_per_iteration: bool = False
+    #: With ``kick_before_solve``: whether the contacts' restitution sees the ground friction's change.
+    #: False: it goes in with the drive's, as velocity. True: only the drive's kick does; the friction's
+    #: goes in as a force, which Chipmunk adds after it has set its contacts' bounce and before it solves,
+    #: as JBox2D sets each contact's restitution target from the velocities after the forces and before
+    #: its iterations, where the friction joints act (measured in the original, PushTrace: a robot
+    #: kicked to 0.707 m/s into a medium box leaves it separating at exactly 0.707 m/s, box 0.226, robot
+    #: -0.481, though both bodies' friction acted). neatm, world=report: False (unused).
+    bounce_before_friction: bool = False
 
     #: Contact friction of each material; a pair's coefficient is sqrt(a b) (Box2D's rule). Report: silent.
     #: neatm: 0.5 for every pair. Original: robot 0.7, resource 0.3, wall 0.8 (facts sheet (a)).
@@ -421,6 +445,12 @@ class SimConfig:
             check_number(name, getattr(self, name), low=0, integer=True)
         if self.kick_before_solve and not self.friction_before_solve:
             raise ValueError("kick_before_solve needs friction_before_solve")
+        if self.friction_per_iteration and not self.friction_before_solve:
+            raise ValueError("friction_per_iteration needs friction_before_solve")
+        if self.bounce_before_friction and not self.kick_before_solve:
+            raise ValueError("bounce_before_friction needs kick_before_solve")
+        if self.kick_keeps_positions and not self.kick_before_solve:
+            raise ValueError("kick_keeps_positions needs kick_before_solve")
         if self.friction_before_solve and self.drive is not Drive.force:
             raise ValueError("friction_before_solve needs the force drive (drive: force)")
         if self.sticky_side and 0 in self.slots():

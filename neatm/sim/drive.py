@@ -225,14 +225,48 @@ def ground_states(
                 changed[w, k] = True
 
 
+@njit(cache=True, inline="always")
+def _friction_passes(vx, vy, om, mass, inertia, limits, dt, static_speed, static_spin, passes):
+    """SimConfig.friction_per_iteration: the change JBox2D's TopDownFrictionJoint makes to a body's velocity
+    in ``passes`` velocity iterations of dt / passes, contacts aside: static (stopped, while the force that
+    stops it within a pass is below the static limit) if it starts below both thresholds, else kinetic
+    (at most the kinetic limit per pass), and static again from the pass that leaves it below them."""
+    h = dt / passes
+    x, y, w = vx, vy, om
+    static = x * x + y * y < static_speed * static_speed and abs(w) < static_spin
+    for _ in range(passes):
+        fx, fy = mass * x / h, mass * y / h
+        f = math.sqrt(fx * fx + fy * fy)
+        if static and f > limits[0, 0]:
+            static = False
+        if not static and f > limits[1, 0]:
+            fx, fy = fx * limits[1, 0] / f, fy * limits[1, 0] / f
+        x -= fx * h / mass
+        y -= fy * h / mass
+        if not static and x * x + y * y < static_speed * static_speed and abs(w) < static_spin:
+            static = True
+        t = inertia * w / h
+        if static and abs(t) > limits[0, 1]:
+            static = False
+        if not static:
+            t = min(max(t, -limits[1, 1]), limits[1, 1])
+        w -= t * h / inertia
+        if not static and x * x + y * y < static_speed * static_speed and abs(w) < static_spin:
+            static = True
+    return x - vx, y - vy, w - om
+
+
 @njit(cache=True)
 def _friction_forces(
     robots, resources, change, spin_change, done, decay, period, static_speed, static_spin, limits,
-    ground_inertia, scale, velocity, spin,
+    ground_inertia, scale, velocity, spin, friction, passes,
 ):  # fmt: skip
     """SimConfig.friction_before_solve: each robot's drive change gains its ground friction's, found on the
     velocity the drive and the damping leave it; each resource's friction goes into its force row of
-    ``velocity`` / ``spin`` (after the robots'), as the force that makes the change."""
+    ``velocity`` / ``spin`` (after the robots'), as the force that makes the change. With ``friction``
+    (W, R + M, 3), each row's friction force and torque are also written there
+    (SimConfig.bounce_before_friction); with ``passes`` > 0 the friction is the joint's own passes
+    (SimConfig.friction_per_iteration)."""
     n_robots = robots.shape[1]
     for w in range(robots.shape[0]):
         if done[w]:
@@ -241,30 +275,55 @@ def _friction_forces(
             vx = (robots[w, r, 3] + change[w, r, 0]) * decay
             vy = (robots[w, r, 4] + change[w, r, 1]) * decay
             om = (robots[w, r, 5] + spin_change[w, r]) * decay
-            dvx, dvy, dom = _ground_friction(
-                vx, vy, om, ground_inertia[r, 0], ground_inertia[r, 1], limits[r], period, static_speed,
-                static_spin,
-            )  # fmt: skip
+            if passes > 0:
+                dvx, dvy, dom = _friction_passes(
+                    vx, vy, om, ground_inertia[r, 0], ground_inertia[r, 1], limits[r], period, static_speed,
+                    static_spin, passes,
+                )  # fmt: skip
+            else:
+                dvx, dvy, dom = _ground_friction(
+                    vx, vy, om, ground_inertia[r, 0], ground_inertia[r, 1], limits[r], period, static_speed,
+                    static_spin,
+                )  # fmt: skip
             change[w, r, 0] += dvx / decay
             change[w, r, 1] += dvy / decay
             spin_change[w, r] += dom / decay
+            if friction.shape[0] > 0:
+                f = ground_inertia[r, 0] * scale / decay
+                friction[w, r, 0], friction[w, r, 1] = dvx * f, dvy * f
+                friction[w, r, 2] = dom * ground_inertia[r, 1] * scale / decay
         for m in range(resources.shape[1]):
             k = n_robots + m
             vx, vy, om = resources[w, m, 3] * decay, resources[w, m, 4] * decay, resources[w, m, 5] * decay
-            dvx, dvy, dom = _ground_friction(
-                vx, vy, om, ground_inertia[k, 0], ground_inertia[k, 1], limits[k], period, static_speed,
-                static_spin,
-            )  # fmt: skip
+            if passes > 0:
+                dvx, dvy, dom = _friction_passes(
+                    vx, vy, om, ground_inertia[k, 0], ground_inertia[k, 1], limits[k], period, static_speed,
+                    static_spin, passes,
+                )  # fmt: skip
+            else:
+                dvx, dvy, dom = _ground_friction(
+                    vx, vy, om, ground_inertia[k, 0], ground_inertia[k, 1], limits[k], period, static_speed,
+                    static_spin,
+                )  # fmt: skip
             f = ground_inertia[k, 0] * scale / decay
             velocity[w, k, 0], velocity[w, k, 1] = dvx * f, dvy * f
             spin[w, k] = dom * ground_inertia[k, 1] * scale / decay
+            if friction.shape[0] > 0:
+                friction[w, k, 0], friction[w, k, 1] = velocity[w, k, 0], velocity[w, k, 1]
+                friction[w, k, 2] = spin[w, k]
 
 
 @njit(cache=True)
-def _as_velocities(robots, resources, done, decay, scale, ground_inertia, velocity, spin, also_force):
+def _as_velocities(
+    robots, resources, done, decay, scale, ground_inertia, velocity, spin, also_force, friction, spin_cap
+):  # fmt: skip
     """SimConfig.kick_before_solve: each row's force and torque (what the drive and friction make) turned
     into the velocity they leave the body with, damping included, written before the step (so that its
-    contacts see it, as Box2D's do), and the force that keeps pymunk's own damping from taking it again."""
+    contacts see it, as Box2D's do), and the force that keeps pymunk's own damping from taking it again.
+    With ``friction`` (W, rows, 3; SimConfig.bounce_before_friction) that part stays a force: the
+    contacts' restitution does not see it; a spin written above ``spin_cap`` is written as the cap and
+    its friction torque made what leaves the spin the capped total (JBox2D caps the rotation its solve
+    leaves, the friction's included)."""
     n_robots = robots.shape[1]
     keep = (1.0 - decay) * scale / decay  # the force per kg and m/s that offsets one step's damping
     for w in range(robots.shape[0]):
@@ -273,14 +332,21 @@ def _as_velocities(robots, resources, done, decay, scale, ground_inertia, veloci
         for k in range(velocity.shape[1]):
             body = robots[w, k] if k < n_robots else resources[w, k - n_robots]
             m, inertia = ground_inertia[k, 0], ground_inertia[k, 1]
-            tx = decay * (body[3] + velocity[w, k, 0] / (m * scale))
-            ty = decay * (body[4] + velocity[w, k, 1] / (m * scale))
-            tw = decay * (body[5] + spin[w, k] / (inertia * scale))
+            fx = fy = fw = 0.0
+            if friction.shape[0] > 0:
+                fx, fy, fw = friction[w, k, 0], friction[w, k, 1], friction[w, k, 2]
+            tx = decay * (body[3] + (velocity[w, k, 0] - fx) / (m * scale))
+            ty = decay * (body[4] + (velocity[w, k, 1] - fy) / (m * scale))
+            tw = decay * (body[5] + (spin[w, k] - fw) / (inertia * scale))
+            if fw != 0.0 and abs(tw) > spin_cap:
+                total = decay * (body[5] + spin[w, k] / (inertia * scale))
+                tw = spin_cap if tw > 0.0 else -spin_cap
+                fw = (min(max(total, -spin_cap), spin_cap) - tw) * inertia * scale / decay
             velocity[w, k, 0], velocity[w, k, 1], spin[w, k] = tx, ty, tw
             also_force[w, k, 0], also_force[w, k, 1], also_force[w, k, 2] = (
-                m * tx * keep,
-                m * ty * keep,
-                inertia * tw * keep,
+                m * tx * keep + fx,
+                m * ty * keep + fy,
+                inertia * tw * keep + fw,
             )
 
 
@@ -336,6 +402,9 @@ def drive_step(
     scale,  # decay / physics dt: a velocity change -> the force per kg that makes it
     as_velocity,  # SimConfig.kick_before_solve: velocity / spin become every row's velocities ...
     also_force,  # (W, R + M, 3) out: ... and this their force and torque against pymunk's damping
+    friction=None,  # (W, R + M, 3) work, or (0, 0, 3): SimConfig.bounce_before_friction
+    passes=0,  # SimConfig.friction_per_iteration: the friction joint's passes (0: one whole-step test)
+    spin_cap=math.inf,  # the cap on each body's spin, rad/s (SimConfig.max_rotation)
 ):
     """A control step's drive phase for every live world: the heuristic's wheel commands, the update
     order, the drive law and the ground-friction decision for the next physics step."""
@@ -365,7 +434,7 @@ def drive_step(
         if before_solve:
             _friction_forces(
                 robots, resources, new_velocity, new_spin, done, decay, period, static_speed, static_spin,
-                limits, ground_inertia, scale, velocity, spin,
+                limits, ground_inertia, scale, velocity, spin, friction, passes,
             )  # fmt: skip
         for w in range(n_worlds):
             for r in range(n_robots):
@@ -373,7 +442,10 @@ def drive_step(
                 velocity[w, r, 1] = new_velocity[w, r, 1] * force_scale
                 spin[w, r] = new_spin[w, r] * torque_scale
         if as_velocity:
-            _as_velocities(robots, resources, done, decay, scale, ground_inertia, velocity, spin, also_force)
+            _as_velocities(
+                robots, resources, done, decay, scale, ground_inertia, velocity, spin, also_force, friction,
+                spin_cap,
+            )  # fmt: skip
     if not switching:
         return
     # The force drive's robots come first, with their velocity after the drive's change (not the force

@@ -81,7 +81,7 @@ _NO_DRIVE, _NO_SPIN = np.zeros((0, 0, 2)), np.zeros((0, 0))
 _NO_FORCE = np.zeros((0, 0, 3))
 #: Byte offsets in Chipmunk's ``struct cpBody`` (chipmunk_structs.h: two function pointers, m, m_inv, i,
 #: i_inv, cog, then p, v, f, a, w, t and the transform a, b, c, d, tx, ty); checked below.
-_V, _F, _ANGLE, _SPIN, _TORQUE, _TRANSFORM = 80, 96, 112, 120, 128, 136
+_P, _V, _F, _ANGLE, _SPIN, _TORQUE, _TRANSFORM = 64, 80, 96, 112, 120, 128, 136
 #: ... and in ``struct cpConstraint`` (its class, space, a, b, next_a, next_b, then maxForce); checked below.
 _MAX_FORCE = 48
 #: Where a body's angle, position, velocity and spin lie in its record (pymunk.batch's packing).
@@ -144,6 +144,12 @@ def _probe(body, values):
 
 
 @njit(cache=True)
+def _load_position(body):
+    """A body's p and a (SimConfig.kick_keeps_positions writes them; the import-time check)."""
+    return _load(body, _P), _load(body, _P + 8), _load(body, _ANGLE)
+
+
+@njit(cache=True)
 def _rotation_error(body):
     """How far the cosine and sine of a body's angle in its transform are from numba's (0: the same)."""
     angle = _load(body, _ANGLE)
@@ -182,6 +188,8 @@ def _check_layouts() -> None:
         body.angle = float(angle)
         if _rotation_error(_address(body._body)) != 0.0:
             raise ImportError("Chipmunk's cos and sin differ from numba's; neatm.sim.native needs updating")
+    if _load_position(_address(body._body)) != (*body.position, body.angle):
+        raise ImportError("this pymunk lays out its cpBody differently; neatm.sim.native needs updating")
     joint = pymunk.PivotJoint(body, pymunk.Body(1.0, 1.0), (0, 0))
     joint.max_force = 11.5
     if _probe_joint(_address(joint._constraint), 12.25) != 11.5 or joint.max_force != 12.25:
@@ -262,7 +270,7 @@ class NativeWorlds:
         _advance(
             self.bodies, self.spaces, worlds, self.records, self.rotations, _NO_DRIVE, _NO_SPIN,
             0, 0, np.inf, False, 0, 0.0, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears,
-            self.friction_limits, self._clock, _NO_FORCE,
+            self.friction_limits, self._clock, _NO_FORCE, False,
         )  # fmt: skip
 
     def advance(
@@ -278,6 +286,7 @@ class NativeWorlds:
         changed: np.ndarray | None = None,
         kinetic: np.ndarray | None = None,
         also_force: np.ndarray | None = None,
+        keep_positions: bool = False,
     ) -> float:
         """One control step of ``worlds``: switch the ground friction, write the drive, take ``substeps``
         physics steps, read back.
@@ -291,7 +300,9 @@ class NativeWorlds:
         With ``changed``, ground-tied body k of world w first gets its kinetic (``kinetic[w, k]``) or
         static limits (``World.friction_limits``) wherever ``changed[w, k]``.
         With ``also_force`` (W, rows, 3), velocities (not ``force``) and each driven row also gets that
-        force and torque (SimConfig.kick_before_solve).
+        force and torque (SimConfig.kick_before_solve); with ``keep_positions`` each body so written is
+        first moved back by what the change of its velocity adds to the step's position update
+        (SimConfig.kick_keeps_positions).
         Returns the seconds spent in the physics steps themselves.
         """
         if changed is None:
@@ -300,7 +311,7 @@ class NativeWorlds:
             self.bodies, self.spaces, worlds, self.records, self.rotations, drive, spin, driven,
             drive.shape[1], spin_cap,
             force, substeps, dt, changed, kinetic, self.pivots, self.gears, self.friction_limits, self._clock,
-            _NO_FORCE if also_force is None else also_force,
+            _NO_FORCE if also_force is None else also_force, keep_positions,
         )  # fmt: skip
 
     def state(self, worlds: np.ndarray, out: np.ndarray, poses: np.ndarray | None = None) -> int:
@@ -328,7 +339,7 @@ def _iterate(spaces, iterator, worlds, counts, data):
 @njit(cache=True)
 def _advance(
     bodies, spaces, worlds, records, rotations, drive, spin, driven, n_driven, spin_cap, force, substeps, dt,
-    changed, kinetic, pivots, gears, limits, clock, also_force,
+    changed, kinetic, pivots, gears, limits, clock, also_force, keep_positions,
 ):  # fmt: skip
     physics = 0.0
     rows = bodies.shape[1]
@@ -352,6 +363,11 @@ def _advance(
                     om = spin_cap
                 elif om < -spin_cap:
                     om = -spin_cap
+                if keep_positions:  # Chipmunk moves a body before it solves: with the velocity it had
+                    body, record = bodies[w, b], records[w, b]
+                    _store(body, _P, _load(body, _P) - (vx - record[_VEL]) * dt)
+                    _store(body, _P + 8, _load(body, _P + 8) - (vy - record[_VEL + 1]) * dt)
+                    _store(body, _ANGLE, _load(body, _ANGLE) - (om - record[_VEL + 2]) * dt)
                 _store(bodies[w, b], _SPIN, om)
                 if also_force.shape[0] > 0:
                     _store(bodies[w, b], _F, also_force[w, b - driven, 0])

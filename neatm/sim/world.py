@@ -146,6 +146,7 @@ class WorldBatch:
         self._velocity = np.zeros((n_worlds, driven, 2))
         self._spin = np.zeros((n_worlds, driven))
         self._also_force = np.zeros((n_worlds, driven, 3) if sim.kick_before_solve else (0, 0, 3))
+        self._friction_force = np.zeros((n_worlds, driven, 3) if sim.bounce_before_friction else (0, 0, 3))
         self._new_velocity = np.zeros((n_worlds, n_robots, 2))
         self._new_spin = np.zeros((n_worlds, n_robots))
         # Update order: how often each robot acts before the next physics step, and whether it acted
@@ -218,13 +219,15 @@ class WorldBatch:
             self._ground_velocity, self._kinetic, self._changed, self._bounce_e,
             np.array(sim.resource_masses())[sizes], self.holders, self._bounce, sim.friction_before_solve,
             limits, self.worlds[0].ground_inertia, self._decay / self._physics_dt, sim.kick_before_solve,
-            self._also_force,
+            self._also_force, self._friction_force,
+            sim.solver_iterations if sim.friction_per_iteration else 0, self._spin_cap,
         )  # fmt: skip
         self._advance_args = (
             self._velocity, self._spin, self._driven_row, not kinematic and not sim.kick_before_solve,
             self._spin_cap, sim.substeps, self._physics_dt,
             *((self._changed, self._kinetic) if self._switching else ()),
-            *((None, None, self._also_force) if sim.kick_before_solve else ()),  # (never switching then)
+            # (never switching with kick_before_solve)
+            *((None, None, self._also_force, sim.kick_keeps_positions) if sim.kick_before_solve else ()),
         )  # fmt: skip
         self._kept_poses = self._contacts if sim.stale_contacts else None
         self._tally_args = (

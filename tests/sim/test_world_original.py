@@ -6,6 +6,7 @@ checked against them. The facts sheet's emulated drive figures have no shuffled 
 checked with ``shuffled_order=False``.
 """
 
+import json
 import math
 
 import numpy as np
@@ -13,6 +14,7 @@ import pytest
 
 from neatm.sim import COLLECTED, KHEPERA, WorldBatch, task_for
 from neatm.sim.calibration import (
+    ORIGINAL_DATA,
     behaviour_records,
     carrier_delivery,
     matches,
@@ -353,12 +355,20 @@ def test_the_skin_made_pickups_too_eager():
     assert max(steps) < 120
 
 
-#: The two solver-order switches (off in world=original; measured trade-offs in the README).
+#: The solver-order switches (off in world=original; measured trade-offs in the README).
 BEFORE = {"friction_before_solve": True}
 KICK = {"friction_before_solve": True, "kick_before_solve": True, "weld_bounce": False}
+#: JBox2D's order as far as pymunk follows it: the kick seen by restitution, bodies moved with the
+#: solved velocity, the friction not seen by restitution and run as the joint's own passes.
+JBOX2D = {
+    "friction_before_solve": True, "kick_before_solve": True, "kick_keeps_positions": True,
+    "bounce_before_friction": True, "friction_per_iteration": True,
+}  # fmt: skip
+ORDERS = [BEFORE, KICK, JBOX2D]
+ORDER_IDS = ["friction_before_solve", "kick_before_solve", "jbox2d_order"]
 
 
-@pytest.mark.parametrize("switches", [BEFORE, KICK], ids=["friction_before_solve", "kick_before_solve"])
+@pytest.mark.parametrize("switches", ORDERS, ids=ORDER_IDS)
 def test_solver_order_switches_keep_the_fixed_drive_figures(switches):
     fixed = world_config("original", shuffled_order=False, **switches)
     for heading, figure in ((math.pi, 0.637), (0.0, 0.256), (math.pi / 4, 0.363)):
@@ -375,20 +385,63 @@ def test_kick_before_solve_turns_exactly_as_the_original_in_fixed_order():
     assert got == pytest.approx([0.672, 3.965, 15.396], abs=0.002)
 
 
-def test_friction_before_solve_squares_a_robot_at_a_wall():
+@pytest.mark.parametrize("switches", [BEFORE, JBOX2D], ids=["friction_before_solve", "jbox2d_order"])
+def test_friction_before_solve_squares_a_robot_at_a_wall(switches):
     # the impact's contact friction spins the robot and, with the ground friction before the solve,
-    # the spin survives the step as in JBox2D (the original: 0.000 rad off square, 0.07 m moved)
-    sim = world_config("original", **BEFORE)
+    # the spin survives the step as in JBox2D (the original: 0.000 rad off square, 0.07 m moved; the
+    # kick alone, written as the velocity the body then moves with, loses it: 0.192 rad, 7.3 m)
+    sim = world_config("original", **switches)
     off, moved = zip(*(wall_squaring(sim, seed=k) for k in range(5)), strict=True)
     assert max(off) < 0.01 and np.mean(moved) < 0.3
 
 
-@pytest.mark.parametrize("switches", [BEFORE, KICK], ids=["friction_before_solve", "kick_before_solve"])
+@pytest.mark.parametrize("switches", ORDERS, ids=ORDER_IDS)
 def test_solver_order_switches_let_an_east_facing_carrier_deliver(switches):
-    # world=original's carrier facing east never delivers; with either switch it does, slower than the
-    # original's (median step 1177 / 670 against 391)
+    # world=original's carrier facing east never delivers; with each switch it does, slower than the
+    # original's (median step 1177 / 670 / 1246 against 391)
     sim = world_config("original", **switches)
     assert all(carrier_delivery(sim, "east", seed=k) > 0 for k in range(3))
+
+
+def test_jbox2d_order_delivers_west_and_at_the_wall_as_often_as_the_original():
+    # the original: 10 of 10 facing west (median step 397) and facing east at the east wall (431);
+    # JBOX2D 10 of 10 each (median 796 / 1370), world=original 0 of 10
+    sim = world_config("original", **JBOX2D)
+    for facing in ("west", "east-wall"):
+        assert all(carrier_delivery(sim, facing, seed=k) > 0 for k in range(3)), facing
+
+
+#: benchmarks/original/harness/PushTrace.java's traces (the command is stored with them).
+ORIGINAL_PUSHTRACE = json.loads(ORIGINAL_DATA.with_name("original_pushtrace.json").read_text())
+
+
+def _push_trace(sim, steps=30):
+    side = sim.resource_sides()[1]
+    batch = scene([[10.0, 12.0 - side / 2 - 0.152, math.pi / 2]], [[10.0, 12.0, 0.0]], sizes=(1,), sim=sim)
+    out = []
+    for _ in range(steps):
+        drive(batch, (1.0, 1.0), 1)
+        out.append((float(batch.resources[0, 0, 4]), float(batch.robots[0, 0, 4])))
+    return out
+
+
+def test_jbox2d_order_pushes_a_medium_box_step_by_step_as_the_original_in_fixed_order():
+    # PushTrace (fixed order): each impact leaves box and robot separating at exactly the robot's
+    # kicked approach (0.270 and -0.554 m/s), kinetic friction slows the box by 0.1 m/s a step and
+    # the friction joint's passes stop it once it falls below 0.1 m/s: a 3-step cycle. JBox2D's 1 cm
+    # polygon skin makes the first contact one step before pymunk's, so the cycles are compared a step
+    # apart. world=original (robot -0.38 m/s after an impact, the box never stopped) misses by 0.1.
+    theirs = [(r["box_vy"], r["robot_vy"]) for r in ORIGINAL_PUSHTRACE["fixed"]]
+    mine = _push_trace(world_config("original", shuffled_order=False, guidance=False, **JBOX2D))
+    assert np.allclose(mine[4:30], theirs[3:29], atol=0.01)
+
+
+@pytest.mark.xfail(strict=True, reason="shuffled pushes stay 25-35 % slow with the JBox2D order: 0.208 vs "
+                   "0.305 m/s for one robot and a medium box (the fixed order's cycle matches)")
+def test_jbox2d_order_pushes_a_medium_box_as_fast_as_the_original_in_shuffled_order():
+    label = "medium, 1 robot(s) pushing, pickup off (m/s)"
+    mine = float(np.mean(measure_original(label, world_config("original", **JBOX2D))))
+    assert matches("m/s", mine, original_row(label)["shuffled"]["mean"])
 
 
 def test_kick_before_solve_carries_as_the_original_without_weld_bounce():
