@@ -39,6 +39,30 @@ _SLACK = 1e-9
 _RESPONSE_CODE = {Response.linear: 0.0, Response.span: 1.0, Response.gamma: 2.0}
 
 
+#: JBox2D's sine table in the original's fork (Settings: SINCOS_LUT_ENABLED true, SINCOS_LUT_LERP false,
+#: SINCOS_LUT_PRECISION 1.1e-4f, SINCOS_LUT_LENGTH ceil(2 pi / 1.1e-4) = 57120; read from its bytecode and
+#: measured, benchmarks/original/harness/LutProbe.java).
+_LUT_STEP = np.float32(1.1e-4)
+_LUT = np.sin((np.arange(57120, dtype=np.float32) * _LUT_STEP).astype(np.float64)).astype(np.float32)
+
+
+def jbox2d_sincos(angle) -> tuple[np.ndarray, np.ndarray]:
+    """(cos, sin) of ``angle`` (float32) as the original's JBox2D computes every rotation (Rot.set, so
+    each body's transform): MathUtils.sin rounds the angle, taken modulo the float 2 pi and made
+    non-negative, to the nearest table entry (no interpolation; the table's 57120 steps overrun 2 pi, so
+    a negative angle lands about 2.5e-5 rad off its positive twin), and cos(x) is sin(pi/2 - x). A
+    building block for the ultrasonic-along-walls figures (issue 19); no sensor uses it yet."""
+
+    def lut_sin(x):
+        x = np.fmod(x, np.float32(6.2831855))
+        x = np.where(x < 0, x + np.float32(6.2831855), x).astype(np.float32)
+        index = np.floor(x / _LUT_STEP + np.float32(0.5)).astype(np.int64) % len(_LUT)
+        return _LUT[index]
+
+    a = np.asarray(angle, dtype=np.float32)
+    return lut_sin(np.float32(1.5707964) - a), lut_sin(a)
+
+
 @njit(cache=True)
 def gamma_curve(d):
     """The original's IR reading at distance ``d`` metres: 0 at contact, 1.0 at 3 mm, ~0 beyond 15 mm."""

@@ -28,6 +28,7 @@ from neatm.sim.calibration import (
 )
 from neatm.sim.pickup import BOTTOM, LEFT, TOP, pickups
 from neatm.sim.presets import world_config
+from neatm.sim.sensors import jbox2d_sincos
 
 from ._sim_scenes import FAR, carry, drive, scene, spin_rate, top_speed
 
@@ -451,3 +452,14 @@ def test_kick_before_solve_carries_as_the_original_without_weld_bounce():
         label = f"{('small', 'medium', 'large')[size]}, {n} joined robot(s), at weld pose, steps 0-30 (m/s)"
         mine = float(np.mean(measure_original(label, sim)))
         assert matches("m/s", mine, original_row(label)["shuffled"]["mean"]), (label, mine)
+
+
+def test_jbox2d_sincos_is_the_original_fork_s_lookup_table():
+    # LutProbe.java: MathUtils.cos / sin and Rot.set's c / s for 100 angles (36 within 1e-3 rad of the
+    # axes), all float32-exact; float64 cos / sin differ from them by up to 5.3e-5
+    data = json.loads(ORIGINAL_DATA.with_name("original_lut.json").read_text())
+    assert data["settings"].startswith("settings lut true lerp false")
+    rows = np.array(data["rows"], dtype=np.float32)
+    c, s = jbox2d_sincos(rows[:, 0])
+    assert np.array_equal(c, rows[:, 1]) and np.array_equal(s, rows[:, 2])
+    assert np.array_equal(rows[:, 1], rows[:, 3]) and np.array_equal(rows[:, 2], rows[:, 4])
