@@ -19,7 +19,7 @@ sim:
   robot_spin_friction_kinetic: 0.5886  # 0.06 g
   static_speed: 0.1
   static_spin: 0.1
-  static_friction_scale: 0.3333333333333333  # pymunk emulation of JBox2D's per-iteration static test
+  static_friction_scale: 0.3333333333333333  # pymunk's static limit (measured: the original's hardly matters)
   robot_friction: 0.7
   resource_friction: 0.3
   wall_friction: 0.8
@@ -43,7 +43,7 @@ sim:
   # --- pickup heuristic [(b)]: the field inside the body, no alignment, pushingBots slots on one
   # sticky side, a weld, the quadrant rule toward compass -pi/2
   pickup_in_front: false
-  pickup_skin: 0.02
+  pickup_skin: 0.005  # measured: the original binds later than its 2 cm of polygon skins suggest (README)
   pickup_alignment: 0.7853981633974483  # pi/4: any heading
   small_slots: 1
   medium_slots: 2
@@ -51,6 +51,7 @@ sim:
   sticky_side: true
   anchor_reach: 0.375
   joint: weld
+  weld_bounce: true  # JBox2D leaves a welded pair separating (contacts solved after joints)
   pickup_max_force: null
   steering: quadrant
   # --- sensors [(c)]: the original's ranges, fields of view and response curves; triangular fields;

@@ -128,6 +128,48 @@ class SimConfig:
     #: about 0.4 m/s, a medium one needs two, three make a large one creep; see tests/sim). 1: exact
     #: Coulomb static friction (neatm, where static and kinetic are equal anyway).
     static_friction_scale: float = 1.0
+    #: Where ground friction acts. False (neatm, world=report): pymunk joints in the solver (a pivot and a
+    #: gear per body, limits switched between control steps); Chipmunk solves them after the contacts in
+    #: every iteration, so they have the last word on each step's velocities. True: as the original's
+    #: TopDownFrictionJoint, applied once to each body's velocity after the drive and before the solver
+    #: (force drive only): static (the body stopped) while its velocity is below ``static_speed`` and
+    #: ``static_spin`` and the force that would stop it within the step is below the static limit, else
+    #: the kinetic limits (``static_friction_scale`` is not used). The contacts and joints then have the
+    #: last word, as in JBox2D, which solves the friction joints before the contacts in each iteration:
+    #: an impact's friction spin survives the step and welded pairs keep what the contact leaves them.
+    #: Measured in the original, one velocity iteration gives the same figures as its 6
+    #: (benchmarks/original/README.md), so one application stands for them.
+    friction_before_solve: bool = False
+    #: When the force drive's change reaches the solver. False: as a force (pymunk adds it to the velocity
+    #: after computing its contacts' restitution from the velocities before it). True: as the velocity it
+    #: leaves the robot with (written before the step; needs ``friction_before_solve``), so a contact's
+    #: bounce sees this step's kick, as Box2D's does (it computes restitution after integrating forces):
+    #: a robot pressed against a box bounces it off at restitution x its kick every step.
+    kick_before_solve: bool = False
+    #: With ``kick_before_solve``: where a kicked body moves in its step. False: pymunk moves each body
+    #: (before it detects contacts and solves) with the velocity written, the kick included, so a robot
+    #: pressed on a box sinks up to 10 cm into it. True: each body written is first moved back by what
+    #: its velocity's change adds to that move, so it moves with the velocity the last solve left it, as
+    #: Box2D's bodies do (it moves them after its solve); only the contacts and their restitution see
+    #: the kick. neatm, world=report: False (unused).
+    kick_keeps_positions: bool = False
+    #: With ``friction_before_solve``: how the friction is found. False: one test over the whole step
+    #: (static while the force that stops the body within the step is below the static limit, else the
+    #: kinetic limit for the step). True: the original's TopDownFrictionJoint as JBox2D runs it, in
+    #: ``solver_iterations`` passes of dt / solver_iterations (the joint's dt), each testing the static
+    #: limit against the force that stops the body within the pass, kinetic at most its limit per pass,
+    #: and static again from the pass that leaves the body below ``static_speed`` and ``static_spin``, so
+    #: the passes left stop it (its bytecode, JBox2D fork 2.3.1-SNAPSHOT; PushTrace: a box slowing from
+    #: 0.17 m/s is stopped within the step). neatm, world=report: False (unused).
+    friction_per_iteration: bool = False
+    #: With ``kick_before_solve``: whether the contacts' restitution sees the ground friction's change.
+    #: False: it goes in with the drive's, as velocity. True: only the drive's kick does; the friction's
+    #: goes in as a force, which Chipmunk adds after it has set its contacts' bounce and before it solves,
+    #: as JBox2D sets each contact's restitution target from the velocities after the forces and before
+    #: its iterations, where the friction joints act (measured in the original, PushTrace: a robot
+    #: kicked to 0.707 m/s into a medium box leaves it separating at exactly 0.707 m/s, box 0.226, robot
+    #: -0.481, though both bodies' friction acted). neatm, world=report: False (unused).
+    bounce_before_friction: bool = False
 
     #: Contact friction of each material; a pair's coefficient is sqrt(a b) (Box2D's rule). Report: silent.
     #: neatm: 0.5 for every pair. Original: robot 0.7, resource 0.3, wall 0.8 (facts sheet (a)).
@@ -289,7 +331,14 @@ class SimConfig:
     #: 3 cm (field corners) to 9 cm (front; facts sheet (b), Pickup field).
     pickup_in_front: bool = True
     #: Tolerance of the overlap test, m: JBox2D's polygon skins (0.01 m on the field and on the resource)
-    #: make the original's field touch a resource 0.02 m away. neatm and the report: 0 (exact).
+    #: make the original's field touch a resource 0.02 m away (the facts sheet's reading). neatm and the
+    #: report: 0 (exact). world=original: 0.005, measured: with 0.02 a robot driving into a box face is
+    #: bound at its first impacts (39 of 40 probes, steps 8-114), where the original bounces off for up to
+    #: 200 steps first (32 of 40, median step 162-167), and a wandering team picks up 11.7 / 11.9 times
+    #: per exp2 / exp3 episode against 7.2 / 8.7; with 0.005, 31 of 40 (median 146 west, 145.5 north)
+    #: and 7.5 / 7.6 (0: 29 of 40, 5.3 / 5.9). pymunk's positions after a step still hold the impact's
+    #: overlap, which JBox2D's position iterations have partly removed when its sensor's contacts are
+    #: next updated.
     pickup_skin: float = 0.0
     #: "Properly aligned" (4.1.5) is not defined: the heading must be within this angle of a face normal.
     #: pi/4 means any heading: the original has no alignment condition (facts sheet (b)).
@@ -311,6 +360,18 @@ class SimConfig:
     #: face with its front point (r + 0.01 m) at its slot (the face's middle without slots) and welded
     #: there; the pair still collides (facts sheet (b), Joint).
     joint: Joint = Joint.tow_bar
+    #: The weld as JBox2D's solver leaves it. JBox2D solves joints before contacts in each velocity
+    #: iteration, and a welded robot's rim, 1 cm off the face, touches it through Box2D's 1 cm polygon
+    #: skin; so the contact has the last word: each step the pair leaves the solver separating along the
+    #: robot's heading at restitution (1.0 for robot on resource) x the robot's approach on the face as
+    #: the step starts (measured: 0.176 m/s for a small resource; benchmarks/original/README.md), the
+    #: position solver keeps the weld's distance, and the robot's next readings (the torque ramp, the
+    #: forward-damping impulse, 80 % of its momentum) see it that much slower than the resource. pymunk
+    #: (contacts first, then joints; no skin) leaves the pair moving together. True (world=original): a
+    #: welded robot's drive reads its velocity less its share of that separation (the pair's mass but its
+    #: own over the pair's), so less of the pair's momentum is damped away (force drive and weld only).
+    #: False (neatm, world=report): the pymunk pair's common velocity.
+    weld_bounce: bool = False
     #: Strength of the pickup joint, N; None: unbreakable (the original's weld). neatm's tow bar: 200 N,
     #: far above what 20 robots can pull apart.
     pickup_max_force: Optional[float] = 200.0  # noqa: UP045
@@ -382,6 +443,16 @@ class SimConfig:
         check_number("ramp_start", self.ramp_start, low=0.0, high=self.max_speed)
         for name in ("small_slots", "medium_slots", "large_slots"):
             check_number(name, getattr(self, name), low=0, integer=True)
+        if self.kick_before_solve and not self.friction_before_solve:
+            raise ValueError("kick_before_solve needs friction_before_solve")
+        if self.friction_per_iteration and not self.friction_before_solve:
+            raise ValueError("friction_per_iteration needs friction_before_solve")
+        if self.bounce_before_friction and not self.kick_before_solve:
+            raise ValueError("bounce_before_friction needs kick_before_solve")
+        if self.kick_keeps_positions and not self.kick_before_solve:
+            raise ValueError("kick_keeps_positions needs kick_before_solve")
+        if self.friction_before_solve and self.drive is not Drive.force:
+            raise ValueError("friction_before_solve needs the force drive (drive: force)")
         if self.sticky_side and 0 in self.slots():
             raise ValueError("sticky_side needs slots: small_slots, medium_slots and large_slots >= 1")
         if self.pickup_max_force is not None:

@@ -119,16 +119,36 @@ def force_drive(
     period,  # the time the wheels' force acts, s
     change,  # out (W, R, 2): the robots' velocity change before the solver
     spin_change,  # out (W, R)
+    bounce_e,  # SimConfig.weld_bounce: the welded pair's restitution (0: off)
+    attached,  # (W, R) resource index or -1
+    masses,  # (M,) the resources' masses
+    holders,  # (W, M) robots holding each resource
+    bounce,  # (W, R) in/out: how fast each welded robot left the last step separating from its face
 ):
     """Each act adds the two wheels' forces (held for ``period``) and applies the damping impulse and
     spin cut at once, as the original's robot step does: the change they make to the velocity that the
-    next physics step's solver starts from (before damping)."""
+    next physics step's solver starts from (before damping).
+
+    With ``bounce_e`` a welded robot's own readings (ramp, damping) see it ``bounce`` slower along its
+    heading than its resource, by its share of the pair's mass, as JBox2D's solver leaves the pair
+    (SimConfig.weld_bounce); the change applied to the pair in pymunk is the same impulse."""
     for w in range(robots.shape[0]):
         if done[w]:
             continue
         for r in range(robots.shape[1]):
             ux, uy = rotations[w, r, 0], rotations[w, r, 1]
             vx, vy, om = robots[w, r, 3], robots[w, r, 4], robots[w, r, 5]
+            lag = 0.0
+            if bounce_e > 0.0:
+                m = attached[w, r]
+                if m < 0:
+                    bounce[w, r] = 0.0
+                else:
+                    pair = masses[m] + holders[w, m] * mass
+                    lag = (pair - mass) / pair * bounce[w, r]
+                    vx -= lag * ux
+                    vy -= lag * uy
+            vx0, vy0 = vx, vy
             left, right = wheels[w, r, 0], wheels[w, r, 1]
             f_left = f_right = 0.0
             for _ in range(acts[w, r]):
@@ -141,9 +161,45 @@ def force_drive(
                 vy += j * uy / mass
                 om -= spin_cut * om
             kick = period * (f_left + f_right) / mass
-            change[w, r, 0] = vx + kick * ux - robots[w, r, 3]
-            change[w, r, 1] = vy + kick * uy - robots[w, r, 4]
+            if lag == 0.0:  # (the same numbers as before weld_bounce when it is off)
+                change[w, r, 0] = vx + kick * ux - robots[w, r, 3]
+                change[w, r, 1] = vy + kick * uy - robots[w, r, 4]
+            else:
+                change[w, r, 0] = vx - vx0 + kick * ux
+                change[w, r, 1] = vy - vy0 + kick * uy
+            if bounce_e > 0.0 and attached[w, r] >= 0:
+                # the robot's approach on its face as the solver starts: its change minus the lead the
+                # resource kept; the contact sends it back at restitution x that (none if it recedes)
+                approach = (vx - vx0 + kick * ux) * ux + (vy - vy0 + kick * uy) * uy - bounce[w, r]
+                bounce[w, r] = bounce_e * approach if approach > 0.0 else 0.0
             spin_change[w, r] = om + period * half_axle * (f_right - f_left) / inertia - robots[w, r, 5]
+
+
+@njit(cache=True, inline="always")
+def _ground_friction(vx, vy, om, mass, inertia, limits, dt, static_speed, static_spin):
+    """The change the original's ground friction makes to a body's velocity (after the drive and the
+    damping) over one solve of ``dt``; ``limits`` (static, kinetic) x (force, torque)."""
+    static = vx * vx + vy * vy < static_speed * static_speed and abs(om) < static_spin
+    speed = math.sqrt(vx * vx + vy * vy)
+    dvx = dvy = dom = 0.0
+    # linear: static holds (stops the body) while the force that stops it is within the static limit
+    if static and mass * speed / dt > limits[0, 0]:
+        static = False
+    if static:
+        dvx, dvy = -vx, -vy
+    elif speed > 0.0:
+        cut = min(speed, limits[1, 0] * dt / mass) / speed
+        dvx, dvy = -vx * cut, -vy * cut
+        left = speed - cut * speed
+        static = left * left < static_speed * static_speed and abs(om) < static_spin  # slowed to rest
+    # angular, in the state the linear part left
+    if static and inertia * abs(om) / dt > limits[0, 1]:
+        static = False
+    if static:
+        dom = -om
+    elif om != 0.0:
+        dom = -min(abs(om), limits[1, 1] * dt / inertia) * (1.0 if om > 0.0 else -1.0)
+    return dvx, dvy, dom
 
 
 @njit(cache=True)
@@ -167,6 +223,131 @@ def ground_states(
             if moving != kinetic[w, k]:
                 kinetic[w, k] = moving
                 changed[w, k] = True
+
+
+@njit(cache=True, inline="always")
+def _friction_passes(vx, vy, om, mass, inertia, limits, dt, static_speed, static_spin, passes):
+    """SimConfig.friction_per_iteration: the change JBox2D's TopDownFrictionJoint makes to a body's velocity
+    in ``passes`` velocity iterations of dt / passes, contacts aside: static (stopped, while the force that
+    stops it within a pass is below the static limit) if it starts below both thresholds, else kinetic
+    (at most the kinetic limit per pass), and static again from the pass that leaves it below them."""
+    h = dt / passes
+    x, y, w = vx, vy, om
+    static = x * x + y * y < static_speed * static_speed and abs(w) < static_spin
+    for _ in range(passes):
+        fx, fy = mass * x / h, mass * y / h
+        f = math.sqrt(fx * fx + fy * fy)
+        if static and f > limits[0, 0]:
+            static = False
+        if not static and f > limits[1, 0]:
+            fx, fy = fx * limits[1, 0] / f, fy * limits[1, 0] / f
+        x -= fx * h / mass
+        y -= fy * h / mass
+        if not static and x * x + y * y < static_speed * static_speed and abs(w) < static_spin:
+            static = True
+        t = inertia * w / h
+        if static and abs(t) > limits[0, 1]:
+            static = False
+        if not static:
+            t = min(max(t, -limits[1, 1]), limits[1, 1])
+        w -= t * h / inertia
+        if not static and x * x + y * y < static_speed * static_speed and abs(w) < static_spin:
+            static = True
+    return x - vx, y - vy, w - om
+
+
+@njit(cache=True)
+def _friction_forces(
+    robots, resources, change, spin_change, done, decay, period, static_speed, static_spin, limits,
+    ground_inertia, scale, velocity, spin, friction, passes,
+):  # fmt: skip
+    """SimConfig.friction_before_solve: each robot's drive change gains its ground friction's, found on the
+    velocity the drive and the damping leave it; each resource's friction goes into its force row of
+    ``velocity`` / ``spin`` (after the robots'), as the force that makes the change. With ``friction``
+    (W, R + M, 3), each row's friction force and torque are also written there
+    (SimConfig.bounce_before_friction); with ``passes`` > 0 the friction is the joint's own passes
+    (SimConfig.friction_per_iteration)."""
+    n_robots = robots.shape[1]
+    for w in range(robots.shape[0]):
+        if done[w]:
+            continue
+        for r in range(n_robots):
+            vx = (robots[w, r, 3] + change[w, r, 0]) * decay
+            vy = (robots[w, r, 4] + change[w, r, 1]) * decay
+            om = (robots[w, r, 5] + spin_change[w, r]) * decay
+            if passes > 0:
+                dvx, dvy, dom = _friction_passes(
+                    vx, vy, om, ground_inertia[r, 0], ground_inertia[r, 1], limits[r], period, static_speed,
+                    static_spin, passes,
+                )  # fmt: skip
+            else:
+                dvx, dvy, dom = _ground_friction(
+                    vx, vy, om, ground_inertia[r, 0], ground_inertia[r, 1], limits[r], period, static_speed,
+                    static_spin,
+                )  # fmt: skip
+            change[w, r, 0] += dvx / decay
+            change[w, r, 1] += dvy / decay
+            spin_change[w, r] += dom / decay
+            if friction.shape[0] > 0:
+                f = ground_inertia[r, 0] * scale / decay
+                friction[w, r, 0], friction[w, r, 1] = dvx * f, dvy * f
+                friction[w, r, 2] = dom * ground_inertia[r, 1] * scale / decay
+        for m in range(resources.shape[1]):
+            k = n_robots + m
+            vx, vy, om = resources[w, m, 3] * decay, resources[w, m, 4] * decay, resources[w, m, 5] * decay
+            if passes > 0:
+                dvx, dvy, dom = _friction_passes(
+                    vx, vy, om, ground_inertia[k, 0], ground_inertia[k, 1], limits[k], period, static_speed,
+                    static_spin, passes,
+                )  # fmt: skip
+            else:
+                dvx, dvy, dom = _ground_friction(
+                    vx, vy, om, ground_inertia[k, 0], ground_inertia[k, 1], limits[k], period, static_speed,
+                    static_spin,
+                )  # fmt: skip
+            f = ground_inertia[k, 0] * scale / decay
+            velocity[w, k, 0], velocity[w, k, 1] = dvx * f, dvy * f
+            spin[w, k] = dom * ground_inertia[k, 1] * scale / decay
+            if friction.shape[0] > 0:
+                friction[w, k, 0], friction[w, k, 1] = velocity[w, k, 0], velocity[w, k, 1]
+                friction[w, k, 2] = spin[w, k]
+
+
+@njit(cache=True)
+def _as_velocities(
+    robots, resources, done, decay, scale, ground_inertia, velocity, spin, also_force, friction, spin_cap
+):  # fmt: skip
+    """SimConfig.kick_before_solve: each row's force and torque (what the drive and friction make) turned
+    into the velocity they leave the body with, damping included, written before the step (so that its
+    contacts see it, as Box2D's do), and the force that keeps pymunk's own damping from taking it again.
+    With ``friction`` (W, rows, 3; SimConfig.bounce_before_friction) that part stays a force: the
+    contacts' restitution does not see it; a spin written above ``spin_cap`` is written as the cap and
+    its friction torque made what leaves the spin the capped total (JBox2D caps the rotation its solve
+    leaves, the friction's included)."""
+    n_robots = robots.shape[1]
+    keep = (1.0 - decay) * scale / decay  # the force per kg and m/s that offsets one step's damping
+    for w in range(robots.shape[0]):
+        if done[w]:
+            continue
+        for k in range(velocity.shape[1]):
+            body = robots[w, k] if k < n_robots else resources[w, k - n_robots]
+            m, inertia = ground_inertia[k, 0], ground_inertia[k, 1]
+            fx = fy = fw = 0.0
+            if friction.shape[0] > 0:
+                fx, fy, fw = friction[w, k, 0], friction[w, k, 1], friction[w, k, 2]
+            tx = decay * (body[3] + (velocity[w, k, 0] - fx) / (m * scale))
+            ty = decay * (body[4] + (velocity[w, k, 1] - fy) / (m * scale))
+            tw = decay * (body[5] + (spin[w, k] - fw) / (inertia * scale))
+            if fw != 0.0 and abs(tw) > spin_cap:
+                total = decay * (body[5] + spin[w, k] / (inertia * scale))
+                tw = spin_cap if tw > 0.0 else -spin_cap
+                fw = (min(max(total, -spin_cap), spin_cap) - tw) * inertia * scale / decay
+            velocity[w, k, 0], velocity[w, k, 1], spin[w, k] = tx, ty, tw
+            also_force[w, k, 0], also_force[w, k, 1], also_force[w, k, 2] = (
+                m * tx * keep + fx,
+                m * ty * keep + fy,
+                inertia * tw * keep + fw,
+            )
 
 
 @njit(cache=True)
@@ -211,6 +392,19 @@ def drive_step(
     ground,  # work (W, N, 3): the ground-tied bodies' velocities as the step starts (robots first, force)
     kinetic,  # (W, N) bool, in/out (ground_states)
     changed,  # out (W, N) bool
+    bounce_e,  # force drive: SimConfig.weld_bounce's restitution, 0 off
+    masses,  # (M,) the resources' masses
+    holders,  # (W, M) robots holding each resource
+    bounce,  # (W, R) in/out (force_drive)
+    before_solve,  # SimConfig.friction_before_solve: ground friction applied here, as forces
+    limits,  # (N, 2, 2) the ground-tied bodies' (static, kinetic) x (force, torque) limits
+    ground_inertia,  # (N, 2) their masses and moments of inertia
+    scale,  # decay / physics dt: a velocity change -> the force per kg that makes it
+    as_velocity,  # SimConfig.kick_before_solve: velocity / spin become every row's velocities ...
+    also_force,  # (W, R + M, 3) out: ... and this their force and torque against pymunk's damping
+    friction=None,  # (W, R + M, 3) work, or (0, 0, 3): SimConfig.bounce_before_friction
+    passes=0,  # SimConfig.friction_per_iteration: the friction joint's passes (0: one whole-step test)
+    spin_cap=math.inf,  # the cap on each body's spin, rad/s (SimConfig.max_rotation)
 ):
     """A control step's drive phase for every live world: the heuristic's wheel commands, the update
     order, the drive law and the ground-friction decision for the next physics step."""
@@ -234,13 +428,24 @@ def drive_step(
     else:
         force_drive(
             robots, rotations, wheels, acts, done, mass, inertia, full, half_axle, ramp_start, max_speed,
-            world_x, damping, cap, spin_cut, period, new_velocity, new_spin,
+            world_x, damping, cap, spin_cut, period, new_velocity, new_spin, bounce_e, attached, masses,
+            holders, bounce,
         )  # fmt: skip
+        if before_solve:
+            _friction_forces(
+                robots, resources, new_velocity, new_spin, done, decay, period, static_speed, static_spin,
+                limits, ground_inertia, scale, velocity, spin, friction, passes,
+            )  # fmt: skip
         for w in range(n_worlds):
             for r in range(n_robots):
                 velocity[w, r, 0] = new_velocity[w, r, 0] * force_scale
                 velocity[w, r, 1] = new_velocity[w, r, 1] * force_scale
                 spin[w, r] = new_spin[w, r] * torque_scale
+        if as_velocity:
+            _as_velocities(
+                robots, resources, done, decay, scale, ground_inertia, velocity, spin, also_force, friction,
+                spin_cap,
+            )  # fmt: skip
     if not switching:
         return
     # The force drive's robots come first, with their velocity after the drive's change (not the force

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from .config import Drive, SimConfig, Steering, TaskConfig
+from .config import Drive, Joint, SimConfig, Steering, TaskConfig
 from .drive import QUADRANT, TURN_TO_TARGET, drive_step
 from .episode import EpisodeResult
 from .morphology import Morphology
@@ -182,10 +182,14 @@ class WorldBatch:
         self._obs = np.zeros((n_worlds, n_robots, self.max_inputs), dtype=np.float32)
         self._commands = np.zeros((n_worlds, n_robots, 2))
         self._wheels = np.zeros((n_worlds, n_robots, 2))
-        self._velocity = np.zeros((n_worlds, n_robots, 2))
-        self._spin = np.zeros((n_worlds, n_robots))
-        self._new_velocity = np.zeros_like(self._velocity)
-        self._new_spin = np.zeros_like(self._spin)
+        # The drive's output rows: robots, then (friction_before_solve) the resources' friction forces.
+        driven = n_robots + n_res if sim.friction_before_solve else n_robots
+        self._velocity = np.zeros((n_worlds, driven, 2))
+        self._spin = np.zeros((n_worlds, driven))
+        self._also_force = np.zeros((n_worlds, driven, 3) if sim.kick_before_solve else (0, 0, 3))
+        self._friction_force = np.zeros((n_worlds, driven, 3) if sim.bounce_before_friction else (0, 0, 3))
+        self._new_velocity = np.zeros((n_worlds, n_robots, 2))
+        self._new_spin = np.zeros((n_worlds, n_robots))
         # Update order: how often each robot acts before the next physics step, and whether it acted
         # after the last one (SimConfig.shuffled_order).
         self._acts = np.ones((n_worlds, n_robots), dtype=np.int64)
@@ -194,7 +198,7 @@ class WorldBatch:
         self._pickup = np.full((n_worlds, n_robots, 3), -1, dtype=np.int64)
         # Ground friction that switches between static and kinetic limits (the original's joint).
         limits = self.worlds[0].friction_limits
-        self._switching = bool(np.any(limits[:, 0] != limits[:, 1]))
+        self._switching = bool(np.any(limits[:, 0] != limits[:, 1])) and not sim.friction_before_solve
         self._kinetic = np.zeros((n_worlds, len(limits)), dtype=bool)
         self._changed = np.zeros_like(self._kinetic)
         self._ground_velocity = np.zeros((n_worlds, len(limits), 3))
@@ -205,6 +209,11 @@ class WorldBatch:
         self._taken = np.zeros((n_worlds, n_res, max(1, max(sim.slots()))), dtype=bool)
 
         self.attached = np.full((n_worlds, n_robots), -1, dtype=np.int64)
+        # SimConfig.weld_bounce: the welded pair's restitution (Box2D's max rule), and each welded robot's
+        # separation from its face as the last step left it.
+        welds = sim.weld_bounce and sim.joint is Joint.weld and sim.drive is Drive.force
+        self._bounce_e = max(sim.robot_restitution, sim.resource_restitution) if welds else 0.0
+        self._bounce = np.zeros((n_worlds, n_robots))
         self.status = np.full((n_worlds, n_res), UNCOLLECTED, dtype=np.int8)
         self.collected_by = np.zeros((n_worlds, n_res), dtype=np.int64)
         self.steps = np.zeros(n_worlds, dtype=np.int64)
@@ -248,11 +257,18 @@ class WorldBatch:
             sim.ramp_world_x, sim.forward_damping, sim.forward_damping_cap, sim.spin_cut, self._force_scale,
             self._torque_scale, self._switching, self._decay, sim.static_speed, sim.static_spin,
             self._wheels, self._new_velocity, self._new_spin, self._velocity, self._spin,
-            self._ground_velocity, self._kinetic, self._changed,
+            self._ground_velocity, self._kinetic, self._changed, self._bounce_e,
+            np.array(sim.resource_masses())[sizes], self.holders, self._bounce, sim.friction_before_solve,
+            limits, self.worlds[0].ground_inertia, self._decay / self._physics_dt, sim.kick_before_solve,
+            self._also_force, self._friction_force,
+            sim.solver_iterations if sim.friction_per_iteration else 0, self._spin_cap,
         )  # fmt: skip
         self._advance_args = (
-            self._velocity, self._spin, self._driven_row, not kinematic, self._spin_cap, sim.substeps,
-            self._physics_dt, *((self._changed, self._kinetic) if self._switching else ()),
+            self._velocity, self._spin, self._driven_row, not kinematic and not sim.kick_before_solve,
+            self._spin_cap, sim.substeps, self._physics_dt,
+            *((self._changed, self._kinetic) if self._switching else ()),
+            # (never switching with kick_before_solve)
+            *((None, None, self._also_force, sim.kick_keeps_positions) if sim.kick_before_solve else ()),
         )  # fmt: skip
         self._kept_poses = self._contacts if sim.stale_contacts else None
         self._tally_args = (

@@ -1,17 +1,34 @@
-"""Calibration of world=original against the figures of the facts sheet.
+"""Calibration of world=original against the running original and the facts sheet.
 
-The facts sheet's figures are emulations of the original without MASON's shuffled update order, so each
-is checked with ``shuffled_order=False``; what the shuffled order (the preset's) changes is shown beside.
+The running original's figures (MASON's shuffled order and a fixed one) are data measured by its own
+harness (neatm/sim/data/original_calibration.json, benchmarks/original): each calibration figure is
+checked against them. The facts sheet's emulated drive figures have no shuffled order, so those are
+checked with ``shuffled_order=False``.
 """
 
+import json
 import math
 
 import numpy as np
 import pytest
 
 from neatm.sim import COLLECTED, KHEPERA, WorldBatch, task_for
+from neatm.sim.calibration import (
+    ORIGINAL_DATA,
+    behaviour_records,
+    carrier_delivery,
+    matches,
+    measure_original,
+    original_behaviours,
+    original_data,
+    original_figures,
+    original_row,
+    pickup_probe,
+    wall_squaring,
+)
 from neatm.sim.pickup import BOTTOM, LEFT, TOP, pickups
 from neatm.sim.presets import world_config
+from neatm.sim.sensors import jbox2d_sincos
 
 from ._sim_scenes import FAR, carry, drive, scene, spin_rate, top_speed
 
@@ -47,16 +64,69 @@ def test_no_turning_below_a_wheel_difference_of_about_1_47():
     assert spin_rate(SHUFFLED, 1.0) > 0.1
 
 
+#: Figures world=original does not reach (measured by ``python -m neatm.sim.calibration``; the issue-19
+#: report says why): strict, so that reaching one fails here until it is moved out of this set.
+MISSES = {
+    # one robot on a medium box: the original's weld pose starts static (fixed order: 0) and its static
+    # friction holds part of the shuffled runs; pymunk's Coulomb limit (static_friction_scale 1/3) lets
+    # go sooner and the bounce then carries it at the large boxes' pace: 0.254 vs 0.172
+    "medium, 1 joined robot(s), at weld pose, steps 0-30 (m/s)",
+    # elastic pushing of a box that pymunk's static limit holds longer: 0.203 vs 0.305, 0.422 vs 0.504,
+    # 0.020 vs 0.062
+    "medium, 1 robot(s) pushing, pickup off (m/s)",
+    "medium, 3 robot(s) pushing, pickup off (m/s)",
+    "large, 1 robot(s) pushing, pickup off (m/s)",
+    # robots pushing with the pickup on: world=original binds about twice as many (0.6 / 0.9 / 1.1 of 2 / 2
+    # / 3 pushing small / medium / medium, against 0.2 / 0.4 / 0.5)
+    "small, 2 robot(s) pushing, pickup on: robots bound after 30 steps",
+    "medium, 2 robot(s) pushing, pickup on: robots bound after 30 steps",
+    "medium, 3 robot(s) pushing, pickup on: robots bound after 30 steps",
+    "large, 3 robot(s) pushing, pickup on: robots bound after 30 steps",  # 1.8 against 1.4
+    "carrier facing east, resource displacement over 100 steps (m)",  # 0.94 vs 1.47 m
+}
+
+
 @pytest.mark.parametrize(
-    "size, n, low, high",
-    # facts sheet (a), "Can n robots move a resource": small moves with one at about 0.45 m/s (measured
-    # 0.40); medium needs two (measured 0 with one, 0.24 with two); large barely creeps with three,
-    # 0 to 0.016 m/s (measured 0.006, 0 with two)
-    [(0, 1, 0.3, 0.6), (1, 1, 0.0, 0.01), (1, 2, 0.15, 0.5), (2, 2, 0.0, 0.01), (2, 3, 0.0, 0.03)],
+    "label, unit",
+    [
+        pytest.param(label, unit, marks=[pytest.mark.xfail(strict=True)] if label in MISSES else [])
+        for label, unit, _ in original_figures()
+    ],  # fmt: skip
 )
-def test_robots_needed_to_move_a_resource(size, n, low, high):
-    sim = world_config("original", shuffled_order=False)
-    assert low <= carry(sim, size, n) <= high
+def test_figure_against_the_running_original(label, unit):
+    """Each calibration figure of world=original (shuffled, neatm seeds 0-9) within 15 % or the unit's
+    tolerance of the running original's shuffled mean (neatm/sim/data/original_calibration.json)."""
+    mine = float(np.mean(measure_original(label)))
+    theirs = original_row(label)["shuffled"]["mean"]
+    assert matches(unit, mine, theirs), f"world=original {mine:.3f}, the original {theirs:.3f}"
+
+
+@pytest.mark.parametrize(
+    "label", [label for label, _, _ in original_figures() if label.startswith(("top speed", "turn rate"))]
+)
+def test_fixed_order_drive_figures_match_the_original(label):
+    # The fixed order's drive figures matched the original to three digits before issue 19; the weld
+    # and friction changes must leave them so (top speeds within 0.01 m/s, turning within 0.2 rad/s).
+    mine = measure_original(label, world_config("original", shuffled_order=False), 1)[0]
+    theirs = original_row(label)["fixed"]
+    assert mine == pytest.approx(theirs, abs=0.01 if label.startswith("top") else 0.2)
+
+
+def test_weld_bounce_is_what_carries_a_large_resource():
+    # Measured in the original (benchmarks/original/harness/WeldTrace.java): a welded carrier leaves each
+    # step separating from its face (0.55 m/s on a large box) and the forward-damping impulse then reads
+    # it moving backwards. Without weld_bounce pymunk's pair moves together, its momentum is damped away
+    # and two robots barely move a large box (0.008 m/s against the original's 0.216).
+    label = "large, 2 joined robot(s), at weld pose, steps 0-30 (m/s)"
+    assert np.mean(measure_original(label, world_config("original", weld_bounce=False), 5)) < 0.03
+    assert np.mean(measure_original(label, world_config("original"), 5)) > 0.15
+
+
+def test_weld_bounce_leaves_pushing_alone():
+    # weld_bounce only changes what a welded robot's drive reads: unwelded pushers are bit for bit the same
+    label = "large, 2 robot(s) pushing, pickup off (m/s)"
+    off = world_config("original", weld_bounce=False)
+    assert measure_original(label, off, 3) == measure_original(label, world_config("original"), 3)
 
 
 def test_full_static_friction_would_hold_a_small_resource_against_one_robot():
@@ -64,13 +134,6 @@ def test_full_static_friction_would_hold_a_small_resource_against_one_robot():
     # never breaks a small resource loose, which JBox2D's per-iteration test does (facts sheet (a)).
     sim = world_config("original", shuffled_order=False, static_friction_scale=1.0)
     assert carry(sim, 0, 1) < 0.01
-
-
-def test_shuffled_order_lets_three_robots_move_a_large_resource():
-    # The report's experiment-3 scores suggest large resources did move (facts sheet (a)); with MASON's
-    # order three welded robots move one at about 0.13 m/s, two hardly (0.006).
-    sim = world_config("original")
-    assert carry(sim, 2, 3) > 0.05 and carry(sim, 2, 2) < 0.03
 
 
 def test_carrier_cannot_turn():
@@ -217,3 +280,186 @@ def test_ground_friction_decision_reads_the_velocity_not_the_force():
     # for the shuffled order: the bounds are this emulation's measurement, the fixed order's "no turn
     # below about 1.47" (facts sheet (a), Turning) is test_no_turning_below_a_wheel_difference_of_about_1_47.
     assert 1.0 < spin_rate(SHUFFLED, 1.4) < 4.0
+
+
+def _behaviour(kind, name):
+    theirs = original_behaviours()[kind][name]
+    return theirs, behaviour_records(kind, name, seeds=len(theirs))
+
+
+@pytest.mark.parametrize(
+    "facing",
+    # the original's east / west carriers drift off the quadrant rule's (1, 0) / (0, -1) line and deliver
+    # (10 of 10, median step 391 / 397); world=original's hold their heading into the east wall: 0 of 10
+    [
+        "north",
+        *(pytest.param(f, marks=pytest.mark.xfail(strict=True)) for f in ("east", "west", "east-wall")),
+    ],
+)
+def test_carriers_deliver_as_the_original_does(facing):
+    theirs, mine = _behaviour("carrier", facing)
+    delivered = [[r["delivered_at"] for r in rs if r["delivered_at"] > 0] for rs in (theirs, mine)]
+    assert len(delivered[1]) == len(delivered[0])
+    assert np.median(delivered[1]) == pytest.approx(np.median(delivered[0]), rel=0.15)
+
+
+@pytest.mark.xfail(
+    strict=True
+)  # the original squares up (0.000 rad, 0.07 m); world=original 0.192 rad, 6.3 m
+def test_walls_square_the_robot_as_in_the_original():
+    theirs, mine = _behaviour("wall", "-")
+    for key, tolerance in (("off_square", 0.05), ("moved", 0.3)):
+        assert np.mean([r[key] for r in mine]) == pytest.approx(
+            np.mean([r[key] for r in theirs]), abs=tolerance
+        )
+
+
+@pytest.mark.parametrize(
+    # three on a large box: 2.2 bound against 1.7
+    "name",
+    ["medium 2", "medium 3", "large 2", pytest.param("large 3", marks=pytest.mark.xfail(strict=True))],
+)
+def test_robots_approaching_a_box_bind_as_in_the_original(name):
+    theirs, mine = _behaviour("approach", name)
+    assert matches("robots", np.mean([r["bound"] for r in mine]), np.mean([r["bound"] for r in theirs]))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("experiment", ["exp2", "exp3"])
+def test_wandering_episodes_pick_up_as_often_as_the_original(experiment):
+    # 10 episodes of 10,000 steps each: pickups 7.5 / 7.6 per episode against the original's 7.2 / 8.7
+    theirs, mine = _behaviour("episode", experiment)
+    assert matches("robots", np.mean([r["pickups"] for r in mine]), np.mean([r["pickups"] for r in theirs]))
+
+
+@pytest.mark.parametrize(
+    "heading",
+    # east: world=original binds sooner (median step 53 against 89.5)
+    ["west", "south", "north", pytest.param("east", marks=pytest.mark.xfail(strict=True))],
+)
+def test_pickup_binds_as_late_as_in_the_original(heading):
+    # Measured in the original (Calib's probe): a robot driving into a box face bounces off it for up to
+    # 200 steps before the pickup (its field inside the body) binds it; world=original binds as late,
+    # within 15 % or 20 steps of the original's median step, with 5 mm of skin, not 2 cm (pickup_skin)
+    (probe,) = [p for p in original_data()["probes"] if p["heading"] == heading and p["order"] == "shuffled"]
+    angle = {"west": math.pi, "east": 0.0, "south": -math.pi / 2, "north": math.pi / 2}[heading]
+    sim = world_config("original")
+    steps = [t for t in (pickup_probe(sim, angle, seed=k) for k in range(probe["runs"])) if t > 0]
+    assert abs(np.median(steps) - np.median(probe["steps"])) <= max(20, 0.15 * np.median(probe["steps"]))
+
+
+def test_the_skin_made_pickups_too_eager():
+    # With the facts sheet's 2 cm of JBox2D polygon skin the field fires at the first impacts: a robot
+    # driving north into a box face is bound by step 114 in every run, the original's median is 162
+    sim = world_config("original", pickup_skin=0.02)
+    steps = [pickup_probe(sim, math.pi / 2, seed=k) for k in range(10)]
+    assert max(steps) < 120
+
+
+#: The solver-order switches (off in world=original; measured trade-offs in the README).
+BEFORE = {"friction_before_solve": True}
+KICK = {"friction_before_solve": True, "kick_before_solve": True, "weld_bounce": False}
+#: JBox2D's order as far as pymunk follows it: the kick seen by restitution, bodies moved with the
+#: solved velocity, the friction not seen by restitution and run as the joint's own passes.
+JBOX2D = {
+    "friction_before_solve": True, "kick_before_solve": True, "kick_keeps_positions": True,
+    "bounce_before_friction": True, "friction_per_iteration": True,
+}  # fmt: skip
+ORDERS = [BEFORE, KICK, JBOX2D]
+ORDER_IDS = ["friction_before_solve", "kick_before_solve", "jbox2d_order"]
+
+
+@pytest.mark.parametrize("switches", ORDERS, ids=ORDER_IDS)
+def test_solver_order_switches_keep_the_fixed_drive_figures(switches):
+    fixed = world_config("original", shuffled_order=False, **switches)
+    for heading, figure in ((math.pi, 0.637), (0.0, 0.256), (math.pi / 4, 0.363)):
+        assert top_speed(fixed, heading) == pytest.approx(figure, abs=0.002)
+    assert [spin_rate(fixed, d) for d in (0.5, 1.0, 1.4)] == [0.0, 0.0, 0.0]
+
+
+def test_kick_before_solve_turns_exactly_as_the_original_in_fixed_order():
+    # the original's fixed order: 0.672 / 3.965 / 15.396 rad/s at wheel differences 1.5 / 1.6 / 2.0
+    # (pymunk's force path: 0.658 / 3.886 / 15.237): Box2D moves a body after its solve, with the
+    # velocity the drive and friction leave it
+    fixed = world_config("original", shuffled_order=False, **KICK)
+    got = [spin_rate(fixed, d) for d in (1.5, 1.6, 2.0)]
+    assert got == pytest.approx([0.672, 3.965, 15.396], abs=0.002)
+
+
+@pytest.mark.parametrize("switches", [BEFORE, JBOX2D], ids=["friction_before_solve", "jbox2d_order"])
+def test_friction_before_solve_squares_a_robot_at_a_wall(switches):
+    # the impact's contact friction spins the robot and, with the ground friction before the solve,
+    # the spin survives the step as in JBox2D (the original: 0.000 rad off square, 0.07 m moved; the
+    # kick alone, written as the velocity the body then moves with, loses it: 0.192 rad, 7.3 m)
+    sim = world_config("original", **switches)
+    off, moved = zip(*(wall_squaring(sim, seed=k) for k in range(5)), strict=True)
+    assert max(off) < 0.01 and np.mean(moved) < 0.3
+
+
+@pytest.mark.parametrize("switches", ORDERS, ids=ORDER_IDS)
+def test_solver_order_switches_let_an_east_facing_carrier_deliver(switches):
+    # world=original's carrier facing east never delivers; with each switch it does, slower than the
+    # original's (median step 1177 / 670 / 1246 against 391)
+    sim = world_config("original", **switches)
+    assert all(carrier_delivery(sim, "east", seed=k) > 0 for k in range(3))
+
+
+def test_jbox2d_order_delivers_west_and_at_the_wall_as_often_as_the_original():
+    # the original: 10 of 10 facing west (median step 397) and facing east at the east wall (431);
+    # JBOX2D 10 of 10 each (median 796 / 1370), world=original 0 of 10
+    sim = world_config("original", **JBOX2D)
+    for facing in ("west", "east-wall"):
+        assert all(carrier_delivery(sim, facing, seed=k) > 0 for k in range(3)), facing
+
+
+#: benchmarks/original/harness/PushTrace.java's traces (the command is stored with them).
+ORIGINAL_PUSHTRACE = json.loads(ORIGINAL_DATA.with_name("original_pushtrace.json").read_text())
+
+
+def _push_trace(sim, steps=30):
+    side = sim.resource_sides()[1]
+    batch = scene([[10.0, 12.0 - side / 2 - 0.152, math.pi / 2]], [[10.0, 12.0, 0.0]], sizes=(1,), sim=sim)
+    out = []
+    for _ in range(steps):
+        drive(batch, (1.0, 1.0), 1)
+        out.append((float(batch.resources[0, 0, 4]), float(batch.robots[0, 0, 4])))
+    return out
+
+
+def test_jbox2d_order_pushes_a_medium_box_step_by_step_as_the_original_in_fixed_order():
+    # PushTrace (fixed order): each impact leaves box and robot separating at exactly the robot's
+    # kicked approach (0.270 and -0.554 m/s), kinetic friction slows the box by 0.1 m/s a step and
+    # the friction joint's passes stop it once it falls below 0.1 m/s: a 3-step cycle. JBox2D's 1 cm
+    # polygon skin makes the first contact one step before pymunk's, so the cycles are compared a step
+    # apart. world=original (robot -0.38 m/s after an impact, the box never stopped) misses by 0.1.
+    theirs = [(r["box_vy"], r["robot_vy"]) for r in ORIGINAL_PUSHTRACE["fixed"]]
+    mine = _push_trace(world_config("original", shuffled_order=False, guidance=False, **JBOX2D))
+    assert np.allclose(mine[4:30], theirs[3:29], atol=0.01)
+
+
+@pytest.mark.xfail(strict=True, reason="shuffled pushes stay 25-35 % slow with the JBox2D order: 0.208 vs "
+                   "0.305 m/s for one robot and a medium box (the fixed order's cycle matches)")
+def test_jbox2d_order_pushes_a_medium_box_as_fast_as_the_original_in_shuffled_order():
+    label = "medium, 1 robot(s) pushing, pickup off (m/s)"
+    mine = float(np.mean(measure_original(label, world_config("original", **JBOX2D))))
+    assert matches("m/s", mine, original_row(label)["shuffled"]["mean"])
+
+
+def test_kick_before_solve_carries_as_the_original_without_weld_bounce():
+    # the contact's bounce sees the kick, so the welded pair's separation comes from pymunk's own contact
+    sim = world_config("original", **KICK)
+    for size, n in ((0, 1), (1, 1), (1, 2), (2, 1), (2, 2), (2, 3)):
+        label = f"{('small', 'medium', 'large')[size]}, {n} joined robot(s), at weld pose, steps 0-30 (m/s)"
+        mine = float(np.mean(measure_original(label, sim)))
+        assert matches("m/s", mine, original_row(label)["shuffled"]["mean"]), (label, mine)
+
+
+def test_jbox2d_sincos_is_the_original_fork_s_lookup_table():
+    # LutProbe.java: MathUtils.cos / sin and Rot.set's c / s for 100 angles (36 within 1e-3 rad of the
+    # axes), all float32-exact; float64 cos / sin differ from them by up to 5.3e-5
+    data = json.loads(ORIGINAL_DATA.with_name("original_lut.json").read_text())
+    assert data["settings"].startswith("settings lut true lerp false")
+    rows = np.array(data["rows"], dtype=np.float32)
+    c, s = jbox2d_sincos(rows[:, 0])
+    assert np.array_equal(c, rows[:, 1]) and np.array_equal(s, rows[:, 2])
+    assert np.array_equal(rows[:, 1], rows[:, 3]) and np.array_equal(rows[:, 2], rows[:, 4])
