@@ -62,60 +62,61 @@ CONF_DIR = Path(__file__).resolve().parents[1] / "conf"
 BEHAVIOUR_FIELDS = ("sim.*", "neat.sigmoid_slope", "neat.activation_cycles", "evaluator.stateful")
 #: Named switches: id -> (what it is, the fields it flips together). Fields that only make sense together
 #: flip together (the force drive with the robots' ground friction it works against; the weld with its
-#: force limit). Patterns are fnmatch patterns on dotted config keys.
+#: force limit). A pattern with no dot is a world field's name (fnmatch), in whichever part of ``sim`` holds
+#: it; one with dots is a whole dotted key.
 SWITCHES: dict[str, tuple[str, tuple[str, ...]]] = {
     "drive": (
         "drive model: force per wheel with ramp, damping and the robots' ground friction, or kinematic",
         (
-            "sim.drive",
-            "sim.axle_length",
-            "sim.ramp_*",
-            "sim.forward_damping*",
-            "sim.spin_cut",
-            "sim.robot_friction_*",
-            "sim.robot_spin_friction_*",
+            "drive",
+            "model",
+            "axle_length",
+            "ramp_*",
+            "forward_damping*",
+            "spin_cut",
+            "robot_friction_*",
+            "robot_spin_friction_*",
         ),
     ),
-    "shuffled_order": ("MASON's shuffled update order", ("sim.shuffled_order",)),
+    "shuffled_order": ("MASON's shuffled update order", ("shuffled_order",)),
     "physics_rate": (
         "physics steps per control step and solver iterations",
-        ("sim.physics_hz", "sim.solver_iterations"),
+        ("physics_hz", "solver_iterations"),
     ),
-    "rotation_cap": ("JBox2D's cap on rotation per step", ("sim.max_rotation",)),
+    "rotation_cap": ("JBox2D's cap on rotation per step", ("max_rotation",)),
     "resource_friction": (
         "resources' ground friction (static and kinetic, and when static applies)",
-        ("sim.resource_friction_*", "sim.resource_spin_friction_*", "sim.static_*"),
+        ("resource_friction_*", "resource_spin_friction_*", "static_*"),
     ),
-    "restitution": ("bounciness of robots, resources and walls", ("sim.*_restitution",)),
-    "placement_quirk": ("the original's placement wall quirk", ("sim.placement_wall_quirk",)),
+    "restitution": ("bounciness of robots, resources and walls", ("*_restitution",)),
+    "placement_quirk": ("the original's placement wall quirk", ("placement_wall_quirk",)),
     "pickup_field": (
         "where the pickup field is and how aligned a robot must be",
-        (
-            "sim.pickup_in_front",
-            "sim.pickup_skin",
-            "sim.pickup_alignment",
-            "sim.pickup_depth",
-            "sim.pickup_width",
-        ),
+        ("pickup_in_front", "pickup_skin", "pickup_alignment", "pickup_depth", "pickup_width"),
     ),
     "joint": (
         "how a carrier holds its resource (weld or tow bar) and the hold's force limit",
-        ("sim.joint", "sim.pickup_max_force"),
+        ("joint", "pickup_max_force"),
     ),
-    "steering": ("how a carrier is steered home (quadrant rule or turn to target)", ("sim.steering",)),
-    "sensor_field": ("sensor fields as triangles or cones", ("sim.sensor_field",)),
-    "resource_sensing": (
-        "how resources are read (three rays or exact nearest point)",
-        ("sim.resource_sensing",),
-    ),
-    "robot_sensing": ("how robots are read", ("sim.robot_sensing",)),
-    "wall_sensing": ("how walls are read", ("sim.wall_sensing",)),
-    "stale_contacts": ("what is in a field decided before the step", ("sim.stale_contacts",)),
+    "weld_bounce": ("the welded pair as JBox2D's solver leaves it (separating)", ("weld_bounce",)),
+    "steering": ("how a carrier is steered home (quadrant rule or turn to target)", ("steering",)),
+    "sensor_field": ("sensor fields as triangles or cones", ("sensor_field",)),
+    "resource_sensing": ("how resources are read (three rays or exact nearest point)", ("resource_sensing",)),
+    "robot_sensing": ("how robots are read", ("robot_sensing",)),
+    "wall_sensing": ("how walls are read", ("wall_sensing",)),
+    "stale_contacts": ("what is in a field decided before the step", ("stale_contacts",)),
     "sigmoid_slope": (
         "the networks' sigmoid slope (4.9 as coded, 4.924273 as Encog's default)",
         ("neat.sigmoid_slope",),
     ),
 }
+
+
+def matches(key: str, pattern: str) -> bool:
+    """Whether dotted config ``key`` is ``pattern`` (see SWITCHES)."""
+    if "." in pattern:
+        return fnmatch.fnmatchcase(key, pattern)
+    return key.startswith("sim.") and fnmatch.fnmatchcase(key.rsplit(".", 1)[1], pattern)
 
 
 class FlipError(ValueError):
@@ -165,7 +166,7 @@ def switches(config: dict[str, Any], other: dict[str, Any]) -> list[Switch]:
     named = [(sid, desc, pats) for sid, (desc, pats) in SWITCHES.items()]
     named += [(k, f"the field {k}", (k,)) for k in differing]  # the leftovers, matched last
     for sid, desc, patterns in named:
-        keys = [k for k in differing if k not in taken and any(fnmatch.fnmatchcase(k, p) for p in patterns)]
+        keys = [k for k in differing if k not in taken and any(matches(k, p) for p in patterns)]
         if keys:
             taken.update(keys)
             out.append(Switch(sid, desc, {k: (value(config, k), value(other, k)) for k in keys}))
@@ -238,6 +239,8 @@ def first_generation(run: RunRecord) -> int:
 
 
 def load_champion(client: MlflowClient, run: RunRecord, notes: Notes) -> Champion | None:
+    from neatm.train.config import to_container, to_train_config
+
     setup = setup_of(run)
     if setup is None:
         notes.add(
@@ -258,6 +261,9 @@ def load_champion(client: MlflowClient, run: RunRecord, notes: Notes) -> Champio
             )
             return None
     other = SETUPS[1 - SETUPS.index(setup)]
+    # Every field, the ones the run's code version had no name for at their defaults, so that both
+    # set-ups are compared over the same keys.
+    config = to_container(to_train_config(config))
     champion = Champion(run, config, genome["genome"], first_generation(run), setup, other)
     champion.switches = switches(config, composed_config(other, run.group.experiment, run.group.method))
     return champion
