@@ -256,6 +256,17 @@ def sensitivity_section(client: MlflowClient, query: Query, runs: list[RunRecord
     return "\n".join(lines) + "\n"
 
 
+def progress(runs: list[RunRecord]) -> str:
+    """A line saying the study is still going, when it is (``--include-running``)."""
+    going = [r for r in runs if r.status != FINISHED]
+    if not going:
+        return ""
+    return (
+        f"**In progress:** {len(going)} of these {len(runs)} runs are still {going[0].status.lower()}; their "
+        "figures are their best so far, and they have no held-out score until they end.\n"
+    )
+
+
 def write(client: MlflowClient, query: Query, out: Path, uri: str) -> tuple[Path, Notes]:
     notes = Notes()
     runs = load_runs(client, query, notes)
@@ -276,6 +287,7 @@ def write(client: MlflowClient, query: Query, out: Path, uri: str) -> tuple[Path
         "`sweeps/reproduce_exp1.yaml`. The training score is a run's best fitness (the report's table 13); "
         f"the held-out score is its final best genome on {heldout_layouts(runs)} layouts evolution never saw "
         "(`evaluator.heldout_layouts`), which the report's protocol could not measure.\n",
+        progress(runs),
         "## The runs\n",
         runs_table(cases),
         "## Table 13, the report beside neatm\n",
