@@ -106,9 +106,9 @@ def preset(name: str) -> tuple[SimConfig, str]:
 def floor60(sim: SimConfig) -> SimConfig:
     """The same world stepped as today: six 1/60 s steps per control step, 10 iterations, 5 mm slop,
     and pymunk's defaults for every other knob."""
-    today = SimConfig()
+    today = SimConfig().physics
     knobs = ("physics_hz", "solver_iterations", "collision_slop")
-    return replace(sim, **{k: getattr(today, k) for k in knobs})
+    return sim.replace(physics={k: getattr(today, k) for k in knobs})
 
 
 #: A bare shadow's physics: its SimConfig and, for a knob SimConfig has no field for, a change to its space.
@@ -120,22 +120,21 @@ def variants(sim: SimConfig, knobs: bool) -> dict[str, Variant]:
     change at a time of pymunk's settings (the same motion replayed, so only the stepping cost differs)."""
     out: dict[str, Variant] = {"bare": (sim, None), "floor60": (floor60(sim), None)}
     if knobs:
-        n = sim.substeps
+        physics = sim.physics
+        n, iterations = physics.substeps, physics.solver_iterations
         out |= {
-            "iterations/2": (replace(sim, solver_iterations=max(1, sim.solver_iterations // 2)), None),
-            "iterations*2": (replace(sim, solver_iterations=2 * sim.solver_iterations), None),
-            "slop*2": (replace(sim, collision_slop=2 * sim.collision_slop), None),
+            "iterations/2": (sim.replace(physics={"solver_iterations": max(1, iterations // 2)}), None),
+            "iterations*2": (sim.replace(physics={"solver_iterations": 2 * iterations}), None),
+            "slop*2": (sim.replace(physics={"collision_slop": 2 * physics.collision_slop}), None),
             "hash 0.5 m": (sim, lambda space: space.use_spatial_hash(0.5, 1000)),
             "hash 1 m": (sim, lambda space: space.use_spatial_hash(1.0, 500)),
         }
         if n % 2 == 0:
-            out["physics/2"] = (replace(sim, physics_hz=sim.physics_hz / 2), None)
-            half = replace(
-                sim, physics_hz=sim.physics_hz / 2, solver_iterations=max(1, sim.solver_iterations // 2)
-            )
-            out["physics/2 iterations/2"] = (half, None)
+            out["physics/2"] = (sim.replace(physics={"physics_hz": physics.physics_hz / 2}), None)
+            half = {"physics_hz": physics.physics_hz / 2, "solver_iterations": max(1, iterations // 2)}
+            out["physics/2 iterations/2"] = (sim.replace(physics=half), None)
         if n > 1:
-            out["one step"] = (replace(sim, physics_hz=sim.control_hz), None)
+            out["one step"] = (sim.replace(physics={"physics_hz": physics.control_hz}), None)
     return out
 
 
@@ -150,7 +149,7 @@ class Shadows:
             for world in self.worlds:
                 tweak(world.space)
         self.native = NativeWorlds(self.worlds)
-        self.substeps, self.dt = sim.substeps, 1.0 / sim.physics_hz
+        self.substeps, self.dt = sim.physics.substeps, 1.0 / sim.physics.physics_hz
         self.events: list[list[tuple[str, tuple]]] = [[] for _ in starts]  # during the latest real step
         self._due: list[list[tuple[str, tuple]]] = [[] for _ in starts]  # from the step before: in force
 
@@ -330,8 +329,8 @@ def report_sample(name: str, source: str, sim: SimConfig, sample: Sample, bucket
     per_step = sample.per_step
     wall = sum(sample.phases.values())
     shares = ", ".join(f"{k} {100 * v / wall:.1f} %" for k, v in sample.phases.items())
-    print(f"world {name} ({source}): {sim.substeps} x 1/{sim.physics_hz:g} s physics steps, "
-          f"{sim.solver_iterations} iterations, slop {sim.collision_slop:g} m")  # fmt: skip
+    print(f"world {name} ({source}): {sim.physics.substeps} x 1/{sim.physics.physics_hz:g} s physics steps, "
+          f"{sim.physics.solver_iterations} iterations, slop {sim.physics.collision_slop:g} m")  # fmt: skip
     print(
         f"    {sample.episodes} episodes, {sample.world_steps} world-steps: {1e6 * per_step:.0f} us CPU per "
         f"world-step run alone (set-up {1e3 * sample.setup_cpu / sample.episodes:.1f} ms per episode); "

@@ -135,7 +135,7 @@ def field_reading(
     """
     ax, ay = apex
     member_space, (bx, by), member_axis, twin = before or (space, apex, axis, {})
-    triangle = sim.sensor_field is FieldShape.triangle
+    triangle = sim.sensors.sensor_field is FieldShape.triangle
     if triangle:
         outline = [(bx, by)] + [
             (bx + reach * math.cos(member_axis + a), by + reach * math.sin(member_axis + a))
@@ -155,26 +155,28 @@ def field_reading(
         return exact_distance(shape, (bx, by), member_axis, half, reach, triangle) < math.inf
 
     nearest = math.inf
-    original_walls = sim.wall_sensing is Sensing.original
+    original_walls = sim.sensors.wall_sensing is Sensing.original
     sides_decide = original_walls or before is not None
     if sides_decide:  # the walls in a field are the arena's sides (thin segments), as the original's are
-        sides = _sides(sim.arena_size)
+        sides = _sides(sim.arena.arena_size)
         for info in sides.shape_query(query):
             if not member(info.shape):  # in the cone's kite only
                 continue
             k = _SIDE_INDEX[info.shape]
             if original_walls:
-                d = _wall_original(ax, ay, math.cos(axis), math.sin(axis), math.tan(half), k, sim.arena_size)
+                d = _wall_original(
+                    ax, ay, math.cos(axis), math.sin(axis), math.tan(half), k, sim.arena.arena_size
+                )
             else:  # measured now: the nearest point in the field of the outside beyond that side
-                d = exact_distance(_outside(sim.arena_size)[k], apex, axis, half, reach, triangle)
+                d = exact_distance(_outside(sim.arena.arena_size)[k], apex, axis, half, reach, triangle)
             nearest = min(nearest, d)
     for info in member_space.shape_query(query):
         if (sides_decide and isinstance(info.shape, pymunk.Segment)) or not member(info.shape):
             continue
         shape = twin.get(info.shape, info.shape)  # walls stand still: their own shapes serve
-        if isinstance(shape, pymunk.Poly) and sim.resource_sensing is Sensing.original:
+        if isinstance(shape, pymunk.Poly) and sim.sensors.resource_sensing is Sensing.original:
             d = ray_distance(shape, apex, axis, half, reach)
-        elif isinstance(shape, pymunk.Circle) and sim.robot_sensing is Sensing.original:
+        elif isinstance(shape, pymunk.Circle) and sim.sensors.robot_sensing is Sensing.original:
             d = circle_original(shape, apex, axis, half)
         else:
             d = exact_distance(shape, apex, axis, half, reach, triangle)
@@ -195,20 +197,23 @@ def response(kind: Response, d: float, reach: float, blind: float) -> float:
 
 def _area_gaps(pose, sim: SimConfig) -> tuple[float, float]:
     x, y, heading = pose
-    px, py = x + sim.bottom_offset * math.cos(heading), y + sim.bottom_offset * math.sin(heading)
-    return max(-px, px - sim.arena_size, 0.0), max(-py, py - sim.target_depth, 0.0)
+    px, py = (
+        x + sim.sensors.bottom_offset * math.cos(heading),
+        y + sim.sensors.bottom_offset * math.sin(heading),
+    )
+    return max(-px, px - sim.arena.arena_size, 0.0), max(-py, py - sim.arena.target_depth, 0.0)
 
 
 def bottom_reading(pose, sim: SimConfig, before=None) -> float:
     """The bottom sensor of a robot at ``pose``; ``before``: its pose before the last step, which decides
     whether the area is in its field (stale_contacts)."""
     x, y, heading = pose
-    if sim.bottom_response is BottomResponse.step:
-        return 1.0 if y + sim.bottom_offset * math.sin(heading) <= sim.target_depth else 0.0
-    if math.hypot(*_area_gaps(before if before is not None else pose, sim)) > sim.bottom_radius:
+    if sim.sensors.bottom_response is BottomResponse.step:
+        return 1.0 if y + sim.sensors.bottom_offset * math.sin(heading) <= sim.arena.target_depth else 0.0
+    if math.hypot(*_area_gaps(before if before is not None else pose, sim)) > sim.sensors.bottom_radius:
         return 0.0  # the area is not in its field
     gx, gy = _area_gaps(pose, sim)
-    return response(Response.gamma, (gx if gx > 0 else gy) + sim.bottom_height, 1.0, 0.0)
+    return response(Response.gamma, (gx if gx > 0 else gy) + sim.sensors.bottom_height, 1.0, 0.0)
 
 
 def isolate_robots(world) -> None:
@@ -232,7 +237,7 @@ def pymunk_observe(space, poses, morphology: Morphology, sim: SimConfig, before=
     world before the last step, which decides what is in a field (``stale_contacts``).
     """
     obs = np.zeros((len(poses), morphology.n_inputs), dtype=np.float32)
-    rim = sim.robot_radius
+    rim = sim.arena.robot_radius
     for shape in space.shapes:  # a body placed by hand (a weld's snap) has stale shape caches until a step
         shape.cache_bb()
     for r in range(len(poses)):
@@ -242,10 +247,10 @@ def pymunk_observe(space, poses, morphology: Morphology, sim: SimConfig, before=
         own = pymunk.ShapeFilter(group=r + 1)
         for s, sensor in enumerate(morphology.sensors, start=1):
             ir = sensor.type is SensorType.IR
-            reach = sim.ir_range if ir else sim.ultrasonic_range
-            half = (sim.ir_fov if ir else sim.ultrasonic_fov) / 2
-            blind = 0.0 if ir else sim.ultrasonic_blind
-            kind = sim.ir_response if ir else sim.ultrasonic_response
+            reach = sim.sensors.ir_range if ir else sim.sensors.ultrasonic_range
+            half = (sim.sensors.ir_fov if ir else sim.sensors.ultrasonic_fov) / 2
+            blind = 0.0 if ir else sim.sensors.ultrasonic_blind
+            kind = sim.sensors.ir_response if ir else sim.sensors.ultrasonic_response
             a = heading + sensor.bearing
             apex = (x + rim * math.cos(a), y + rim * math.sin(a))
             member = None

@@ -65,9 +65,9 @@ def bare(n_worlds: int, sim: SimConfig, motion) -> float:
     as the batch makes it; no sensing, no drive law, no heuristic, no bookkeeping. With ``motion`` None
     nothing is driven and the robots stand."""
     batch = make_batch(n_worlds, sim)
-    dt, substeps = 1.0 / sim.physics_hz, sim.substeps
+    dt, substeps = 1.0 / sim.physics.physics_hz, sim.physics.substeps
     worlds = np.arange(n_worlds)
-    force = sim.drive is Drive.force
+    force = sim.drive.model is Drive.force
     steps = len(motion) if motion else 100
     start = time.process_time()
     for k in range(steps):
@@ -86,7 +86,7 @@ def naive(n_worlds: int, steps: int, sim: SimConfig, rng: np.random.Generator) -
     batch = make_batch(n_worlds, sim)
     for world in batch.worlds:
         isolate_robots(world)
-    dt, substeps, period = 1.0 / sim.physics_hz, sim.substeps, 1.0 / sim.control_hz
+    dt, substeps, period = 1.0 / sim.physics.physics_hz, sim.physics.substeps, 1.0 / sim.physics.control_hz
     start = time.process_time()
     for world in batch.worlds:
         space = world.space
@@ -94,21 +94,21 @@ def naive(n_worlds: int, steps: int, sim: SimConfig, rng: np.random.Generator) -
             poses = [(b.position.x, b.position.y, b.angle) for b in world.robots]  # one attribute at a time
             pymunk_observe(space, poses, KHEPERA, sim)
             commands = rng.uniform(-1, 1, (len(world.robots), 2))
-            if sim.drive is Drive.force:
-                half, full = sim.axle_length / 2, sim.drive_force / 2
+            if sim.drive.model is Drive.force:
+                half, full = sim.arena.axle_length / 2, sim.arena.drive_force / 2
                 for body, (left, right) in zip(world.robots, commands, strict=True):
                     body.apply_force_at_local_point((left * full, 0.0), (0.0, half))
                     body.apply_force_at_local_point((right * full, 0.0), (0.0, -half))
                     forward = body.velocity.dot(body.rotation_vector) * body.mass
-                    kick = -sim.forward_damping * max(
-                        -sim.forward_damping_cap, min(forward, sim.forward_damping_cap)
+                    kick = -sim.drive.forward_damping * max(
+                        -sim.drive.forward_damping_cap, min(forward, sim.drive.forward_damping_cap)
                     )
                     body.apply_impulse_at_local_point((kick, 0.0))
-                    body.angular_velocity *= 1 - sim.spin_cut
+                    body.angular_velocity *= 1 - sim.drive.spin_cut
             # (no control bodies with the force drive)
             for body, control, (left, right) in zip(world.robots, world.controls, commands, strict=False):
-                speed = sim.max_speed * (left + right) / 2
-                spin = sim.max_speed * (right - left) / sim.axle_length
+                speed = sim.arena.max_speed * (left + right) / 2
+                spin = sim.arena.max_speed * (right - left) / sim.arena.axle_length
                 half = spin * period / 2
                 chord = body.angle + half
                 speed *= math.sin(half) / half if half else 1.0

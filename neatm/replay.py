@@ -141,7 +141,7 @@ def render(
 def clock(snapshot: Snapshot, sim: SimConfig) -> str:
     """What a frame shows of the episode: simulated time and resources collected so far."""
     collected = int(np.count_nonzero(snapshot.status == COLLECTED))
-    return f"t {snapshot.step / sim.control_hz:.0f} s, {collected}/{len(snapshot.status)} collected"
+    return f"t {snapshot.step / sim.physics.control_hz:.0f} s, {collected}/{len(snapshot.status)} collected"
 
 
 def render_worlds(

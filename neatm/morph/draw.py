@@ -29,8 +29,8 @@ FIELD_COLOURS = {SensorType.IR: "tab:red", SensorType.ULTRASONIC: "tab:blue"}
 def sensor_fields(sim: SimConfig) -> dict[SensorType, tuple[float, float]]:
     """(range in metres, full field of view in radians) of each sensor type, as the simulator models it."""
     return {
-        SensorType.IR: (sim.ir_range, sim.ir_fov),
-        SensorType.ULTRASONIC: (sim.ultrasonic_range, sim.ultrasonic_fov),
+        SensorType.IR: (sim.sensors.ir_range, sim.sensors.ir_fov),
+        SensorType.ULTRASONIC: (sim.sensors.ultrasonic_range, sim.sensors.ultrasonic_fov),
     }
 
 
@@ -147,7 +147,7 @@ def draw_morphology(
     """
     sim = sim or SimConfig()
     fields = sensor_fields(sim)
-    robot_radius = sim.robot_radius
+    robot_radius = sim.arena.robot_radius
     for s in morphology.sensors:
         sensor_range, fov = fields[s.type]
         # Bearing 0 is straight ahead (drawn up), positive to the left: screen angle = bearing + 90 deg.

@@ -1,37 +1,41 @@
-"""The collective foraging world: physics, sensors, pickup heuristic, fitness, morphologies."""
+"""The collective foraging world: physics, sensors, pickup heuristic, fitness, morphologies.
 
-from .config import EXPERIMENTS, SimConfig, TaskConfig, task_for
-from .episode import EpisodeResult
-from .morphology import (
-    KHEPERA,
-    KHEPERA_ORIGINAL,
-    MINIMAL,
-    Morphology,
-    MorphologyError,
-    Sensor,
-    SensorType,
-    get_morphology,
-)
-from .world import COLLECTED, PUSHED_OUT, UNCOLLECTED, Scenario, Snapshot, WorldBatch
+Names load on first use (PEP 562), so that importing ``neatm.sim.config`` (configs, Hydra's schema)
+loads neither pymunk nor numba.
+"""
 
-__all__ = [
-    "COLLECTED",
-    "EXPERIMENTS",
-    "EpisodeResult",
-    "KHEPERA",
-    "KHEPERA_ORIGINAL",
-    "MINIMAL",
-    "PUSHED_OUT",
-    "UNCOLLECTED",
-    "Morphology",
-    "MorphologyError",
-    "Sensor",
-    "SensorType",
-    "Scenario",
-    "SimConfig",
-    "Snapshot",
-    "TaskConfig",
-    "WorldBatch",
-    "get_morphology",
-    "task_for",
-]
+import importlib
+
+#: Each public name and the module that defines it.
+_WHERE = {
+    **dict.fromkeys(("EXPERIMENTS", "SimConfig", "TaskConfig", "task_for"), ".config"),
+    "EpisodeResult": ".episode",
+    **dict.fromkeys(
+        (
+            "KHEPERA",
+            "KHEPERA_ORIGINAL",
+            "MINIMAL",
+            "Morphology",
+            "MorphologyError",
+            "Sensor",
+            "SensorType",
+            "get_morphology",
+        ),
+        ".morphology",
+    ),
+    **dict.fromkeys(
+        ("COLLECTED", "PUSHED_OUT", "UNCOLLECTED", "Scenario", "Snapshot", "WorldBatch"), ".world"
+    ),
+}
+
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name: str):
+    if name not in _WHERE:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(importlib.import_module(_WHERE[name], __name__), name)
+
+
+def __dir__() -> list[str]:
+    return __all__

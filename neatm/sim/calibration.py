@@ -11,7 +11,6 @@ the scenes' start.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import numpy as np
 
@@ -58,7 +57,7 @@ def speed_over(batch: WorldBatch, wheels, warmup: int, steps: int, body: str = "
     drive(batch, wheels, warmup)
     start = getattr(batch, body)[0, 0, :2].copy()
     drive(batch, wheels, steps)
-    return float(np.hypot(*(getattr(batch, body)[0, 0, :2] - start))) * batch.sim.control_hz / steps
+    return float(np.hypot(*(getattr(batch, body)[0, 0, :2] - start))) * batch.sim.physics.control_hz / steps
 
 
 def top_speed(sim: SimConfig, heading: float) -> float:
@@ -83,20 +82,20 @@ def spin_rate(sim: SimConfig, difference: float) -> float:
 def carry(sim: SimConfig, size: int, n: int, steps: int = 30) -> float:
     """Speed (m/s) of a resource with n robots joined to its north face as a pickup joins them, guided
     south by the heuristic; NaN when the resource has fewer slots than n."""
-    if 0 < sim.slots()[size] < n:
+    if 0 < sim.pickup.slots()[size] < n:
         return math.nan
-    side = sim.resource_sides()[size]
+    side = sim.arena.resource_sides()[size]
     robots = [[10.0 + (i - (n - 1) / 2) * 0.35, 12.0 + side / 2 + 0.3, -math.pi / 2] for i in range(n)]
     batch = scene(robots, [[10.0, 12.0, 0.0]], sizes=(size,), sim=sim)
     for r in range(n):
-        batch.attach(0, r, 0, TOP, r if sim.slots()[size] else -1)
+        batch.attach(0, r, 0, TOP, r if sim.pickup.slots()[size] else -1)
     return speed_over(batch, (1.0, 1.0), 0, steps, body="resources")
 
 
 def push(sim: SimConfig, size: int, n: int, line: bool = False, steps: int = 30, error: float = 0.0) -> float:
     """Speed (m/s) at which n robots abreast (or nose to tail) push a resource north, unattached, each
     heading ``error`` radians off north."""
-    side = sim.resource_sides()[size]
+    side = sim.arena.resource_sides()[size]
     robots = []
     for i in range(n):
         if line:
@@ -106,13 +105,13 @@ def push(sim: SimConfig, size: int, n: int, line: bool = False, steps: int = 30,
         robots.append([x, y, math.pi / 2 + error])
     batch = scene(robots, [[10.0, 12.0, 0.0]], sizes=(size,), sim=sim)
     drive(batch, (1.0, 1.0), steps)
-    return float(np.hypot(*(batch.resources[0, 0, :2] - [10.0, 12.0]))) * sim.control_hz / steps
+    return float(np.hypot(*(batch.resources[0, 0, :2] - [10.0, 12.0]))) * sim.physics.control_hz / steps
 
 
 def figures() -> list[tuple[str, str, str, str]]:
     """Rows of (figure, facts sheet, world=original: fixed order (shuffled), world=report)."""
     worlds = [
-        world_config("original", shuffled_order=False),
+        world_config("original", drive={"shuffled_order": False}),
         world_config("original"),
         world_config("report"),
     ]
@@ -132,7 +131,9 @@ def figures() -> list[tuple[str, str, str, str]]:
     for size, name in enumerate(("small", "medium", "large")):
         for n in range(1, 4):
             label = f"{name}, {n} robot(s) pushing, unattached (m/s)"
-            measures.append((label, "-", lambda s, size=size, n=n: push(replace(s, guidance=False), size, n)))
+            measures.append(
+                (label, "-", lambda s, size=size, n=n: push(s.replace(pickup={"guidance": False}), size, n))
+            )
     rows = []
     for label, fact, measure in measures:
         fixed, shuffled, report = (measure(sim) for sim in worlds)
@@ -155,7 +156,9 @@ def us_metres(value: float, sim: SimConfig) -> float:
     """The distance an ultrasonic reading beyond its blind distance stands for (span curve); NaN for 0."""
     if value == 0.0:
         return math.nan
-    return sim.ultrasonic_blind + (1 - value) * (sim.ultrasonic_range - sim.ultrasonic_blind)
+    return sim.sensors.ultrasonic_blind + (1 - value) * (
+        sim.sensors.ultrasonic_range - sim.sensors.ultrasonic_blind
+    )
 
 
 def ahead(distance: float, angle: float = 0.0, turn: float = 0.0) -> list[float]:
@@ -171,6 +174,10 @@ def sensor_figures() -> list[tuple[str, str, str, str]]:
 
     def ir_gap(mm):
         return lambda s: reading(s, [me, [10.3 + mm / 1000, 10.0, 0.0]], morphology=IR)
+
+    def edge(sim: SimConfig) -> float:
+        """The ultrasonic field's half-angle: its edge rays' bearing."""
+        return sim.sensors.ultrasonic_fov / 2
 
     measures = [(f"IR, robot {mm} mm ahead", fact, ir_gap(mm)) for mm, fact in ir_facts.items()]
     measures += [
@@ -189,9 +196,9 @@ def sensor_figures() -> list[tuple[str, str, str, str]]:
         ("US m, 40 cm square 2 m out, 20 degrees off the axis", "missed by 3 rays",
          lambda s: us_metres(reading(s, [me], [ahead(2.0, math.radians(20))]), s)),
         ("US m, square face 1.8 m along the edge ray", "x cos(fov/2) = 1.475",
-         lambda s: us_metres(reading(s, [me], [ahead(2.0, s.ultrasonic_fov / 2, s.ultrasonic_fov / 2)]), s)),
+         lambda s: us_metres(reading(s, [me], [ahead(2.0, edge(s), edge(s))]), s)),
         ("US m, robot straddling the edge line (near side 1.890)", "-",
-         lambda s: us_metres(reading(s, [me, ahead(2.0, s.ultrasonic_fov / 2 + math.radians(3))]), s)),
+         lambda s: us_metres(reading(s, [me, ahead(2.0, edge(s) + math.radians(3))]), s)),
         ("US m, wall 0.351 m ahead at a 0.1 rad slant", "-",
          lambda s: us_metres(reading(s, [[19.5, 10.0, 0.1]]), s)),
     ]  # fmt: skip

@@ -1,18 +1,31 @@
-"""Configuration of the foraging world: the physics and robots (`SimConfig`) and the task (`TaskConfig`).
+"""Configuration of the foraging world (`SimConfig`, in parts) and of the task (`TaskConfig`).
 
-Defaults are the report's values with the table cited; where the report is silent the default is
-documented here, each field's comment saying where its figure comes from.
-Both are OmegaConf-compatible structured configs: plain scalar fields, range checks in ``__post_init__``.
+`SimConfig` is the composition of small parts, one per piece of the world that reads it: the arena and
+its bodies (tables 1-3), the physics (materials, friction, damping, rate, solver), the placement, the
+drive, the sensors and the pickup heuristic. Defaults are the report's values with the table cited;
+where the report is silent the default is documented here, each field's comment saying where its figure
+comes from. Every value here is neatm's as it was before the two worlds (the ``neatm`` preset);
+conf/world/original.yaml and conf/world/report.yaml set the two readings (docs/worlds.md).
+
+Each field's range sits beside it (``ranged``) and one routine checks them all (``check_fields``); a part
+checks what ties its fields together, ``SimConfig`` what ties parts together. The parts are plain
+(not frozen) dataclasses: OmegaConf makes a frozen dataclass a read-only node, which Hydra's overrides
+could not set. Importing this module loads neither pymunk nor numba.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from enum import StrEnum
 from typing import Optional  # OmegaConf reads Optional[...], not X | None
 
-from neatm.checks import check_number
+from neatm.checks import check_fields, check_number, ranged
+
+#: The ranges most fields declare (``ranged``'s bounds).
+POSITIVE = {"low": 0.0, "low_open": True}
+NON_NEGATIVE = {"low": 0.0}
+SHARE = {"low": 0.0, "high": 1.0}
 
 #: Standard gravity, for the original's friction coefficients (its limits are mu m g; facts sheet (a)).
 G = 9.81
@@ -41,7 +54,7 @@ class Placement(StrEnum):
 
 # Enum members are lower-case: OmegaConf reads enums by name, so YAML says `triangle`.
 class Response(StrEnum):
-    """A positioned sensor's reading of the nearest distance d (see SimConfig.ir_response)."""
+    """A positioned sensor's reading of the nearest distance d (see Sensors.ir_response)."""
 
     linear = "linear"  # 1 - max(d, blind) / range
     span = "span"  # 1 at or inside the blind distance, else 1 - (d - blind) / (range - blind)
@@ -49,7 +62,7 @@ class Response(StrEnum):
 
 
 class FieldShape(StrEnum):
-    """A positioned sensor's field (see SimConfig.sensor_field)."""
+    """A positioned sensor's field (see Sensors.sensor_field)."""
 
     cone = "cone"
     triangle = "triangle"
@@ -63,115 +76,167 @@ class Sensing(StrEnum):
 
 
 class BottomResponse(StrEnum):
-    """The bottom sensor's reading (see SimConfig.bottom_response)."""
+    """The bottom sensor's reading (see Sensors.bottom_response)."""
 
     step = "step"
     gamma = "gamma"
 
 
 @dataclass
-class SimConfig:
-    """Physics, robots and sensors. SI units: metres, kilograms, seconds, radians."""
+class ArenaConfig:
+    """The arena (table 1) and its bodies: robots (table 3) and resources (table 2)."""
 
     # Table 1: 20 x 20 m arena, 20 x 4 m target area along one wall (neatm puts it along y = 0).
-    arena_size: float = 20.0
-    target_depth: float = 4.0
-
+    arena_size: float = ranged(20.0, **POSITIVE)
+    target_depth: float = ranged(4.0, **POSITIVE)
     # Table 3: Khepera-like robots.
-    robot_diameter: float = 0.30
-    robot_mass: float = 0.7
-    wheel_diameter: float = 0.06
-    motor_torque: float = 0.075  # N m per wheel
-    max_speed: float = 0.5  # m/s
+    robot_diameter: float = ranged(0.30, **POSITIVE)
+    robot_mass: float = ranged(0.7, **POSITIVE)
+    wheel_diameter: float = ranged(0.06, **POSITIVE)
+    motor_torque: float = ranged(0.075, **POSITIVE)  # N m per wheel
+    max_speed: float = ranged(0.5, **POSITIVE)  # m/s
     #: Not in the report: Khepera III proportions scaled to a 30 cm body; gives a 5 rad/s top turn rate.
-    axle_length: float = 0.20
-
+    axle_length: float = ranged(0.20, **POSITIVE)
     # Table 2: square resources, side (m) and mass (kg) per size; values are the task's (equation 5).
-    small_side: float = 0.40
-    small_mass: float = 1.0
-    medium_side: float = 0.60
-    medium_mass: float = 3.0
-    large_side: float = 0.80
-    large_mass: float = 6.0
+    small_side: float = ranged(0.40, **POSITIVE)
+    small_mass: float = ranged(1.0, **POSITIVE)
+    medium_side: float = ranged(0.60, **POSITIVE)
+    medium_mass: float = ranged(3.0, **POSITIVE)
+    large_side: float = ranged(0.80, **POSITIVE)
+    large_mass: float = ranged(6.0, **POSITIVE)
 
-    # ------------------------------------------------------------------ physics (facts sheet (a))
+    def __post_init__(self) -> None:
+        check_fields(self, "arena")
+        check_number("arena.target_depth", self.target_depth, high=self.arena_size / 2)
+
+    @property
+    def robot_radius(self) -> float:
+        return self.robot_diameter / 2
+
+    @property
+    def robot_inertia(self) -> float:
+        """A uniform disc's, 1/2 m r^2 (the original's 0.0079 kg m^2; facts sheet (a), Robot body)."""
+        return self.robot_mass * self.robot_radius**2 / 2
+
+    @property
+    def drive_force(self) -> float:
+        """Both wheels' torque at the wheel rim, N (table 3: 2 x 0.075 N m / 0.03 m = 5 N)."""
+        return 2 * self.motor_torque / (self.wheel_diameter / 2)
+
+    @property
+    def drive_torque(self) -> float:
+        """The wheels' force couple about the robot's centre, N m."""
+        return self.drive_force * self.axle_length / 2
+
+    @property
+    def max_turn_rate(self) -> float:
+        """Spin rate with the wheels at -1 and +1, rad/s."""
+        return 2 * self.max_speed / self.axle_length
+
+    def resource_sides(self) -> tuple[float, float, float]:
+        return (self.small_side, self.medium_side, self.large_side)
+
+    def resource_masses(self) -> tuple[float, float, float]:
+        return (self.small_mass, self.medium_mass, self.large_mass)
+
+
+@dataclass
+class PhysicsConfig:
+    """Materials, ground friction, damping, the step rate and the solver (facts sheet (a)); read by
+    ``physics.World`` and the drive phase's friction switch."""
+
     # Every value below is neatm's as it was before the two worlds (``SimConfig()``); conf/world/original.yaml
     # and conf/world/report.yaml set the two readings (docs/worlds.md, "Two worlds").
-
     #: Ground friction of a resource, N per kg, before it moves (static) and while it slides (kinetic).
     #: Report: "simplified friction" (4.1.6), table 2's one/two/three robots. neatm: 2.0 for both, the
     #: middle of the band (5 N drive / 3..2 N per kg) where the table-2 rule holds sharply. Original: a
     #: TopDownFrictionJoint of 0.6 g static and 0.1 g kinetic (5.886 / 0.981; facts sheet (a)).
-    resource_friction_static: float = 2.0
-    resource_friction_kinetic: float = 2.0
+    resource_friction_static: float = ranged(2.0, **NON_NEGATIVE)
+    resource_friction_kinetic: float = ranged(2.0, **NON_NEGATIVE)
     #: Ground friction torque of a resource, N m per kg, static and kinetic. None: that of a uniformly
     #: loaded square, 0.383 x side x the force limit (neatm). Original: 0.05 g and 0.01 g (facts sheet (a)).
-    resource_spin_friction_static: Optional[float] = None  # noqa: UP045
-    resource_spin_friction_kinetic: Optional[float] = None  # noqa: UP045
+    resource_spin_friction_static: Optional[float] = ranged(None, **NON_NEGATIVE)  # noqa: UP045
+    resource_spin_friction_kinetic: Optional[float] = ranged(None, **NON_NEGATIVE)  # noqa: UP045
     #: Ground friction of a robot, N per kg (force) and N m per kg (torque), static and kinetic: only the
     #: force drive uses it (the kinematic drive's control joint is the robot's grip). Report: silent.
     #: Original: 0.3 g / 0.2 g, torque 0.04 g / 0.06 g (facts sheet (a)).
-    robot_friction_static: float = 0.0
-    robot_friction_kinetic: float = 0.0
-    robot_spin_friction_static: float = 0.0
-    robot_spin_friction_kinetic: float = 0.0
+    robot_friction_static: float = ranged(0.0, **NON_NEGATIVE)
+    robot_friction_kinetic: float = ranged(0.0, **NON_NEGATIVE)
+    robot_spin_friction_static: float = ranged(0.0, **NON_NEGATIVE)
+    robot_spin_friction_kinetic: float = ranged(0.0, **NON_NEGATIVE)
     #: A body counts as static (its static limits apply for the step) while its velocity at the step's
     #: start, after the drive's force, is below both: 0.1 m/s and 0.1 rad/s in the original's joint
     #: (facts sheet (a)). JBox2D re-tests this in each of its velocity iterations; neatm once per control
     #: step, for the pymunk joints' force limits.
-    static_speed: float = 0.1
-    static_spin: float = 0.1
+    static_speed: float = ranged(0.1, **NON_NEGATIVE)
+    static_spin: float = ranged(0.1, **NON_NEGATIVE)
     #: The share of the static limits that holds against a push, in pymunk. Its joints clamp the
     #: impulse of a whole step; JBox2D's tests the static limit in each of its 6 velocity iterations
     #: against the force that would stop the body within dt/6, so a push breaks it loose far below the
     #: limit. 1/3 reproduces the facts sheet's emulated figures (one robot moves a small resource at
     #: about 0.4 m/s, a medium one needs two, three make a large one creep; see tests/sim). 1: exact
     #: Coulomb static friction (neatm, where static and kinetic are equal anyway).
-    static_friction_scale: float = 1.0
-
+    static_friction_scale: float = ranged(1.0, **NON_NEGATIVE)
     #: Contact friction of each material; a pair's coefficient is sqrt(a b) (Box2D's rule). Report: silent.
     #: neatm: 0.5 for every pair. Original: robot 0.7, resource 0.3, wall 0.8 (facts sheet (a)).
-    robot_friction: float = 0.5
-    resource_friction: float = 0.5
-    wall_friction: float = 0.5
+    robot_friction: float = ranged(0.5, **NON_NEGATIVE)
+    resource_friction: float = ranged(0.5, **NON_NEGATIVE)
+    wall_friction: float = ranged(0.5, **NON_NEGATIVE)
     #: Restitution of each material; a pair's is max(a, b) (Box2D's rule), at every impact speed (the
     #: original set Box2D's velocity threshold to 1e-6; pymunk has none). neatm: 0 (inelastic). Original:
     #: robot 1.0, resource 0.4, wall 1.0, so robots bounce off everything (facts sheet (a)).
-    robot_restitution: float = 0.0
-    resource_restitution: float = 0.0
-    wall_restitution: float = 0.0
+    robot_restitution: float = ranged(0.0, **SHARE)
+    resource_restitution: float = ranged(0.0, **SHARE)
+    wall_restitution: float = ranged(0.0, **SHARE)
     #: Linear and angular damping of every dynamic body, per second: v /= 1 + damping dt each physics
     #: step (Box2D's rule; pymunk has one value for both, as the original used 0.1 for both). neatm: 0.
     #: Report: silent. Original: 0.1 (facts sheet (a)).
-    damping: float = 0.0
+    damping: float = ranged(0.0, **NON_NEGATIVE)
     #: Largest rotation of a body in one physics step, rad; None: no cap (pymunk). JBox2D caps it at
     #: pi/2 (15.7 rad/s at 0.1 s steps), which bounds the original's spin (facts sheet (a), Turning).
     #: neatm applies it to the velocity between control steps.
-    max_rotation: Optional[float] = None  # noqa: UP045
-
+    max_rotation: Optional[float] = ranged(None, **POSITIVE)  # noqa: UP045
     # Section 4.1.6: control (sensing and acting) at 10 Hz; physics faster. neatm: 60 Hz physics, read
     # from the report's "velocities 60 times a second". Original: ONE 0.1 s JBox2D step per control step
     # with 6 velocity and 3 position iterations; the report's 60/30 per second is iterations x 10 Hz
     # (facts sheet (a), Time step). pymunk has one iteration count and no position iterations.
     # world=report: 30 Hz with 5 iterations, the cheapest setting whose calibration suite passes (one
     # 0.1 s step breaks table 2's rule for the large resource in pymunk; 30 Hz keeps it; half the physics).
-    control_hz: float = 10.0
-    physics_hz: float = 60.0
+    control_hz: float = ranged(10.0, **POSITIVE)
+    physics_hz: float = ranged(60.0, **POSITIVE)
     #: Chipmunk solver iterations (pymunk's default); the 1-2-3 rule holds at 5, 10 and 20.
-    solver_iterations: int = 10
+    solver_iterations: int = ranged(10, low=1, integer=True)
     #: Allowed contact overlap, metres (pymunk's default 0.1 is meant for pixels; Box2D's is 0.005).
-    collision_slop: float = 0.005
+    collision_slop: float = ranged(0.005, **POSITIVE)
 
-    # ------------------------------------------------------------------ drive (facts sheet (a))
+    def __post_init__(self) -> None:
+        check_fields(self, "physics")
+        ratio = self.physics_hz / self.control_hz
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ValueError(
+                f"physics.physics_hz ({self.physics_hz}) must be a whole multiple of physics.control_hz "
+                f"({self.control_hz})"
+            )
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control step."""
+        return round(self.physics_hz / self.control_hz)
+
+
+@dataclass
+class DriveConfig:
+    """How wheel commands move a robot, and when it acts (facts sheet (a)); read by ``drive.drive_step``."""
+
     #: How wheel commands move a robot. ``kinematic`` (neatm, the report's reading: 0.5 m/s per wheel at
     #: command 1, reached at once): a control body moves along the wheel arc and pulls the robot with at
     #: most the wheels' force and torque. ``force`` (the original): each wheel pushes along the heading
     #: with command x torque(v) / wheel radius at ``axle_length / 2`` to the side; the torque is
     #: ``motor_torque`` below ``ramp_start`` and falls to 0 at ``max_speed``; the robot's ground friction
     #: (``robot_friction_*``) and the ``forward_damping`` impulse resist it (facts sheet (a), Drive model).
-    drive: Drive = Drive.kinematic
+    model: Drive = Drive.kinematic
     #: Force drive: the torque ramp starts at this speed, m/s (original 0.2; it ends at ``max_speed``).
-    ramp_start: float = 0.2
+    ramp_start: float = ranged(0.2, **NON_NEGATIVE)
     #: Force drive: which speed the torque ramp reads. False: the speed along the heading (the intent).
     #: True: the original's bug, the world-frame x velocity, and only when its sign equals the wheel
     #: command's; so a robot facing east is limited and one facing west is not (facts sheet (a)).
@@ -180,46 +245,60 @@ class SimConfig:
     #: against its velocity along the heading (the original's misdirected "lateral friction", 0.8 with a
     #: 1.0 N s cap, removes about 80 % of the forward speed) and its spin is cut by ``spin_cut`` (0.08).
     #: 0 / 0: none (facts sheet (a), "Lateral friction" hack).
-    forward_damping: float = 0.0
-    forward_damping_cap: float = 1.0
-    spin_cut: float = 0.0
+    forward_damping: float = ranged(0.0, **SHARE)
+    forward_damping_cap: float = ranged(1.0, **POSITIVE)
+    spin_cut: float = ranged(0.0, low=0.0, high=1.0, high_open=True)
     #: MASON's shuffled update order: each step every robot acts before or after the physics step at
     #: random (p 1/2), so a physics step gets 0, 1 or 2 of its actions (forces add up; a kinematic
     #: robot keeps its last command when it gets none). Drawn per world and step from the world's seed.
     #: False: every robot acts once per step, before the physics (neatm; facts sheet (a), Update order).
     shuffled_order: bool = False
 
-    # ------------------------------------------------------------------ placement (facts sheet (a))
+    def __post_init__(self) -> None:
+        check_fields(self, "drive")
+
+
+@dataclass
+class PlacementConfig:
+    """Where a world's bodies start (facts sheet (a), Placement); read by ``physics.place``."""
+
     #: ``circles`` (neatm): resources (large first) then robots, bounding circles ``placement_gap`` apart,
     #: centres outside the target area. ``boxes`` (the original): robots, then resources small to large,
     #: axis-aligned bounding boxes padded by ``placement_gap`` that may not overlap each other nor the
     #: target area's box (facts sheet (a), Placement).
-    placement: Placement = Placement.circles
+    rule: Placement = Placement.circles
     #: Gap between placed objects, m: neatm 0.05; the original pads each box by 0.03.
-    placement_gap: float = 0.05
+    placement_gap: float = ranged(0.05, **POSITIVE)
     #: Boxes only: the original keeps a resource's centre one whole rotated-box width (not half) from
     #: the walls, e.g. 1.16 m for a large box at 45 degrees (a quirk; facts sheet (a), Placement).
     placement_wall_quirk: bool = False
 
-    # ---- Sensors (section 4.1.4, table 4; facts sheet section (c)). Today's values are the defaults; the
+    def __post_init__(self) -> None:
+        check_fields(self, "placement")
+
+
+@dataclass
+class SensorsConfig:
+    """The sensor models (section 4.1.4, table 4; facts sheet (c)); read by ``sensors``."""
+
     # presets conf/world/report.yaml and conf/world/original.yaml set the original's.
     #: IR range, m. The report quotes 30 cm as the TCRT5000's upper bound (today's default). The original used
     #: 0.2 m (its curve reads ~0 beyond 2 cm anyway); both presets: 0.2. Facts sheet (c), "IR proximity".
-    ir_range: float = 0.30
+    ir_range: float = ranged(0.30, **POSITIVE)
     #: IR field of view, rad. Not in the report: today 60 degrees. The original's 0.2 rad (11.5 degrees, "a
     #: guess" in its code) is not a bug: both presets use it. Facts sheet (c), "IR proximity".
-    ir_fov: float = math.radians(60.0)
+    ir_fov: float = ranged(math.radians(60.0), low=0.0, high=math.pi, low_open=True)
     #: IR response to the nearest distance d (metres). ``linear`` (today): 1 - d / ir_range. ``gamma`` (the
     #: original, both presets): min(6.64 x Gamma(shape 2.5, scale 2) pdf at d in mm, 1): 0 at contact, 0.54 at
     #: 1 mm, 1.0 at 3 mm, 0.19 at 10 mm, ~0 beyond 15 mm. Facts sheet (c), "IR proximity".
     ir_response: Response = Response.linear
     #: Ultrasonic range, m: 4 m in the report (Khepera III manual), today and the original.
-    ultrasonic_range: float = 4.0
+    ultrasonic_range: float = ranged(4.0, **POSITIVE)
     #: Ultrasonic field of view, rad. Not in the report: today 55 degrees; the original 1.22 rad (70 degrees),
     #: used by both presets. Facts sheet (c), "Ultrasonic".
-    ultrasonic_fov: float = math.radians(55.0)
+    ultrasonic_fov: float = ranged(math.radians(55.0), low=0.0, high=math.pi, low_open=True)
     #: Below this distance the ultrasonic sensor sees an object but not its distance (section 4.1.4: 20 cm).
-    ultrasonic_blind: float = 0.20
+    ultrasonic_blind: float = ranged(0.20, **NON_NEGATIVE)
     #: Ultrasonic response. ``linear`` (today): 1 - max(d, blind) / range, 0.95 inside the blind distance.
     #: ``span`` (the original, both presets): 1.0 inside it, 1 - (d - blind) / (range - blind) beyond. Facts
     #: sheet (c), "Ultrasonic".
@@ -263,7 +342,7 @@ class SimConfig:
     stale_contacts: bool = False
     #: Bottom sensor: how far ahead of the robot's centre it looks at the floor, m. Today 0 (the centre); the
     #: original (both presets) 0.95 r = 0.1425 m. Facts sheet (c), "Bottom sensor".
-    bottom_offset: float = 0.0
+    bottom_offset: float = ranged(0.0, **NON_NEGATIVE)
     #: Bottom sensor response. ``step`` (today): 1 if its point is over the target area, else 0. ``gamma``
     #: (the original, both presets): the IR's Gamma curve at (distance from its point to the area +
     #: bottom_height), 1.0 over the area, 0.43 at 5 mm and 0.08 at 10 mm outside, 0 beyond bottom_radius.
@@ -271,18 +350,34 @@ class SimConfig:
     bottom_response: BottomResponse = BottomResponse.step
     #: ``gamma`` only: radius of the bottom sensor's circular field, m (0.05 in the original): no reading
     #: beyond.
-    bottom_radius: float = 0.05
+    bottom_radius: float = ranged(0.05, **POSITIVE)
     #: ``gamma`` only: the sensor's height above the floor, m (0.0025 in the original: the curve peaks over
     #: the area).
-    bottom_height: float = 0.0025
+    bottom_height: float = ranged(0.0025, **NON_NEGATIVE)
 
-    # ------------------------------------------------------------------ pickup heuristic (facts sheet (b))
+    def __post_init__(self) -> None:
+        check_fields(self, "sensors")
+        # ``span`` divides by range - blind.
+        span = self.ultrasonic_response is Response.span
+        check_number(
+            "sensors.ultrasonic_blind", self.ultrasonic_blind, high=self.ultrasonic_range, high_open=span
+        )
+        originals = (self.resource_sensing, self.robot_sensing, self.wall_sensing)
+        if self.sensor_field is FieldShape.triangle or Sensing.original in originals:  # tan(fov / 2) finite
+            check_number("sensors.ir_fov", self.ir_fov, high=math.pi, high_open=True)
+            check_number("sensors.ultrasonic_fov", self.ultrasonic_fov, high=math.pi, high_open=True)
+
+
+@dataclass
+class PickupConfig:
+    """Section 4.1.5's pickup heuristic (facts sheet (b)); read by ``pickup.pickups`` and the drive phase."""
+
     #: Section 4.1.5's guidance heuristic on or off (off: robots only push, e.g. for calibration).
     guidance: bool = True
     # Section 4.1.5: the pickup field, 10 x 20 cm just in front of the robot (neatm reads it as 10 cm
     # deep and 20 cm wide; so does the original).
-    pickup_depth: float = 0.10
-    pickup_width: float = 0.20
+    pickup_depth: float = ranged(0.10, **POSITIVE)
+    pickup_width: float = ranged(0.20, **POSITIVE)
     #: Where the pickup field is. True: just ahead of the rim (the report; the original's intent and its
     #: drawing). False: centred on the robot's centre, wholly inside its body, the original's bug (its
     #: sensor ignored its offset), so a pickup fires only when a resource penetrates the robot by about
@@ -290,22 +385,22 @@ class SimConfig:
     pickup_in_front: bool = True
     #: Tolerance of the overlap test, m: JBox2D's polygon skins (0.01 m on the field and on the resource)
     #: make the original's field touch a resource 0.02 m away. neatm and the report: 0 (exact).
-    pickup_skin: float = 0.0
+    pickup_skin: float = ranged(0.0, **NON_NEGATIVE)
     #: "Properly aligned" (4.1.5) is not defined: the heading must be within this angle of a face normal.
     #: pi/4 means any heading: the original has no alignment condition (facts sheet (b)).
-    pickup_alignment: float = math.radians(20.0)
+    pickup_alignment: float = ranged(math.radians(20.0), low=0.0, high=math.pi / 4, low_open=True)
     #: Attachment cap per resource size: the original's ``pushingBots`` anchor slots per side (1, 2, 3 for
     #: small, medium, large, table 2's robots needed); a pickup is refused once that many robots hold the
     #: resource. 0: no cap (neatm). Facts sheet (a), pushingBots.
-    small_slots: int = 0
-    medium_slots: int = 0
-    large_slots: int = 0
+    small_slots: int = ranged(0, low=0, integer=True)
+    medium_slots: int = ranged(0, low=0, integer=True)
+    large_slots: int = ranged(0, low=0, integer=True)
     #: The first robot to attach fixes the resource's "sticky" side (the side nearest its centre); later
     #: robots attach only on that side, at the nearest free slot (evenly spaced along it), and only with
     #: their centre within ``anchor_reach`` of it. Reset when the resource is collected. False: any face,
     #: no slots (neatm). Needs the slots. Original: True, reach 2.5 r = 0.375 m (facts sheet (b)).
     sticky_side: bool = False
-    anchor_reach: float = 0.375
+    anchor_reach: float = ranged(0.375, **POSITIVE)
     #: The pickup joint. ``tow_bar`` (neatm): a pin between the centres at their current distance, no
     #: torque, the pair does not collide. ``weld`` (the original): the robot is snapped square to the
     #: face with its front point (r + 0.01 m) at its slot (the face's middle without slots) and welded
@@ -313,7 +408,7 @@ class SimConfig:
     joint: Joint = Joint.tow_bar
     #: Strength of the pickup joint, N; None: unbreakable (the original's weld). neatm's tow bar: 200 N,
     #: far above what 20 robots can pull apart.
-    pickup_max_force: Optional[float] = 200.0  # noqa: UP045
+    pickup_max_force: Optional[float] = ranged(200.0, **POSITIVE)  # noqa: UP045
     #: How a robot holding a resource steers toward the target area (the south wall, compass -pi/2).
     #: ``turn_to_target`` (neatm): turn in place (gain ``guidance_gain``), drive forward once facing it.
     #: ``quadrant`` (the original): its four-quadrant rule, e.g. target ahead-left: right wheel 1, left
@@ -321,165 +416,78 @@ class SimConfig:
     #: cannot turn: |left - right| <= 1 is below the 1.47 needed to turn (facts sheet (b), Steering).
     steering: Steering = Steering.turn_to_target
     #: Heading-error gain of ``turn_to_target`` (wheel command per radian). Not in the report.
-    guidance_gain: float = 2.0
+    guidance_gain: float = ranged(2.0, **POSITIVE)
 
     def __post_init__(self) -> None:
-        for name, kind in _ENUM_FIELDS.items():
-            value = getattr(self, name)
-            try:
-                setattr(self, name, kind(value))
-            except ValueError:
-                raise ValueError(f"{name} must be one of {[k.value for k in kind]}, got {value!r}") from None
-        for name in (
-            "arena_size",
-            "robot_diameter",
-            "robot_mass",
-            "wheel_diameter",
-            "motor_torque",
-            "max_speed",
-            "axle_length",
-            "small_side",
-            "small_mass",
-            "medium_side",
-            "medium_mass",
-            "large_side",
-            "large_mass",
-            "control_hz",
-            "ir_range",
-            "ultrasonic_range",
-            "pickup_depth",
-            "pickup_width",
-            "guidance_gain",
-            "collision_slop",
-            "anchor_reach",
-            "forward_damping_cap",
-            "placement_gap",
-        ):
-            check_number(name, getattr(self, name), low=0.0, low_open=True)
-        for name in (
-            "resource_friction_static",
-            "resource_friction_kinetic",
-            "robot_friction_static",
-            "robot_friction_kinetic",
-            "robot_spin_friction_static",
-            "robot_spin_friction_kinetic",
-            "static_speed",
-            "static_spin",
-            "static_friction_scale",
-            "robot_friction",
-            "resource_friction",
-            "wall_friction",
-            "damping",
-            "pickup_skin",
-        ):
-            check_number(name, getattr(self, name), low=0.0)
-        for name in ("resource_spin_friction_static", "resource_spin_friction_kinetic"):
-            if getattr(self, name) is not None:
-                check_number(name, getattr(self, name), low=0.0)
-        for name in ("robot_restitution", "resource_restitution", "wall_restitution", "forward_damping"):
-            check_number(name, getattr(self, name), low=0.0, high=1.0)
-        check_number("spin_cut", self.spin_cut, low=0.0, high=1.0, high_open=True)
-        check_number("ramp_start", self.ramp_start, low=0.0, high=self.max_speed)
-        for name in ("small_slots", "medium_slots", "large_slots"):
-            check_number(name, getattr(self, name), low=0, integer=True)
+        check_fields(self, "pickup")
         if self.sticky_side and 0 in self.slots():
-            raise ValueError("sticky_side needs slots: small_slots, medium_slots and large_slots >= 1")
-        if self.pickup_max_force is not None:
-            check_number("pickup_max_force", self.pickup_max_force, low=0.0, low_open=True)
-        if self.max_rotation is not None:
-            check_number("max_rotation", self.max_rotation, low=0.0, low_open=True)
-        # Strings from Python are accepted as the enums' names (OmegaConf converts YAML's itself).
-        for name, kind in (
-            ("drive", Drive),
-            ("joint", Joint),
-            ("steering", Steering),
-            ("placement", Placement),
-        ):
-            value = getattr(self, name)
-            if value not in set(kind):
-                raise ValueError(f"{name} must be one of {[k.value for k in kind]}, got {value!r}")
-            setattr(self, name, kind(value))
-        check_number("target_depth", self.target_depth, low=0.0, high=self.arena_size / 2, low_open=True)
-        check_number("physics_hz", self.physics_hz, low=0.0, low_open=True)
-        ratio = self.physics_hz / self.control_hz
-        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
-            raise ValueError(
-                f"physics_hz ({self.physics_hz}) must be a whole multiple of control_hz ({self.control_hz})"
-            )
-        check_number("solver_iterations", self.solver_iterations, low=1, integer=True)
-        # Table 4: field of view in (0, pi].
-        check_number("ir_fov", self.ir_fov, low=0.0, high=math.pi, low_open=True)
-        check_number("ultrasonic_fov", self.ultrasonic_fov, low=0.0, high=math.pi, low_open=True)
-        # ``span`` divides by range - blind.
-        span = self.ultrasonic_response is Response.span
-        check_number(
-            "ultrasonic_blind", self.ultrasonic_blind, low=0.0, high=self.ultrasonic_range, high_open=span
-        )
-        originals = (self.resource_sensing, self.robot_sensing, self.wall_sensing)
-        if self.sensor_field is FieldShape.triangle or Sensing.original in originals:  # tan(fov / 2) finite
-            check_number("ir_fov", self.ir_fov, high=math.pi, high_open=True)
-            check_number("ultrasonic_fov", self.ultrasonic_fov, high=math.pi, high_open=True)
-        check_number("bottom_offset", self.bottom_offset, low=0.0, high=self.robot_radius)
-        check_number("bottom_radius", self.bottom_radius, low=0.0, low_open=True)
-        check_number("bottom_height", self.bottom_height, low=0.0)
-        check_number("pickup_alignment", self.pickup_alignment, low=0.0, high=math.pi / 4, low_open=True)
-
-    @property
-    def substeps(self) -> int:
-        """Physics steps per control step."""
-        return round(self.physics_hz / self.control_hz)
-
-    @property
-    def robot_radius(self) -> float:
-        return self.robot_diameter / 2
-
-    @property
-    def robot_inertia(self) -> float:
-        """A uniform disc's, 1/2 m r^2 (the original's 0.0079 kg m^2; facts sheet (a), Robot body)."""
-        return self.robot_mass * self.robot_radius**2 / 2
-
-    @property
-    def drive_force(self) -> float:
-        """Both wheels' torque at the wheel rim, N (table 3: 2 x 0.075 N m / 0.03 m = 5 N)."""
-        return 2 * self.motor_torque / (self.wheel_diameter / 2)
-
-    @property
-    def drive_torque(self) -> float:
-        """The wheels' force couple about the robot's centre, N m."""
-        return self.drive_force * self.axle_length / 2
-
-    @property
-    def max_turn_rate(self) -> float:
-        """Spin rate with the wheels at -1 and +1, rad/s."""
-        return 2 * self.max_speed / self.axle_length
-
-    @property
-    def draws_during_episode(self) -> bool:
-        """Whether a world draws from its seed after placing its bodies (MASON's shuffled update order,
-        ``shuffled_order``). If not, two worlds placed alike with the same robots run one episode, bit
-        for bit."""
-        return self.shuffled_order
-
-    def resource_sides(self) -> tuple[float, float, float]:
-        return (self.small_side, self.medium_side, self.large_side)
-
-    def resource_masses(self) -> tuple[float, float, float]:
-        return (self.small_mass, self.medium_mass, self.large_mass)
+            raise ValueError("pickup.sticky_side needs slots: small_slots, medium_slots and large_slots >= 1")
 
     def slots(self) -> tuple[int, int, int]:
         """Attachment cap per size (small, medium, large); 0 is no cap."""
         return (self.small_slots, self.medium_slots, self.large_slots)
 
 
-_ENUM_FIELDS = {
-    "ir_response": Response,
-    "ultrasonic_response": Response,
-    "sensor_field": FieldShape,
-    "resource_sensing": Sensing,
-    "robot_sensing": Sensing,
-    "wall_sensing": Sensing,
-    "bottom_response": BottomResponse,
+#: The parts of a SimConfig, by name (its fields and the nodes of ``sim`` in conf/).
+PARTS = {
+    "arena": ArenaConfig,
+    "physics": PhysicsConfig,
+    "drive": DriveConfig,
+    "placement": PlacementConfig,
+    "sensors": SensorsConfig,
+    "pickup": PickupConfig,
 }
+#: Fields of the flat shape renamed in their part (the rest keep their names): old name -> (part, name).
+RENAMED = {"drive": ("drive", "model"), "placement": ("placement", "rule")}
+
+
+@dataclass
+class SimConfig:
+    """The world: physics, robots and sensors, in parts. SI units: metres, kilograms, seconds, radians."""
+
+    arena: ArenaConfig = field(default_factory=ArenaConfig)
+    physics: PhysicsConfig = field(default_factory=PhysicsConfig)
+    drive: DriveConfig = field(default_factory=DriveConfig)
+    placement: PlacementConfig = field(default_factory=PlacementConfig)
+    sensors: SensorsConfig = field(default_factory=SensorsConfig)
+    pickup: PickupConfig = field(default_factory=PickupConfig)
+
+    def __post_init__(self) -> None:
+        # What ties two parts together.
+        check_number("drive.ramp_start", self.drive.ramp_start, high=self.arena.max_speed)
+        check_number("sensors.bottom_offset", self.sensors.bottom_offset, high=self.arena.robot_radius)
+
+    @property
+    def draws_during_episode(self) -> bool:
+        """Whether a world draws from its seed after placing its bodies (MASON's shuffled update order,
+        ``drive.shuffled_order``). If not, two worlds placed alike with the same robots run one episode,
+        bit for bit."""
+        return self.drive.shuffled_order
+
+    def replace(self, **changes: dict) -> SimConfig:
+        """A copy with fields of some parts changed, e.g. ``sim.replace(drive={"shuffled_order": True})``."""
+        unknown = set(changes) - set(PARTS)
+        if unknown:
+            raise ValueError(f"{sorted(unknown)}: a SimConfig's parts are {list(PARTS)}")
+        return replace(
+            self, **{name: replace(getattr(self, name), **values) for name, values in changes.items()}
+        )
+
+
+def migrate_flat(sim: dict) -> dict:
+    """A stored SimConfig of the flat shape (neatm before its parts, e.g. a checkpoint's ``sim``) in
+    parts; one already in parts is returned as it is."""
+    if all(isinstance(v, dict) for v in sim.values()) and set(sim) <= set(PARTS):
+        return sim
+    where = {f: (part, f) for part, cls in PARTS.items() for f in cls.__dataclass_fields__} | RENAMED
+    unknown = sorted(set(sim) - set(where))
+    if unknown:
+        raise ValueError(f"sim: unknown fields {unknown} (a SimConfig's parts are {list(PARTS)})")
+    nested: dict[str, dict] = {}
+    for old, value in sim.items():
+        part, name = where[old]
+        nested.setdefault(part, {})[name] = value
+    return nested
 
 
 @dataclass
@@ -510,7 +518,7 @@ class TaskConfig:
         if self.n_resources < 1:
             raise ValueError("a task needs at least one resource (n_small + n_medium + n_large >= 1)")
         for name in ("small_value", "medium_value", "large_value"):
-            check_number(name, getattr(self, name), low=0.0, low_open=True)
+            check_number(name, getattr(self, name), **POSITIVE)
         for name in ("value_weight", "time_weight"):
             check_number(name, getattr(self, name), low=0.0)
 

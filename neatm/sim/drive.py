@@ -16,7 +16,7 @@ import math
 
 from numba import njit
 
-#: ``steering`` codes of ``wheel_commands`` (SimConfig.steering).
+#: ``steering`` codes of ``wheel_commands`` (sim.pickup.steering).
 TURN_TO_TARGET, QUADRANT = 0, 1
 
 

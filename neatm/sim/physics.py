@@ -69,20 +69,20 @@ _TRIES = 10_000
 def place(rng: np.random.Generator, sim: SimConfig, task: TaskConfig) -> tuple[np.ndarray, np.ndarray]:
     """Random non-overlapping start poses outside the target area: (resources (M, 3), robots (R, 3)).
 
-    Each row is (x, y, angle), resources in the task's order (large first). ``sim.placement`` picks the
-    rule (see SimConfig.placement).
+    Each row is (x, y, angle), resources in the task's order (large first). ``sim.placement.rule`` picks the
+    rule (see sim.placement.rule).
     """
-    sides = np.array(sim.resource_sides())[task.resource_sizes()]
-    if sim.placement is Placement.boxes:
+    sides = np.array(sim.arena.resource_sides())[task.resource_sizes()]
+    if sim.placement.rule is Placement.boxes:
         return _place_boxes(rng, sim, sides, task.n_robots)
-    radii = np.concatenate([sides / math.sqrt(2), np.full(task.n_robots, sim.robot_radius)])
+    radii = np.concatenate([sides / math.sqrt(2), np.full(task.n_robots, sim.arena.robot_radius)])
     centers = np.zeros((len(radii), 2))
     for i, r in enumerate(radii):
         for _ in range(_TRIES):
-            x = rng.uniform(r, sim.arena_size - r)
-            y = rng.uniform(sim.target_depth + r, sim.arena_size - r)
+            x = rng.uniform(r, sim.arena.arena_size - r)
+            y = rng.uniform(sim.arena.target_depth + r, sim.arena.arena_size - r)
             d = np.hypot(centers[:i, 0] - x, centers[:i, 1] - y)
-            if np.all(d >= radii[:i] + r + sim.placement_gap):
+            if np.all(d >= radii[:i] + r + sim.placement.placement_gap):
                 centers[i] = x, y
                 break
         else:
@@ -96,8 +96,8 @@ def place(rng: np.random.Generator, sim: SimConfig, task: TaskConfig) -> tuple[n
 def _place_boxes(rng: np.random.Generator, sim: SimConfig, sides: np.ndarray, n_robots: int):
     """The original's rule: robots, then resources small to large, each on a padded axis-aligned box
     that overlaps neither the boxes placed so far nor the target area's (facts sheet (a), Placement)."""
-    size, gap = sim.arena_size, sim.placement_gap
-    boxes = [(0.0, 0.0, size, sim.target_depth)]  # (x0, y0, x1, y1); the target area comes first
+    size, gap = sim.arena.arena_size, sim.placement.placement_gap
+    boxes = [(0.0, 0.0, size, sim.arena.target_depth)]  # (x0, y0, x1, y1); the target area comes first
 
     def free(x, y, w, h):
         return all(
@@ -119,7 +119,7 @@ def _place_boxes(rng: np.random.Generator, sim: SimConfig, sides: np.ndarray, n_
                 return x, y, angle
         raise PlacementError(f"could not place {what} without overlap")
 
-    d = 2 * sim.robot_radius + gap
+    d = 2 * sim.arena.robot_radius + gap
     robots = np.zeros((n_robots, 3))
     for i in range(n_robots):
         robots[i] = pose(f"robot {i} of {n_robots}", lambda _: d, False)
@@ -129,19 +129,19 @@ def _place_boxes(rng: np.random.Generator, sim: SimConfig, sides: np.ndarray, n_
             f"resource {i} of {len(sides)}",
             lambda angle, side=sides[i]: side * (abs(math.sin(angle)) + abs(math.cos(angle))) + gap,
             True,
-            1.0 if sim.placement_wall_quirk else 0.5,
+            1.0 if sim.placement.placement_wall_quirk else 0.5,
         )
     return resources, robots
 
 
 def spin_friction(sim: SimConfig, side: float, mass: float) -> tuple[float, float]:
     """A resource's ground friction torque limits (static, kinetic), N m."""
-    static, kinetic = sim.resource_spin_friction_static, sim.resource_spin_friction_kinetic
+    static, kinetic = sim.physics.resource_spin_friction_static, sim.physics.resource_spin_friction_kinetic
     return (
-        _SQUARE_SPIN_FRICTION * side * sim.resource_friction_static * mass
+        _SQUARE_SPIN_FRICTION * side * sim.physics.resource_friction_static * mass
         if static is None
         else static * mass,
-        _SQUARE_SPIN_FRICTION * side * sim.resource_friction_kinetic * mass
+        _SQUARE_SPIN_FRICTION * side * sim.physics.resource_friction_kinetic * mass
         if kinetic is None
         else kinetic * mass,
     )
@@ -154,7 +154,7 @@ def _restitution(sim: SimConfig) -> tuple[list[float], dict[tuple[int, int], flo
     robot pair right (robot: its own value, others: the robot pair's over it); the rarer pairs whose
     product is still wrong (e.g. resource on resource in the original) are corrected before each solve.
     """
-    e = [sim.robot_restitution, sim.resource_restitution, sim.wall_restitution]
+    e = [sim.physics.robot_restitution, sim.physics.resource_restitution, sim.physics.wall_restitution]
     pair = {(a, b): max(e[a], e[b]) for a in range(3) for b in range(a, 3) if (a, b) != (WALL, WALL)}
     if e[ROBOT] > 0:
         shape = [e[ROBOT]] + [pair[(ROBOT, k)] / e[ROBOT] for k in (RESOURCE, WALL)]
@@ -186,11 +186,11 @@ class World:
         self.n_robots = len(robots)
         self.n_resources = len(resources)
         space = pymunk.Space()
-        space.iterations = sim.solver_iterations
-        space.collision_slop = sim.collision_slop
+        space.iterations = sim.physics.solver_iterations
+        space.collision_slop = sim.physics.collision_slop
         # Box2D damps v /= 1 + c dt per step; pymunk multiplies by damping ** dt.
-        dt = 1.0 / sim.physics_hz
-        space.damping = (1.0 / (1.0 + sim.damping * dt)) ** (1.0 / dt)
+        dt = 1.0 / sim.physics.physics_hz
+        space.damping = (1.0 / (1.0 + sim.physics.damping * dt)) ** (1.0 / dt)
         self.space = space
         elasticity, fixes = _restitution(sim)
         for (a, b), value in fixes.items():
@@ -203,36 +203,46 @@ class World:
             space.add(shape)
 
         ground: list[tuple[pymunk.Body, float, float, float, float]] = []  # body, limits (fs, fk, ts, tk)
-        force_drive = sim.drive is Drive.force
+        force_drive = sim.drive.model is Drive.force
         self.robots: list[pymunk.Body] = []
-        r = sim.robot_radius
+        r = sim.arena.robot_radius
         for x, y, a in robots:
-            body = pymunk.Body(sim.robot_mass, pymunk.moment_for_circle(sim.robot_mass, 0, r))
+            body = pymunk.Body(sim.arena.robot_mass, pymunk.moment_for_circle(sim.arena.robot_mass, 0, r))
             body.position = (x, y)
             body.angle = a
             space.add(body)
-            material(pymunk.Circle(body, r), ROBOT, sim.robot_friction)
+            material(pymunk.Circle(body, r), ROBOT, sim.physics.robot_friction)
             self.robots.append(body)
             if force_drive:
-                m = sim.robot_mass
+                m = sim.arena.robot_mass
                 ground.append((
-                    body, sim.robot_friction_static * m, sim.robot_friction_kinetic * m,
-                    sim.robot_spin_friction_static * m, sim.robot_spin_friction_kinetic * m,
+                    body, sim.physics.robot_friction_static * m, sim.physics.robot_friction_kinetic * m,
+                    sim.physics.robot_spin_friction_static * m, sim.physics.robot_spin_friction_kinetic * m,
                 ))  # fmt: skip
 
         self.resources: list[pymunk.Body] = []
         sizes = task.resource_sizes()
         for (x, y, a), size in zip(resources, sizes, strict=True):
-            side, mass = sim.resource_sides()[size], sim.resource_masses()[size]
+            side, mass = sim.arena.resource_sides()[size], sim.arena.resource_masses()[size]
             body = pymunk.Body(mass, pymunk.moment_for_box(mass, (side, side)))
             body.position = (x, y)
             body.angle = a
             space.add(body)
-            material(pymunk.Poly.create_box(body, (side, side), radius=0.0), RESOURCE, sim.resource_friction)
+            material(
+                pymunk.Poly.create_box(body, (side, side), radius=0.0),
+                RESOURCE,
+                sim.physics.resource_friction,
+            )
             self.resources.append(body)
             ts, tk = spin_friction(sim, side, mass)
             ground.append(
-                (body, sim.resource_friction_static * mass, sim.resource_friction_kinetic * mass, ts, tk)
+                (
+                    body,
+                    sim.physics.resource_friction_static * mass,
+                    sim.physics.resource_friction_kinetic * mass,
+                    ts,
+                    tk,
+                )
             )
 
         self.controls: list[pymunk.Body] = []
@@ -242,21 +252,21 @@ class World:
                 control.position = body.position
                 control.angle = body.angle
                 space.add(control)
-                self._tie(control, body, sim.drive_force, sim.drive_torque)
+                self._tie(control, body, sim.arena.drive_force, sim.arena.drive_torque)
                 self.controls.append(control)
 
         # Walls are thick segments outside the arena, so their inner faces lie exactly on its edges.
-        s, t = sim.arena_size, _WALL_THICKNESS / 2
+        s, t = sim.arena.arena_size, _WALL_THICKNESS / 2
         for a, b in (
             ((-t, -t), (s + t, -t)),
             ((-t, s + t), (s + t, s + t)),
             ((-t, -t), (-t, s + t)),
             ((s + t, -t), (s + t, s + t)),
         ):
-            material(pymunk.Segment(space.static_body, a, b, t), WALL, sim.wall_friction)
+            material(pymunk.Segment(space.static_body, a, b, t), WALL, sim.physics.wall_friction)
 
         # Every body starts static: its static limits hold until it moves (NativeWorlds.advance).
-        k = sim.static_friction_scale
+        k = sim.physics.static_friction_scale
         limits = [[[fs * k, ts * k], [fk, tk]] for _, fs, fk, ts, tk in ground]
         self.friction_limits = np.array(limits).reshape(-1, 2, 2)  # (bodies, static/kinetic, force/torque)
         self.ground = [self._tie(space.static_body, g[0], *limits[i][0]) for i, g in enumerate(ground)]
@@ -293,7 +303,7 @@ class World:
             _chipmunk.cpSpaceStep(space, dt)
 
     def attach(self, robot: int, resource: int, anchor: tuple[float, float], side_angle: float) -> None:
-        """Join a robot to a resource (the pickup heuristic's joint, ``sim.joint``).
+        """Join a robot to a resource (the pickup heuristic's joint, ``sim.pickup.joint``).
 
         ``tow_bar``: the report does not say which joint; a pin between the two centres at their current
         distance transmits pulls and pushes but no torque, so the robot can turn on the spot and several
@@ -304,10 +314,10 @@ class World:
         pinned there and geared to the resource's angle; the pair still collides.
         """
         body, res = self.robots[robot], self.resources[resource]
-        if self.sim.joint is Joint.tow_bar:
+        if self.sim.pickup.joint is Joint.tow_bar:
             joints = [pymunk.PinJoint(body, res)]
         else:
-            front = self.sim.robot_radius + WELD_GAP
+            front = self.sim.arena.robot_radius + WELD_GAP
             body.angle = res.angle + side_angle
             body.position = res.local_to_world(anchor) - pymunk.Vec2d(front, 0).rotated(body.angle)
             joints = [
@@ -315,9 +325,9 @@ class World:
                 pymunk.GearJoint(res, body, side_angle, 1.0),
             ]
         for joint in joints:
-            if self.sim.pickup_max_force is not None:
-                joint.max_force = self.sim.pickup_max_force
-            joint.collide_bodies = self.sim.joint is Joint.weld
+            if self.sim.pickup.pickup_max_force is not None:
+                joint.max_force = self.sim.pickup.pickup_max_force
+            joint.collide_bodies = self.sim.pickup.joint is Joint.weld
             self.space.add(joint)
         self.joints[(robot, resource)] = joints
 

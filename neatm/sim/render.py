@@ -42,15 +42,15 @@ def render_frame(
     if not scale > 0:
         raise ValueError(f"scale must be positive, got {scale!r}")
     margin = MARGIN
-    size = int(round(sim.arena_size * scale)) + 2 * margin
+    size = int(round(sim.arena.arena_size * scale)) + 2 * margin
 
     def px(x: float, y: float) -> tuple[float, float]:
-        return margin + x * scale, margin + (sim.arena_size - y) * scale  # image y points down
+        return margin + x * scale, margin + (sim.arena.arena_size - y) * scale  # image y points down
 
     image = Image.new("RGB", (size, size), BACKGROUND)
     draw = ImageDraw.Draw(image)
-    draw.rectangle([px(0, sim.target_depth), px(sim.arena_size, 0)], fill=TARGET_AREA)
-    draw.rectangle([px(0, sim.arena_size), px(sim.arena_size, 0)], outline=WALL, width=2)
+    draw.rectangle([px(0, sim.arena.target_depth), px(sim.arena.arena_size, 0)], fill=TARGET_AREA)
+    draw.rectangle([px(0, sim.arena.arena_size), px(sim.arena.arena_size, 0)], outline=WALL, width=2)
 
     if sensors and snapshot.morphology.sensors:
         overlay = Image.new("RGBA", image.size, (0, 0, 0, 0))
@@ -58,7 +58,7 @@ def render_frame(
         shown = snapshot.morphology.sensors
         models = [sensor_model(s, sim) for s in shown]
         colours = [SENSOR_FIELD[s.type] for s in shown]
-        r = sim.robot_radius
+        r = sim.arena.robot_radius
         outlines = [field_outline(*model[:4], sim) for model in models]
         # The wide fields first, so that the IR's small ones stay visible on top.
         order = sorted(range(len(shown)), key=lambda k: shown[k].type is SensorType.IR)
@@ -89,11 +89,17 @@ def render_frame(
         ]
         draw.polygon(corners, fill=RESOURCE[int(status)], outline=(60, 60, 60))
 
-    r = sim.robot_radius
+    r = sim.arena.robot_radius
     # The pickup field where it really is: ahead of the rim, or (the original's bug) inside the body.
-    ahead = r + sim.pickup_depth / 2 if sim.pickup_in_front else 0.0
-    field = [(-sim.pickup_depth / 2, -sim.pickup_width / 2), (sim.pickup_depth / 2, -sim.pickup_width / 2)]
-    field += [(sim.pickup_depth / 2, sim.pickup_width / 2), (-sim.pickup_depth / 2, sim.pickup_width / 2)]
+    ahead = r + sim.pickup.pickup_depth / 2 if sim.pickup.pickup_in_front else 0.0
+    field = [
+        (-sim.pickup.pickup_depth / 2, -sim.pickup.pickup_width / 2),
+        (sim.pickup.pickup_depth / 2, -sim.pickup.pickup_width / 2),
+    ]
+    field += [
+        (sim.pickup.pickup_depth / 2, sim.pickup.pickup_width / 2),
+        (-sim.pickup.pickup_depth / 2, sim.pickup.pickup_width / 2),
+    ]
     for (x, y, h), held in zip(snapshot.robots, snapshot.attached, strict=True):
         cx, cy = px(x, y)
         draw.ellipse(
@@ -105,7 +111,7 @@ def render_frame(
             fill=HEADING,
             width=max(1, int(scale / 15)),
         )
-        if sim.guidance and held < 0:
+        if sim.pickup.guidance and held < 0:
             c, s = math.cos(h), math.sin(h)
             corners = [px(x + c * (ahead + fx) - s * fy, y + s * (ahead + fx) + c * fy) for fx, fy in field]
             draw.polygon(corners, outline=PICKUP_FIELD)

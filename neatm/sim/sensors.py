@@ -1,17 +1,17 @@
 """Compiled geometry over all robots of all worlds: the sensors.
 
 A positioned sensor has a field with its apex on the robot's rim (table 4: bearing, orientation, range,
-field of view): a cone (a sector of radius range) or the original's triangle (``SimConfig.sensor_field``).
+field of view): a cone (a sector of radius range) or the original's triangle (``sim.sensors.sensor_field``).
 It sees other robots, resources and walls; an object is in the field when it overlaps it, and the sensor
-reads the response curve (``SimConfig.ir_response``, ``ultrasonic_response``) at the nearest object's
+reads the response curve (``sim.sensors.ir_response``, ``ultrasonic_response``) at the nearest object's
 distance. That distance is exact by default: for a convex object and a convex field (field of view <= pi)
 the nearest point of the object inside the field is the object's own nearest point to the apex when that
 lies in the field, else the first hit along one of the field's two edge rays, else (triangle) its nearest
-point on the far edge; no sampled rays. ``SimConfig.resource_sensing``, ``robot_sensing`` and
+point on the far edge; no sampled rays. ``sim.sensors.resource_sensing``, ``robot_sensing`` and
 ``wall_sensing`` switch each kind of object to the original's rule instead (facts sheet section (c)).
-Column 0 is the bottom sensor (``SimConfig.bottom_offset``, ``bottom_response``).
+Column 0 is the bottom sensor (``sim.sensors.bottom_offset``, ``bottom_response``).
 
-With ``SimConfig.stale_contacts`` what is in a field is decided at the poses before the last step and
+With ``sim.sensors.stale_contacts`` what is in a field is decided at the poses before the last step and
 measured at the current ones, as JBox2D's sensor contacts were. Not reproduced (small): JBox2D counts a
 fixture as in a field when it comes within the shapes' skins (0.01 m per polygon), so its fields are up
 to 2 cm wider; it computes in float32.
@@ -196,7 +196,7 @@ def _circle_original(ax, ay, dx, dy, tan_half, cx, cy, rad):
 
 @njit(cache=True, inline="always")
 def _wall_original(ax, ay, dx, dy, tan_half, k, size):
-    """The original's line arithmetic for wall k (see SimConfig.wall_sensing), in the sensor's frame (x
+    """The original's line arithmetic for wall k (see sim.sensors.wall_sensing), in the sensor's frame (x
     along the axis, y to the left); the apex is (ax, ay) in the world."""
     p1x, p1y = _WALL_NORMALS[k, 3] * size, _WALL_NORMALS[k, 4] * size
     p2x, p2y = _WALL_NORMALS[k, 5] * size, _WALL_NORMALS[k, 6] * size
@@ -331,19 +331,20 @@ _WALL_NORMALS = np.array(
 
 def sensor_model(sensor: Sensor, sim: SimConfig) -> tuple[float, float, float, float, float, Response]:
     """(bearing, orientation, range, field of view, blind distance, response) of a sensor in a SimConfig."""
+    s = sim.sensors
     if sensor.type is SensorType.IR:
-        return sensor.bearing, sensor.orientation, sim.ir_range, sim.ir_fov, 0.0, sim.ir_response
+        return (sensor.bearing, sensor.orientation, s.ir_range, s.ir_fov, 0.0, s.ir_response)
     return (
-        sensor.bearing, sensor.orientation, sim.ultrasonic_range, sim.ultrasonic_fov, sim.ultrasonic_blind,
-        sim.ultrasonic_response,
+        sensor.bearing, sensor.orientation, s.ultrasonic_range, s.ultrasonic_fov, s.ultrasonic_blind,
+        s.ultrasonic_response,
     )  # fmt: skip
 
 
 def field_outline(bearing, orientation, reach, fov, sim: SimConfig) -> list[tuple[float, float]] | None:
     """The triangle's corners (apex, left, right) in the robot's frame, or None for a cone: for drawing."""
-    if sim.sensor_field is not FieldShape.triangle:
+    if sim.sensors.sensor_field is not FieldShape.triangle:
         return None
-    r, axis, half = sim.robot_radius, bearing + orientation, fov / 2
+    r, axis, half = sim.arena.robot_radius, bearing + orientation, fov / 2
     ax, ay = r * math.cos(bearing), r * math.sin(bearing)
     return [(ax, ay)] + [
         (ax + reach * math.cos(axis + a), ay + reach * math.sin(axis + a)) for a in (half, -half)
@@ -374,11 +375,12 @@ def cone_table(sensors) -> np.ndarray:
 
 def sense_options(sim: SimConfig) -> tuple:
     """The kernel's arguments after ``cones`` that come from the SimConfig, in order."""
+    a, s = sim.arena, sim.sensors
     return (
-        sim.robot_radius, sim.arena_size, sim.target_depth, sim.sensor_field is FieldShape.triangle,
-        sim.resource_sensing is Sensing.original, sim.robot_sensing is Sensing.original,
-        sim.wall_sensing is Sensing.original, sim.stale_contacts, sim.bottom_offset,
-        sim.bottom_response is BottomResponse.gamma, sim.bottom_radius, sim.bottom_height,
+        a.robot_radius, a.arena_size, a.target_depth, s.sensor_field is FieldShape.triangle,
+        s.resource_sensing is Sensing.original, s.robot_sensing is Sensing.original,
+        s.wall_sensing is Sensing.original, s.stale_contacts, s.bottom_offset,
+        s.bottom_response is BottomResponse.gamma, s.bottom_radius, s.bottom_height,
     )  # fmt: skip
 
 

@@ -31,7 +31,7 @@ from .sensors import CONE_COLUMNS, cone_table, sense, sense_options, sensor_mode
 TARGET_HEADING = -math.pi / 2
 #: Resource status: never collected (yellow in figure 10), collected (cyan), collected then out (magenta).
 UNCOLLECTED, COLLECTED, PUSHED_OUT = 0, 1, 2
-#: Spawn key of a world's update-order stream (SimConfig.shuffled_order), beside its placement's.
+#: Spawn key of a world's update-order stream (sim.drive.shuffled_order), beside its placement's.
 _ORDER_STREAM = 7
 #: Steps of update-order draws made at once per world.
 _ORDER_BLOCK = 256
@@ -152,7 +152,7 @@ class WorldBatch:
         self.max_inputs = max(m.n_inputs for m in morphologies)
 
         sizes = np.array(task.resource_sizes())
-        self.sides = np.array(sim.resource_sides())[sizes]
+        self.sides = np.array(sim.arena.resource_sides())[sizes]
         self.values = np.array(task.values())[sizes]
         self.value_total = float(self.values.sum())
         self._half_sides = self.sides / 2
@@ -187,10 +187,12 @@ class WorldBatch:
         self._new_velocity = np.zeros_like(self._velocity)
         self._new_spin = np.zeros_like(self._spin)
         # Update order: how often each robot acts before the next physics step, and whether it acted
-        # after the last one (SimConfig.shuffled_order).
+        # after the last one (sim.drive.shuffled_order).
         self._acts = np.ones((n_worlds, n_robots), dtype=np.int64)
         self._after = np.zeros((n_worlds, n_robots), dtype=np.int64)
-        self._order_draws = np.zeros((n_worlds, _ORDER_BLOCK, n_robots) if sim.shuffled_order else (0, 0, 0))
+        self._order_draws = np.zeros(
+            (n_worlds, _ORDER_BLOCK, n_robots) if sim.drive.shuffled_order else (0, 0, 0)
+        )
         self._pickup = np.full((n_worlds, n_robots, 3), -1, dtype=np.int64)
         # Ground friction that switches between static and kinetic limits (the original's joint).
         limits = self.worlds[0].friction_limits
@@ -199,10 +201,10 @@ class WorldBatch:
         self._changed = np.zeros_like(self._kinetic)
         self._ground_velocity = np.zeros((n_worlds, len(limits), 3))
         # Attachment bookkeeping: the cap, the sticky side and its taken slots.
-        self._slots = np.array(sim.slots())[sizes].astype(np.int64)
+        self._slots = np.array(sim.pickup.slots())[sizes].astype(np.int64)
         self.holders = np.zeros((n_worlds, n_res), dtype=np.int64)
         self.sticky = np.full((n_worlds, n_res), -1, dtype=np.int64)
-        self._taken = np.zeros((n_worlds, n_res, max(1, max(sim.slots()))), dtype=bool)
+        self._taken = np.zeros((n_worlds, n_res, max(1, max(sim.pickup.slots()))), dtype=bool)
 
         self.attached = np.full((n_worlds, n_robots), -1, dtype=np.int64)
         self.status = np.full((n_worlds, n_res), UNCOLLECTED, dtype=np.int8)
@@ -215,57 +217,65 @@ class WorldBatch:
         self._releases = np.zeros((n_worlds * n_robots, 3), dtype=np.int64)
         self.failures: list[str | None] = [None] * n_worlds
         self.timings = {"physics": 0.0, "sensing": 0.0, "control": 0.0}
-        self._control_dt = 1.0 / sim.control_hz
-        self._physics_dt = 1.0 / sim.physics_hz
+        self._control_dt = 1.0 / sim.physics.control_hz
+        self._physics_dt = 1.0 / sim.physics.physics_hz
         self._decay = self.worlds[0].space.damping ** self._physics_dt  # damping of one physics step
         # What the native step writes: the drive into the robots' rows (force) or the control bodies'
         # (kinematic; they follow the robots and resources), every body's spin capped (JBox2D's cap).
-        self._driven_row = 0 if sim.drive is Drive.force else n_robots + n_res
-        self._spin_cap = math.inf if sim.max_rotation is None else sim.max_rotation * sim.physics_hz
+        self._driven_row = 0 if sim.drive.model is Drive.force else n_robots + n_res
+        self._spin_cap = (
+            math.inf
+            if sim.physics.max_rotation is None
+            else sim.physics.max_rotation * sim.physics.physics_hz
+        )
         # pymunk moves a body with the velocity it has before the step, then adds force / m x dt and
         # damps, then solves: so the force drive's change goes in as the force that makes it, as JBox2D
         # adds it after its own position update (exact with one physics step per control step, the
         # original's).
         scale = self._decay / self._physics_dt
-        self._force_scale, self._torque_scale = sim.robot_mass * scale, sim.robot_inertia * scale
+        self._force_scale, self._torque_scale = sim.arena.robot_mass * scale, sim.arena.robot_inertia * scale
         self._robots, self._resources = self._state[:, :n_robots], self._state[:, n_robots:]
         # The live worlds, in order, in front (the bookkeeping rewrites them), and the steps they took.
         self._live = np.arange(n_worlds)
         self._n_live, self._live_view, self._live_steps = n_worlds, self._live, 0
         # Each kernel's arguments but the live worlds (and the update-order row): fixed objects (arrays
         # written in place), gathered once, since a step's Python runs with cold caches.
-        kinematic = sim.drive is Drive.kinematic
+        kinematic = sim.drive.model is Drive.kinematic
+        arena, physics, drive, pickup = sim.arena, sim.physics, sim.drive, sim.pickup
         turns = self._physics.rotations[:, :n_robots]
         squares = self._physics.rotations[:, n_robots : n_robots + n_res]
         self._drive_args = (
             self._robots, turns, self._resources, self._commands, self.attached, self._done,
-            QUADRANT if sim.steering is Steering.quadrant else TURN_TO_TARGET, sim.guidance_gain,
+            QUADRANT if pickup.steering is Steering.quadrant else TURN_TO_TARGET, pickup.guidance_gain,
             TARGET_HEADING, self._order_draws,
         )  # fmt: skip
         self._drive_work = (
-            self._acts, self._after, kinematic, sim.max_speed, sim.axle_length, self._control_dt,
-            sim.robot_mass, sim.robot_inertia, sim.drive_force / 2, sim.axle_length / 2, sim.ramp_start,
-            sim.ramp_world_x, sim.forward_damping, sim.forward_damping_cap, sim.spin_cut, self._force_scale,
-            self._torque_scale, self._switching, self._decay, sim.static_speed, sim.static_spin,
+            self._acts, self._after, kinematic, arena.max_speed, arena.axle_length, self._control_dt,
+            arena.robot_mass, arena.robot_inertia, arena.drive_force / 2, arena.axle_length / 2,
+            drive.ramp_start, drive.ramp_world_x, drive.forward_damping, drive.forward_damping_cap,
+            drive.spin_cut, self._force_scale, self._torque_scale, self._switching, self._decay,
+            physics.static_speed, physics.static_spin,
             self._wheels, self._new_velocity, self._new_spin, self._velocity, self._spin,
             self._ground_velocity, self._kinetic, self._changed,
         )  # fmt: skip
         self._advance_args = (
-            self._velocity, self._spin, self._driven_row, not kinematic, self._spin_cap, sim.substeps,
+            self._velocity, self._spin, self._driven_row, not kinematic, self._spin_cap, physics.substeps,
             self._physics_dt, *((self._changed, self._kinetic) if self._switching else ()),
         )  # fmt: skip
-        self._kept_poses = self._contacts if sim.stale_contacts else None
+        self._kept_poses = self._contacts if sim.sensors.stale_contacts else None
         self._tally_args = (
-            self._resources, self._half_sides, sim.target_depth, task.max_steps, self.attached, self.status,
+            self._resources, self._half_sides, arena.target_depth, task.max_steps, self.attached, self.status,
             self.collected_by, self.holders, self.sticky, self._taken, self.steps, self._done, self._active,
             self._available, self._releases, self._live,
         )  # fmt: skip
-        offset = sim.robot_radius + sim.pickup_depth / 2 if sim.pickup_in_front else 0.0  # the field's
+        offset = (
+            arena.robot_radius + pickup.pickup_depth / 2 if pickup.pickup_in_front else 0.0
+        )  # the field's
         self._pickup_args = (
             self._robots, self._resources, turns, squares, self._half_sides, self._slots, self.attached,
-            self._available, self._active, self.holders, self.sticky, self._taken, sim.robot_radius,
-            sim.pickup_depth, sim.pickup_width, offset,
-            sim.pickup_skin, sim.pickup_alignment, sim.sticky_side, sim.anchor_reach, self._pickup,
+            self._available, self._active, self.holders, self.sticky, self._taken, arena.robot_radius,
+            pickup.pickup_depth, pickup.pickup_width, offset, pickup.pickup_skin, pickup.pickup_alignment,
+            pickup.sticky_side, pickup.anchor_reach, self._pickup,
         )  # fmt: skip
 
     # ----------------------------------------------------------------- views of the state
@@ -288,7 +298,7 @@ class WorldBatch:
         """Sensor readings of every robot: float32 (W, R, max_inputs); a finished world's rows are stale."""
         t = time.perf_counter()
         robots, resources = self.robots, self.resources
-        if self.sim.stale_contacts:  # what is in a field is decided at the poses before the last step
+        if self.sim.sensors.stale_contacts:  # what is in a field is decided at the poses before the last step
             contacts = (self._contacts[:, : self.n_robots], self._contacts[:, self.n_robots :])
         else:
             contacts = (robots, resources)
@@ -316,7 +326,7 @@ class WorldBatch:
             self._live_view = self._live[: self._n_live]
         live = self._live_view
         k = 0
-        if self.sim.shuffled_order:
+        if self.sim.drive.shuffled_order:
             # Every live world has taken as many steps; each world's stream is drawn a block at a time
             # (the same numbers as one draw per step).
             k = self._live_steps % _ORDER_BLOCK
@@ -334,7 +344,7 @@ class WorldBatch:
         if released:
             for w, r, m in self._releases[:released]:
                 self.worlds[w].release(int(r), int(m))
-        if self.sim.guidance and pickups(*self._pickup_args):
+        if self.sim.pickup.guidance and pickups(*self._pickup_args):
             self._join_pickups()
         self.timings["physics"] += physics
         self.timings["control"] += time.perf_counter() - t0 - physics
@@ -389,7 +399,7 @@ class WorldBatch:
         (neatm.sim.pickup.LEFT ... BOTTOM), whatever the pickup field sees (scripted scenes)."""
         if self.attached[w, robot] >= 0:
             raise ValueError(f"robot {robot} of world {w} already holds resource {self.attached[w, robot]}")
-        if self.sim.sticky_side:
+        if self.sim.pickup.sticky_side:
             if not 0 <= slot < self._slots[resource] or self._taken[w, resource, slot]:
                 raise ValueError(f"slot {slot} of resource {resource} is not free")
             self.sticky[w, resource] = side

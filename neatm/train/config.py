@@ -18,7 +18,7 @@ from neatm.evaluate.config import EvaluatorConfig
 from neatm.morph.config import MorphConfig
 from neatm.morph.population import Method
 from neatm.neat.config import NEATConfig
-from neatm.sim.config import SimConfig, TaskConfig
+from neatm.sim.config import SimConfig, TaskConfig, migrate_flat
 from neatm.track.config import TrackingConfig
 
 #: The method names (``neatm.morph.Method``): what ``method`` may be.
@@ -72,8 +72,8 @@ class TrainConfig:
     method: str = "neat"
     #: Name of the scale preset (conf/scale), recorded as the run's ``scale`` tag.
     scale: str = "paper"
-    #: Name of the world preset (conf/world: ``report``, the report's text, or ``original``, the report's
-    #: own simulator as it ran); the preset sets ``sim.*`` fields only.
+    #: Name of the world preset (conf/world: ``report``, the report's text, ``original``, the report's
+    #: own simulator as it ran, or ``neatm``, every field at its default); it sets ``sim.*.*`` fields only.
     world: str = "report"
     #: Name of the protocol preset (conf/protocol: ``report`` or ``original``), the run's ``protocol`` tag.
     protocol: str = "report"
@@ -122,8 +122,12 @@ def register() -> None:
 
 
 def to_train_config(cfg: DictConfig | dict[str, Any]) -> TrainConfig:
-    """The composed config as a checked ``TrainConfig``; ``ConfigError`` naming the problem otherwise."""
+    """The composed (or stored) config as a checked ``TrainConfig``; ``ConfigError`` naming the problem
+    otherwise. A stored config whose ``sim`` has the flat shape of neatm before its parts (checkpoints
+    and config.yaml files written then) is migrated to the parts first."""
     try:
+        if isinstance(cfg, dict) and isinstance(cfg.get("sim"), dict):
+            cfg = {**cfg, "sim": migrate_flat(cfg["sim"])}
         merged = OmegaConf.merge(OmegaConf.structured(TrainConfig), cfg)
         return OmegaConf.to_object(merged)
     except (ValueError, TypeError, OmegaConfBaseException) as e:

@@ -6,10 +6,11 @@ from neatm.evaluate import EvaluatorConfig, GenomeDecoder
 from neatm.morph import seed_genome
 from neatm.neat.config import NEATConfig
 from neatm.neat.genome import Genome, LinkGene
-from neatm.sim import KHEPERA, SimConfig, TaskConfig
+from neatm.sim import KHEPERA, TaskConfig
+from neatm.sim.presets import world_config
 
 #: 4 x 4 m arena, 1.5 m target area: resources start close enough to be collected in 80 steps.
-SIM = SimConfig(arena_size=4.0, target_depth=1.5)
+SIM = world_config("neatm", arena={"arena_size": 4.0, "target_depth": 1.5})
 TASK = TaskConfig(name="test", n_small=3, n_medium=2, n_large=0, n_robots=8, max_steps=80)
 RUNS = 3
 #: Genomes decoded as a run with the default configs decodes them.

@@ -3,8 +3,6 @@ the held-out layouts no generation is scored on."""
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 
@@ -67,7 +65,7 @@ def test_one_layout_in_a_world_without_noise_is_run_once_per_genome(genomes, mon
     """A fixed layout in a world that draws nothing after placing its bodies: one world per genome runs,
     and its episode is, bit for bit, each run's as every world run would give it. With MASON's shuffled
     order (a draw per step) every run is run."""
-    sim = dataclasses.replace(SIM, shuffled_order=shuffled_order)
+    sim = SIM.replace(drive={"shuffled_order": shuffled_order})
     built, real = [], rollout.WorldBatch
     monkeypatch.setattr(
         rollout, "WorldBatch", lambda *args, **kwargs: built.append(real(*args, **kwargs)) or built[-1]

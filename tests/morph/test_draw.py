@@ -36,7 +36,9 @@ def test_figure_18_is_written_as_png_with_both_panels(tmp_path):
 
 def test_fields_come_from_the_simulator_config():
     g = genome_with(KHEPERA)
-    sim = SimConfig(ir_range=0.1, ir_fov=math.radians(20), ultrasonic_range=0.3, ultrasonic_fov=1.0)
+    sim = SimConfig().replace(
+        sensors={"ir_range": 0.1, "ir_fov": math.radians(20), "ultrasonic_range": 0.3, "ultrasonic_fov": 1.0}
+    )
     fig = draw_individual(g, sim=sim)
     wedges = [p for p in fig.axes[1].patches if type(p).__name__ == "Wedge"]
     assert sorted(round(w.r, 3) for w in wedges) == [0.1] * 3 + [0.3] * 3

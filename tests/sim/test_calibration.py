@@ -9,7 +9,7 @@ from neatm.sim import SimConfig
 
 from ._sim_scenes import FAR, drive, push, scene
 
-PUSH_ONLY = SimConfig(guidance=False)
+PUSH_ONLY = SimConfig().replace(pickup={"guidance": False})
 
 
 def test_top_speed():

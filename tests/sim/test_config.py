@@ -4,17 +4,31 @@ import pytest
 from omegaconf import OmegaConf
 
 from neatm.sim import EXPERIMENTS, SimConfig, TaskConfig, task_for
+from neatm.sim.config import PARTS, migrate_flat
+
+
+def sim_of(**flat) -> SimConfig:
+    """A SimConfig built in Python from fields named as in the flat shape (the migration places them)."""
+    return SimConfig(**{part: PARTS[part](**values) for part, values in migrate_flat(flat).items()})
 
 
 def test_report_values():
     sim = SimConfig()
-    assert (sim.arena_size, sim.target_depth) == (20.0, 4.0)  # table 1
-    assert sim.resource_sides() == (0.4, 0.6, 0.8) and sim.resource_masses() == (1.0, 3.0, 6.0)  # table 2
-    assert (sim.robot_diameter, sim.robot_mass, sim.max_speed) == (0.3, 0.7, 0.5)  # table 3
-    assert sim.drive_force == pytest.approx(5.0)  # 2 wheels x 0.075 N m / 3 cm
-    assert sim.max_turn_rate == pytest.approx(5.0)
-    assert (sim.control_hz, sim.physics_hz, sim.substeps) == (10.0, 60.0, 6)
-    assert sim.ultrasonic_range == 4.0 and sim.ultrasonic_blind == 0.2 and sim.ir_range == 0.3
+    assert (sim.arena.arena_size, sim.arena.target_depth) == (20.0, 4.0)  # table 1
+    assert sim.arena.resource_sides() == (0.4, 0.6, 0.8) and sim.arena.resource_masses() == (
+        1.0,
+        3.0,
+        6.0,
+    )  # table 2
+    assert (sim.arena.robot_diameter, sim.arena.robot_mass, sim.arena.max_speed) == (0.3, 0.7, 0.5)  # table 3
+    assert sim.arena.drive_force == pytest.approx(5.0)  # 2 wheels x 0.075 N m / 3 cm
+    assert sim.arena.max_turn_rate == pytest.approx(5.0)
+    assert (sim.physics.control_hz, sim.physics.physics_hz, sim.physics.substeps) == (10.0, 60.0, 6)
+    assert (
+        sim.sensors.ultrasonic_range == 4.0
+        and sim.sensors.ultrasonic_blind == 0.2
+        and sim.sensors.ir_range == 0.3
+    )
 
 
 @pytest.mark.parametrize("name", sorted(EXPERIMENTS))
@@ -52,7 +66,7 @@ def test_fitness_is_equation_5():
 )
 def test_sim_range_checks_name_the_field(kwargs, field):
     with pytest.raises(ValueError, match=field):
-        SimConfig(**kwargs)
+        sim_of(**kwargs)
 
 
 def test_task_range_checks():
@@ -67,38 +81,42 @@ def test_configs_are_omegaconf_structured():
         cfg = OmegaConf.structured(cls)
         obj = OmegaConf.to_object(cfg)
         assert obj == cls()
-    cfg = OmegaConf.merge(OmegaConf.structured(SimConfig), {"ir_fov": 7.0})
-    with pytest.raises(ValueError, match="ir_fov"):
+    cfg = OmegaConf.merge(OmegaConf.structured(SimConfig), {"sensors": {"ir_fov": 7.0}})
+    with pytest.raises(ValueError, match="sensors.ir_fov"):
         OmegaConf.to_object(cfg)
-    assert math.isclose(OmegaConf.structured(SimConfig).ultrasonic_fov, math.radians(55))
+    assert math.isclose(OmegaConf.structured(SimConfig).sensors.ultrasonic_fov, math.radians(55))
 
 
 def test_sensor_switches_are_checked():
     """The sensor switches (facts sheet (c)) take their names as strings, and refuse others by field."""
-    sim = SimConfig(sensor_field="triangle", resource_sensing="original", ir_response="gamma")
-    assert (sim.sensor_field, sim.resource_sensing, sim.ir_response) == ("triangle", "original", "gamma")
+    sim = sim_of(sensor_field="triangle", resource_sensing="original", ir_response="gamma")
+    assert (sim.sensors.sensor_field, sim.sensors.resource_sensing, sim.sensors.ir_response) == (
+        "triangle",
+        "original",
+        "gamma",
+    )
     with pytest.raises(ValueError, match="sensor_field must be one of"):
-        SimConfig(sensor_field="sphere")
+        sim_of(sensor_field="sphere")
     with pytest.raises(ValueError, match="ultrasonic_response"):
-        SimConfig(ultrasonic_response="log")
+        sim_of(ultrasonic_response="log")
     # The triangle and the original's rules need tan(fov / 2): a field of view below pi.
     with pytest.raises(ValueError, match="ultrasonic_fov"):
-        SimConfig(sensor_field="triangle", ultrasonic_fov=math.pi)
+        sim_of(sensor_field="triangle", ultrasonic_fov=math.pi)
     with pytest.raises(ValueError, match="ir_fov"):
-        SimConfig(wall_sensing="original", ir_fov=math.pi)
-    SimConfig(ir_fov=math.pi)  # an exact cone may be a half-plane
+        sim_of(wall_sensing="original", ir_fov=math.pi)
+    sim_of(ir_fov=math.pi)  # an exact cone may be a half-plane
     with pytest.raises(ValueError, match="bottom_offset"):
-        SimConfig(bottom_offset=0.2)  # beyond the rim
+        sim_of(bottom_offset=0.2)  # beyond the rim
     with pytest.raises(ValueError, match="ultrasonic_blind"):
-        SimConfig(ultrasonic_response="span", ultrasonic_blind=4.0)  # span divides by range - blind
+        sim_of(ultrasonic_response="span", ultrasonic_blind=4.0)  # span divides by range - blind
 
 
 def test_sensor_switches_compose_from_yaml():
     node = OmegaConf.merge(
-        OmegaConf.structured(SimConfig), {"sensor_field": "triangle", "ir_response": "gamma"}
+        OmegaConf.structured(SimConfig), {"sensors": {"sensor_field": "triangle", "ir_response": "gamma"}}
     )
     sim = OmegaConf.to_object(node)
-    assert sim.sensor_field == "triangle" and sim.ir_response == "gamma"
+    assert sim.sensors.sensor_field == "triangle" and sim.sensors.ir_response == "gamma"
 
 
 def test_world_presets():
@@ -106,9 +124,18 @@ def test_world_presets():
     from neatm.sim.presets import world_config
 
     original, report = world_config("original"), world_config("report")
-    assert (original.drive, original.joint, original.substeps) == (Drive.force, Joint.weld, 1)
-    assert (report.drive, report.slots(), report.sticky_side) == (Drive.kinematic, (1, 2, 3), True)
-    assert world_config("original", damping=0.0).damping == 0.0
+    assert (original.drive.model, original.pickup.joint, original.physics.substeps) == (
+        Drive.force,
+        Joint.weld,
+        1,
+    )
+    assert (report.drive.model, report.pickup.slots(), report.pickup.sticky_side) == (
+        Drive.kinematic,
+        (1, 2, 3),
+        True,
+    )
+    assert world_config("original", physics={"damping": 0.0}).physics.damping == 0.0
+    assert world_config("neatm") == SimConfig()
     with pytest.raises(ValueError, match="unknown world 'mars'"):
         world_config("mars")
 
@@ -126,4 +153,34 @@ def test_world_presets():
 )
 def test_world_switches_range_checked(kwargs, field):
     with pytest.raises(ValueError, match=field):
-        SimConfig(**kwargs)
+        sim_of(**kwargs)
+
+
+def test_every_part_is_checked_by_its_declared_ranges():
+    for name, part in PARTS.items():
+        ranged = [f for f in part.__dataclass_fields__.values() if "range" in f.metadata]
+        assert ranged, name
+        f = next(f for f in ranged if f.default is not None)
+        with pytest.raises(ValueError, match=f"{name}.{f.name} must be"):
+            part(**{f.name: "many"})
+
+
+def test_the_flat_shape_migrates_and_part_shapes_stay():
+    nested = migrate_flat({"drive": "force", "placement": "boxes", "physics_hz": 10.0, "ir_range": 0.2})
+    assert nested == {
+        "drive": {"model": "force"},
+        "placement": {"rule": "boxes"},
+        "physics": {"physics_hz": 10.0},
+        "sensors": {"ir_range": 0.2},
+    }
+    assert migrate_flat(nested) is nested
+    with pytest.raises(ValueError, match="unknown fields \\['warp'\\]"):
+        migrate_flat({"warp": 9})
+
+
+def test_importing_the_config_loads_no_chipmunk():
+    import subprocess
+    import sys
+
+    code = "import sys, neatm.sim.config; sys.exit('pymunk' in sys.modules or 'numba' in sys.modules)"
+    assert subprocess.run([sys.executable, "-c", code]).returncode == 0

@@ -15,8 +15,8 @@ WORLDS = {
     "report": world_config("report"),
     "original": world_config("original"),
     # spins capped often, with either drive
-    "report, capped": world_config("report", max_rotation=0.01),
-    "original, capped": world_config("original", max_rotation=0.01),
+    "report, capped": world_config("report", physics={"max_rotation": 0.01}),
+    "original, capped": world_config("original", physics={"max_rotation": 0.01}),
 }
 
 

@@ -84,7 +84,7 @@ def test_fields_drawn_as_the_sim_shapes_them():
     us = Morphology((Sensor(SensorType.ULTRASONIC, 0.0),), name="us")
     frames = {}
     for shape in ("cone", "triangle"):
-        sim = SimConfig(sensor_field=shape, ultrasonic_fov=1.22)
+        sim = SimConfig().replace(sensors={"sensor_field": shape, "ultrasonic_fov": 1.22})
         batch = scene([[5.0, 10.0, 0.0]], [[2.0, 18.0, 0.0]], sim=sim, morphology=us)
         frames[shape] = np.asarray(render_frame(batch.snapshot(0), sim, scale=20))
 

@@ -34,7 +34,7 @@ def test_ir_curve(name, gap, expected):
     resource = reading(sim, [[10.0, 10.0, 0.0]], [[10.35 + gap, 10.0, 0.0]], morphology=IR)
     for value in (robot, wall, resource):
         assert value == pytest.approx(expected, abs=0.005)
-    assert sim.ir_range == 0.2 and sim.ir_fov == 0.2
+    assert sim.sensors.ir_range == 0.2 and sim.sensors.ir_fov == 0.2
 
 
 @pytest.mark.parametrize("name", PRESETS)
@@ -47,7 +47,7 @@ def test_ultrasonic_curve(name):
         expected = 1 - (gap - 0.2) / 3.8
         assert reading(sim, [[10.0, 10.0, 0.0], ahead(gap + 0.15)]) == pytest.approx(expected, abs=1e-6)
     assert reading(sim, [[10.0, 10.0, 0.0]]) == 0.0  # the right wall is 9.85 m away
-    assert (sim.ultrasonic_range, sim.ultrasonic_fov) == (4.0, 1.22)
+    assert (sim.sensors.ultrasonic_range, sim.sensors.ultrasonic_fov) == (4.0, 1.22)
 
 
 @pytest.mark.parametrize("name", PRESETS)
@@ -136,19 +136,23 @@ def test_original_wall_arithmetic():
 
 def test_report_preset_reads_exactly():
     report = preset("report")
-    assert (report.sensor_field, report.resource_sensing, report.robot_sensing, report.wall_sensing) == (
-        "cone", "exact", "exact", "exact",
-    )  # fmt: skip
+    s = report.sensors
+    assert (s.sensor_field, s.resource_sensing, s.robot_sensing, s.wall_sensing) == (
+        "cone",
+        "exact",
+        "exact",
+        "exact",
+    )
     original = preset("original")
-    assert (original.sensor_field, original.resource_sensing) == ("triangle", "original")
+    assert (original.sensors.sensor_field, original.sensors.resource_sensing) == ("triangle", "original")
 
 
 @pytest.mark.parametrize("stale", [False, True])
 def test_stale_contacts_see_an_entering_robot_a_step_late(stale):
     """With stale_contacts (the original's JBox2D contacts, found before its physics step moves the bodies)
     a robot that drives into the field is first seen one control step after it got there."""
-    sim = preset("report", stale_contacts=stale)
-    half = sim.ultrasonic_fov / 2
+    sim = preset("report", sensors={"stale_contacts": stale})
+    half = sim.sensors.ultrasonic_fov / 2
     # Robot 1 is 2 cm outside the left edge line, 2 m out, and drives square toward the axis.
     outside = math.asin((0.15 + 0.02) / 2.0)
     x, y, _ = ahead(2.0, half + outside)

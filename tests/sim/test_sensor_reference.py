@@ -32,10 +32,10 @@ CONFIGS = {
     "today": SimConfig(),
     "report": preset("report"),
     "original": preset("original"),
-    "triangle-exact": preset("report", sensor_field="triangle"),
-    "cone-original-rules": preset("original", sensor_field="cone"),
-    "today-fields-original-rules": SimConfig(
-        resource_sensing="original", robot_sensing="original", wall_sensing="original"
+    "triangle-exact": preset("report", sensors={"sensor_field": "triangle"}),
+    "cone-original-rules": preset("original", sensors={"sensor_field": "cone"}),
+    "today-fields-original-rules": SimConfig().replace(
+        sensors={"resource_sensing": "original", "robot_sensing": "original", "wall_sensing": "original"}
     ),
 }
 
@@ -86,8 +86,8 @@ def test_kernel_matches_the_naive_reference(name, centre, robots, resources):
 
 STALE = {
     "original": CONFIGS["original"],
-    "report-stale": preset("report", stale_contacts=True),
-    "today-stale": SimConfig(stale_contacts=True),
+    "report-stale": preset("report", sensors={"stale_contacts": True}),
+    "today-stale": SimConfig().replace(sensors={"stale_contacts": True}),
 }
 
 
@@ -101,7 +101,7 @@ def test_stale_contacts_match_the_naive_reference(name, centre, robots, resource
     """With stale_contacts, what is in a field is decided before the last step and measured after it,
     here by the kernel and by the reference reading the world as it was (an unstepped copy)."""
     sim = STALE[name]
-    assert sim.stale_contacts
+    assert sim.sensors.stale_contacts
     robots, squares, sizes = scatter(centre, robots, resources)
     batch = scene(robots, squares, sizes=sizes, sim=sim, morphology=WIDE)
     before = scene(robots, squares, sizes=sizes, sim=sim, morphology=WIDE)

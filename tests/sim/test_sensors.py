@@ -31,7 +31,7 @@ def test_wall_at_known_distance():
 
 def test_wall_seen_along_cone_edge():
     """Facing along the wall, 1 m from it: only the cone's edge ray reaches it, at 1 / sin(half)."""
-    half = SIM.ultrasonic_fov / 2
+    half = SIM.sensors.ultrasonic_fov / 2
     value = reading([[10.0, 18.85, 0.0]])[1]  # facing +x, the apex 1.15 m below the top wall
     assert value == pytest.approx(1 - (1.15 / math.sin(half)) / 4.0, abs=1e-6)
 
@@ -51,7 +51,7 @@ def robot_at(angle, dist, heading=0.0):
 
 
 def test_object_at_the_cone_edge():
-    half = SIM.ultrasonic_fov / 2
+    half = SIM.sensors.ultrasonic_fov / 2
     angle, dist = half + math.radians(3), 2.0
     # its centre is outside the cone, but its disc crosses the edge ray: first hit along that ray
     along, off = dist * math.cos(math.radians(3)), dist * math.sin(math.radians(3))
@@ -61,7 +61,7 @@ def test_object_at_the_cone_edge():
 
 
 def test_object_just_outside_the_field():
-    half = SIM.ultrasonic_fov / 2
+    half = SIM.sensors.ultrasonic_fov / 2
     # perpendicular distance to the edge ray 2 sin(5 deg) = 0.174 > 0.15: not seen
     assert reading(robot_at(half + math.radians(5), 2.0))[1] == 0.0
     # just inside by its own nearest point
@@ -75,7 +75,7 @@ def test_object_beyond_range():
 
 def test_ultrasonic_blind_zone():
     """Closer than 20 cm an object is detected but its distance is not: read as if at 20 cm."""
-    blind = 1 - SIM.ultrasonic_blind / SIM.ultrasonic_range
+    blind = 1 - SIM.sensors.ultrasonic_blind / SIM.sensors.ultrasonic_range
     assert reading(robot_at(0.0, 0.25))[1] == pytest.approx(blind, abs=1e-6)  # 10 cm away
     assert reading(robot_at(0.0, 0.16))[1] == pytest.approx(blind, abs=1e-6)  # 1 cm away
     assert reading(robot_at(0.0, 0.45))[1] == pytest.approx(1 - 0.3 / 4.0, abs=1e-6)
@@ -159,8 +159,8 @@ def test_exact_cone_matches_brute_force(heading, offsets, others):
         c, s = math.cos(a), math.sin(a)
         local = [(-0.2, -0.2), (0.2, -0.2), (0.2, 0.2), (-0.2, 0.2)]
         objects.append(("poly", [(x + c * lx - s * ly, y + s * lx + c * ly) for lx, ly in local]))
-    expected = sampled_distance(apex, axis, SIM.ultrasonic_fov / 2, objects, 4.0)
-    expected = max(expected, SIM.ultrasonic_blind)  # the blind zone reads as 20 cm
+    expected = sampled_distance(apex, axis, SIM.sensors.ultrasonic_fov / 2, objects, 4.0)
+    expected = max(expected, SIM.sensors.ultrasonic_blind)  # the blind zone reads as 20 cm
     if np.isinf(expected):
         assert value < 0.01  # nothing, or a sliver between samples
     else:

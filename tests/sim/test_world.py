@@ -10,7 +10,7 @@ from neatm.sim.physics import PlacementError, place
 
 from ._sim_scenes import drive, scene
 
-PUSH_ONLY = SimConfig(guidance=False)
+PUSH_ONLY = SimConfig().replace(pickup={"guidance": False})
 FAR = [18.0, 18.0, 0.0]
 NORTH, SOUTH = math.pi / 2, -math.pi / 2
 
@@ -18,11 +18,13 @@ NORTH, SOUTH = math.pi / 2, -math.pi / 2
 def test_placement_outside_target_without_overlap():
     sim, task = SimConfig(), task_for("exp3")
     resources, robots = place(np.random.default_rng(7), sim, task)
-    sides = np.array(sim.resource_sides())[task.resource_sizes()]
-    radii = np.concatenate([sides / math.sqrt(2), np.full(len(robots), sim.robot_radius)])
+    sides = np.array(sim.arena.resource_sides())[task.resource_sizes()]
+    radii = np.concatenate([sides / math.sqrt(2), np.full(len(robots), sim.arena.robot_radius)])
     poses = np.concatenate([resources, robots])
-    assert np.all(poses[:, 1] - radii >= sim.target_depth)
-    assert np.all((poses[:, :2] - radii[:, None] >= 0) & (poses[:, :2] + radii[:, None] <= sim.arena_size))
+    assert np.all(poses[:, 1] - radii >= sim.arena.target_depth)
+    assert np.all(
+        (poses[:, :2] - radii[:, None] >= 0) & (poses[:, :2] + radii[:, None] <= sim.arena.arena_size)
+    )
     gaps = np.hypot(*(poses[:, None, :2] - poses[None, :, :2]).transpose(2, 0, 1)) - radii[:, None] - radii
     assert np.all(gaps[~np.eye(len(poses), dtype=bool)] > 0)
     assert np.ptp(robots[:, 2]) > 3  # random headings
@@ -30,7 +32,11 @@ def test_placement_outside_target_without_overlap():
 
 def test_crowded_arena_refused():
     with pytest.raises(PlacementError):
-        place(np.random.default_rng(0), SimConfig(arena_size=3.0, target_depth=1.0), task_for("exp3"))
+        place(
+            np.random.default_rng(0),
+            SimConfig().replace(arena={"arena_size": 3.0, "target_depth": 1.0}),
+            task_for("exp3"),
+        )
 
 
 def test_bad_arguments_refused():

@@ -15,8 +15,8 @@ from neatm.sim.presets import world_config
 
 from ._sim_scenes import FAR, carry, drive, scene, spin_rate, top_speed
 
-FIXED = world_config("original", guidance=False, shuffled_order=False)
-SHUFFLED = world_config("original", guidance=False)
+FIXED = world_config("original", pickup={"guidance": False}, drive={"shuffled_order": False})
+SHUFFLED = world_config("original", pickup={"guidance": False})
 
 
 @pytest.mark.parametrize(
@@ -55,14 +55,14 @@ def test_no_turning_below_a_wheel_difference_of_about_1_47():
     [(0, 1, 0.3, 0.6), (1, 1, 0.0, 0.01), (1, 2, 0.15, 0.5), (2, 2, 0.0, 0.01), (2, 3, 0.0, 0.03)],
 )
 def test_robots_needed_to_move_a_resource(size, n, low, high):
-    sim = world_config("original", shuffled_order=False)
+    sim = world_config("original", drive={"shuffled_order": False})
     assert low <= carry(sim, size, n) <= high
 
 
 def test_full_static_friction_would_hold_a_small_resource_against_one_robot():
     # Why static_friction_scale: with pymunk's whole-step static limit (0.6 g = 5.9 N) one robot's 5 N
     # never breaks a small resource loose, which JBox2D's per-iteration test does (facts sheet (a)).
-    sim = world_config("original", shuffled_order=False, static_friction_scale=1.0)
+    sim = world_config("original", drive={"shuffled_order": False}, physics={"static_friction_scale": 1.0})
     assert carry(sim, 0, 1) < 0.01
 
 
@@ -77,7 +77,7 @@ def test_carrier_cannot_turn():
     # facts sheet (b), Steering: welded to a face whose normal points east, the quadrant rule asks for
     # (1, 0) to turn south; |left - right| = 1 < 1.47, so neither robot nor resource turns (and one
     # wheel's 2.5 N, facing east, cannot even slide them)
-    sim = world_config("original", shuffled_order=False)
+    sim = world_config("original", drive={"shuffled_order": False})
     batch = scene([[9.5, 12.0, 0.0]], [[10.0, 12.0, 0.0], FAR], sizes=(0, 0), sim=sim)
     batch.attach(0, 0, 0, LEFT, 0)
     heading = batch.robots[0, 0, 2]

@@ -10,7 +10,7 @@ from neatm.sim.presets import world_config
 from ._sim_scenes import FAR, drive, push, scene
 
 NORTH = math.pi / 2
-PUSH_ONLY = world_config("report", guidance=False)
+PUSH_ONLY = world_config("report", pickup={"guidance": False})
 
 
 @pytest.mark.parametrize("line", [False, True])

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import pytest
 
@@ -79,3 +80,35 @@ def test_missing_key_and_missing_file(tmp_path):
         Checkpoint.load(tmp_path / FILENAME)
     with pytest.raises(CheckpointError, match="does not exist"):
         Checkpoint.load(tmp_path / "nowhere.json")
+
+
+#: Written by `python -m neatm.train +experiment=exp1 scale=tiny tracking=off setup=original
+#: evaluator=serial` at 8565512, before SimConfig had parts: its config's ``sim`` is flat.
+OLD = Path(__file__).with_name("data") / "checkpoint_8565512_original.json"
+
+
+def test_a_checkpoint_of_the_flat_sim_shape_loads_and_resumes(tmp_path):
+    from neatm.sim.presets import world_config
+    from neatm.train import train
+    from neatm.train.loop import load_resume_checkpoint, resumed_config
+
+    from .helpers import train_config
+
+    old = json.loads(OLD.read_text())
+    assert "physics_hz" in old["config"]["sim"] and old["generation"] == 3
+    checkpoint = load_resume_checkpoint(str(OLD), None)
+    config = resumed_config(checkpoint, train_config("+experiment=exp1", "tracking=off", "evaluator=serial"))
+    # the flat fields land in their parts, the renamed ones under their new names
+    assert config.sim == world_config("original")
+    assert (config.sim.drive.model, config.sim.placement.rule, config.sim.physics.physics_hz) == (
+        "force",
+        "boxes",
+        10.0,
+    )
+    # and a run stopped there goes on from it (one more generation), its checkpoint now of the parts' shape
+    old["config"]["generations"] = 4
+    (tmp_path / "checkpoint.json").write_text(json.dumps(old))
+    invocation = train_config("+experiment=exp1", "tracking=off", "evaluator=serial", f"resume={tmp_path}")
+    result = train(invocation, tmp_path / "rest")
+    resumed = json.loads(result.checkpoint.read_text())
+    assert resumed["generation"] == 4 and resumed["config"]["sim"]["physics"]["physics_hz"] == 10.0
