@@ -50,7 +50,6 @@ import pymunk
 import pymunk.batch as pb
 from activation import evolved_genome  # the sibling benchmark's genomes of evolved size
 from naive_sensing import isolate_robots, pymunk_observe
-from numba import njit
 
 from neatm.evaluate import EvaluatorConfig, GenomeDecoder, make_evaluator, scenario_seeds
 from neatm.evaluate.rollout import TIMING_KEYS, Unit, drive, network_commands, single_threaded, unit_worlds
@@ -59,8 +58,8 @@ from neatm.morph.population import make_population
 from neatm.neat import InnovationTable, NEATConfig, ReproductionContext
 from neatm.neat.activation import activate
 from neatm.sim import Morphology, Scenario, Sensor, SensorType, SimConfig, TaskConfig, WorldBatch, task_for
-from neatm.sim.native import _ITERATORS, _SET, _STATE, NativeWorlds, _each_body, _space_step
-from neatm.sim.physics import _VEL, World
+from neatm.sim.native import NativeWorlds
+from neatm.sim.physics import STATE_COLUMNS, World
 from neatm.sim.presets import world_config
 
 REPORT_STEPS = 10_000  # table 12
@@ -167,19 +166,7 @@ class Shadows:
         self._replay(live, self.substeps)
 
     def _replay(self, worlds: np.ndarray, substeps: int) -> None:
-        n = self.native
-        _replay(n.spaces, _ITERATORS[_SET], worlds, n._counts, n._data_addresses, substeps, self.dt)
-
-
-@njit(cache=True)
-def _replay(spaces, iterator, worlds, counts, data, substeps, dt):
-    """Every body of ``worlds`` set to its state record (one bulk write with pymunk.batch's set
-    ``iterator``), then ``substeps`` steps."""
-    for w in worlds:
-        counts[_STATE, w, 0] = 0
-        _each_body(spaces[w], iterator, data[_STATE, w])
-        for _ in range(substeps):
-            _space_step(spaces[w], dt)
+        self.native.replay(worlds, substeps, self.dt)
 
 
 def kinematic_rows(space: pymunk.Space) -> np.ndarray:
@@ -267,7 +254,7 @@ def run_sample(
         shadows = [Shadows(v, task, starts) for v in bare_sims.values()]
         for w, world in enumerate(worlds.worlds):
             record_events(world, w, shadows)
-        real = worlds._physics.records  # every body's state after each step, pymunk.batch's packing
+        real = worlds.native.records  # every body's state after each step, pymunk.batch's packing
         kinematic = np.flatnonzero(kinematic_rows(worlds.worlds[0].space))
         before = real.copy()
         outputs = np.empty((worlds.n_worlds, worlds.n_robots, network.n_outputs), dtype=np.float32)
@@ -291,7 +278,8 @@ def run_sample(
             # The bodies as they were before this step, the kinematic ones with the velocity the step
             # gave them (the drive sets it before the physics runs).
             records = before
-            records[:, kinematic, _VEL : _VEL + 3] = real[:, kinematic, _VEL : _VEL + 3]
+            velocity = slice(STATE_COLUMNS[3], STATE_COLUMNS[3] + 3)  # vx, vy, spin: adjacent (physics.py)
+            records[:, kinematic, velocity] = real[:, kinematic, velocity]
             # The shadows take turns going first: whichever runs later finds the caches warmer.
             order = list(enumerate(bare_sims))
             order = order[step % len(order) :] + order[: step % len(order)]

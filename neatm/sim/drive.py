@@ -13,11 +13,64 @@ its differential-drive arc without any per-physics-step work. ``force_drive`` (t
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
+import numpy as np
 from numba import njit
 
 #: ``steering`` codes of ``wheel_commands`` (sim.pickup.steering).
 TURN_TO_TARGET, QUADRANT = 0, 1
+
+
+class DriveSettings(NamedTuple):
+    """What ``drive_step`` reads of a batch's configs, fixed for the batch's life: the steering of the
+    heuristic, which drive law with which constants, and the ground-friction switch."""
+
+    steering: int  # TURN_TO_TARGET or QUADRANT
+    gain: float  # TURN_TO_TARGET's steering gain, wheel command per radian
+    target_heading: float  # the compass direction of the target area
+    shuffled: bool  # MASON's shuffled update order: each robot acts before or after the physics step
+    kinematic: bool  # the kinematic drive, else the force drive
+    max_speed: float
+    axle: float
+    period: float  # control period, s
+    mass: float
+    inertia: float
+    full: float  # one wheel's force at full torque, N
+    half_axle: float  # each wheel's distance from the centre line, m
+    ramp_start: float
+    world_x: bool  # the ramp reads the world-frame x velocity (the original's bug)
+    damping: float  # forward-damping fraction of min(m v_fwd, cap)
+    cap: float
+    spin_cut: float
+    force_scale: float  # force drive: velocity change -> the force that makes it in one physics step
+    torque_scale: float  # ... spin change -> torque
+    switching: bool  # ground friction switches between static and kinetic limits
+    decay: float  # damping factor of one physics step
+    static_speed: float  # static below this speed, m/s ...
+    static_spin: float  # ... and this spin, rad/s
+
+
+class DriveArrays(NamedTuple):
+    """The arrays ``drive_step`` reads and writes, each a batch's own, written in place."""
+
+    robots: np.ndarray  # (W, R, 6) x, y, heading, vx, vy, spin
+    rotations: np.ndarray  # (W, R, 2) cos and sin of the heading
+    resources: np.ndarray  # (W, M, 6) the same of the resources
+    commands: np.ndarray  # (W, R, 2) the controller's left, right in [-1, 1]
+    attached: np.ndarray  # (W, R) resource index or -1
+    done: np.ndarray  # (W,) bool
+    draws: np.ndarray  # (W, B, R) each world's update-order numbers, a block of steps (if shuffled)
+    acts: np.ndarray  # (W, R) int, in/out: how often each robot acts before the next physics step
+    after: np.ndarray  # (W, R) int, in/out: whether it acted after the last one
+    wheels: np.ndarray  # work (W, R, 2)
+    new_velocity: np.ndarray  # work (W, R, 2)
+    new_spin: np.ndarray  # work (W, R)
+    velocity: np.ndarray  # out (W, R, 2): the control bodies' velocities (kinematic) or the robots' forces
+    spin: np.ndarray  # out (W, R): their spins or torques
+    ground: np.ndarray  # work (W, N, 3): the ground-tied bodies' velocities as the step starts (robots first)
+    kinetic: np.ndarray  # (W, N) bool, in/out (ground_states)
+    changed: np.ndarray  # out (W, N) bool
 
 
 @njit(cache=True)
@@ -170,53 +223,17 @@ def ground_states(
 
 
 @njit(cache=True)
-def drive_step(
-    robots,  # (W, R, 6) x, y, heading, vx, vy, spin
-    rotations,  # (W, R, 2) cos and sin of the heading
-    resources,  # (W, M, 6) the same of the resources
-    commands,  # (W, R, 2) the controller's left, right in [-1, 1]
-    attached,  # (W, R) resource index or -1
-    done,  # (W,) bool
-    steering,  # TURN_TO_TARGET or QUADRANT
-    gain,
-    target_heading,
-    draws,  # (W, B, R) each world's update-order numbers, a block of steps; (0, 0, 0): no shuffled order
-    k,  # this step's row of the block
-    acts,  # (W, R) int, in/out: how often each robot acts before the next physics step
-    after,  # (W, R) int, in/out: whether it acted after the last one
-    kinematic,  # the kinematic drive, else the force drive
-    max_speed,
-    axle,
-    period,  # control period, s
-    mass,
-    inertia,
-    full,
-    half_axle,
-    ramp_start,
-    world_x,
-    damping,
-    cap,
-    spin_cut,
-    force_scale,  # force drive: velocity change -> the force that makes it in one physics step
-    torque_scale,  # ... spin change -> torque
-    switching,  # ground friction switches between static and kinetic limits
-    decay,
-    static_speed,
-    static_spin,
-    wheels,  # work (W, R, 2)
-    new_velocity,  # work (W, R, 2)
-    new_spin,  # work (W, R)
-    velocity,  # out (W, R, 2): the control bodies' velocities (kinematic) or the robots' forces (force)
-    spin,  # out (W, R): their spins or torques
-    ground,  # work (W, N, 3): the ground-tied bodies' velocities as the step starts (robots first, force)
-    kinetic,  # (W, N) bool, in/out (ground_states)
-    changed,  # out (W, N) bool
-):
+def drive_step(settings, arrays, k):
     """A control step's drive phase for every live world: the heuristic's wheel commands, the update
-    order, the drive law and the ground-friction decision for the next physics step."""
-    wheel_commands(robots, commands, attached, done, steering, gain, target_heading, wheels)
+    order (row ``k`` of the draws' block), the drive law and the ground-friction decision for the next
+    physics step. ``settings`` is a DriveSettings, ``arrays`` a DriveArrays."""
+    c, a = settings, arrays
+    robots, done, acts, after = a.robots, a.done, a.acts, a.after
+    wheels, new_velocity, new_spin, velocity, spin = a.wheels, a.new_velocity, a.new_spin, a.velocity, a.spin
+    wheel_commands(robots, a.commands, a.attached, done, c.steering, c.gain, c.target_heading, wheels)
     n_worlds, n_robots = robots.shape[0], robots.shape[1]
-    if draws.shape[0] > 0:
+    if c.shuffled:
+        draws = a.draws
         for w in range(n_worlds):
             if done[w]:
                 continue
@@ -224,8 +241,8 @@ def drive_step(
                 before = 1 if draws[w, k, r] < 0.5 else 0
                 acts[w, r] = after[w, r] + before
                 after[w, r] = 1 - before
-    if kinematic:
-        kinematic_drive(robots, wheels, done, max_speed, axle, period, new_velocity, new_spin)
+    if c.kinematic:
+        kinematic_drive(robots, wheels, done, c.max_speed, c.axle, c.period, new_velocity, new_spin)
         for w in range(n_worlds):
             for r in range(n_robots):
                 if acts[w, r] > 0:  # a robot that did not act keeps its control body's motion
@@ -233,25 +250,26 @@ def drive_step(
                     spin[w, r] = new_spin[w, r]
     else:
         force_drive(
-            robots, rotations, wheels, acts, done, mass, inertia, full, half_axle, ramp_start, max_speed,
-            world_x, damping, cap, spin_cut, period, new_velocity, new_spin,
+            robots, a.rotations, wheels, acts, done, c.mass, c.inertia, c.full, c.half_axle, c.ramp_start,
+            c.max_speed, c.world_x, c.damping, c.cap, c.spin_cut, c.period, new_velocity, new_spin,
         )  # fmt: skip
         for w in range(n_worlds):
             for r in range(n_robots):
-                velocity[w, r, 0] = new_velocity[w, r, 0] * force_scale
-                velocity[w, r, 1] = new_velocity[w, r, 1] * force_scale
-                spin[w, r] = new_spin[w, r] * torque_scale
-    if not switching:
+                velocity[w, r, 0] = new_velocity[w, r, 0] * c.force_scale
+                velocity[w, r, 1] = new_velocity[w, r, 1] * c.force_scale
+                spin[w, r] = new_spin[w, r] * c.torque_scale
+    if not c.switching:
         return
     # The force drive's robots come first, with their velocity after the drive's change (not the force
     # that makes it); the resources follow with theirs.
-    first = 0 if kinematic else n_robots
+    first = 0 if c.kinematic else n_robots
+    ground, resources = a.ground, a.resources
     for w in range(n_worlds):
         for r in range(first):
             ground[w, r, 0] = robots[w, r, 3] + new_velocity[w, r, 0]
             ground[w, r, 1] = robots[w, r, 4] + new_velocity[w, r, 1]
             ground[w, r, 2] = robots[w, r, 5] + new_spin[w, r]
         for m in range(resources.shape[1]):
-            for c in range(3):
-                ground[w, first + m, c] = resources[w, m, 3 + c]
-    ground_states(ground, decay, static_speed, static_spin, done, kinetic, changed)
+            for col in range(3):
+                ground[w, first + m, col] = resources[w, m, 3 + col]
+    ground_states(ground, c.decay, c.static_speed, c.static_spin, done, a.kinetic, a.changed)

@@ -259,7 +259,7 @@ class NativeWorlds:
         """Every body's state of ``worlds`` into ``records`` (and ``rotations``)."""
         _advance(
             self.bodies, self.spaces, worlds, self.records, self.rotations, _NO_DRIVE, _NO_SPIN,
-            0, 0, np.inf, False, 0, 0.0, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears,
+            0, 0, np.inf, False, 0, 0.0, False, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears,
             self.friction_limits, self._clock,
         )  # fmt: skip
 
@@ -289,20 +289,28 @@ class NativeWorlds:
         static limits (``World.friction_limits``) wherever ``changed[w, k]``.
         Returns the seconds spent in the physics steps themselves.
         """
-        if changed is None:
+        switching = changed is not None
+        if not switching:
             changed = kinetic = _NO_SWITCH
         return _advance(
             self.bodies, self.spaces, worlds, self.records, self.rotations, drive, spin, driven,
-            drive.shape[1], spin_cap,
-            force, substeps, dt, changed, kinetic, self.pivots, self.gears, self.friction_limits, self._clock,
+            drive.shape[1], spin_cap, force, substeps, dt, switching, changed, kinetic, self.pivots,
+            self.gears, self.friction_limits, self._clock,
         )  # fmt: skip
+
+    def replay(self, worlds: np.ndarray, substeps: int, dt: float) -> None:
+        """Every body of ``worlds`` set to its row of ``records`` (one bulk write with pymunk.batch's set
+        iterator), then ``substeps`` physics steps of ``dt``: bare pymunk, no drive, friction switch or
+        read back (benchmarks/evaluator.py's shadow worlds)."""
+        _replay(self.spaces, _ITERATORS[_SET], worlds, self._counts, self._data_addresses, substeps, dt)
 
     def state(self, worlds: np.ndarray, out: np.ndarray, poses: np.ndarray | None = None) -> int:
         """x, y, angle, vx, vy, spin (``out.shape[2]`` is 6) of the first ``out.shape[1]`` bodies (robots,
         then resources) into ``out``; with ``poses`` (W, bodies, 3), out's poses are first copied there. A
         value that is not finite is set to 0 and its world marked in ``non_finite``; returns how many
         worlds were."""
-        return _gather(worlds, self.records, out, _NO_POSES if poses is None else poses, self.non_finite)
+        keep = poses is not None
+        return _gather(worlds, self.records, out, keep, poses if keep else _NO_POSES, self.non_finite)
 
 
 @njit(cache=True)
@@ -320,14 +328,25 @@ def _iterate(spaces, iterator, worlds, counts, data):
 
 
 @njit(cache=True)
+def _replay(spaces, iterator, worlds, counts, data, substeps, dt):
+    """pymunk.batch's ``iterator`` over every body of ``worlds`` (the set one: the records written in),
+    then ``substeps`` steps."""
+    for w in worlds:
+        counts[_STATE, w, 0] = 0
+        _each_body(spaces[w], iterator, data[_STATE, w])
+        for _ in range(substeps):
+            _space_step(spaces[w], dt)
+
+
+@njit(cache=True)
 def _advance(
     bodies, spaces, worlds, records, rotations, drive, spin, driven, n_driven, spin_cap, force, substeps, dt,
-    changed, kinetic, pivots, gears, limits, clock,
+    switching, changed, kinetic, pivots, gears, limits, clock,
 ):  # fmt: skip
     physics = 0.0
     rows = bodies.shape[1]
     for w in worlds:
-        if changed.shape[0] > 0:
+        if switching:
             for k in range(changed.shape[1]):
                 if changed[w, k]:
                     moving = 1 if kinetic[w, k] else 0
@@ -363,10 +382,10 @@ def _advance(
 
 
 @njit(cache=True)
-def _gather(worlds, records, out, poses, non_finite):
+def _gather(worlds, records, out, keep, poses, non_finite):
     bad = 0
     for w in worlds:
-        if poses.shape[0] > 0:
+        if keep:  # the poses before this step, for stale contacts
             for b in range(out.shape[1]):
                 for c in range(3):
                     poses[w, b, c] = out[w, b, c]

@@ -19,7 +19,7 @@ import numpy as np
 from numba import njit
 
 from .config import Drive, SimConfig, Steering, TaskConfig
-from .drive import QUADRANT, TURN_TO_TARGET, drive_step
+from .drive import QUADRANT, TURN_TO_TARGET, DriveArrays, DriveSettings, drive_step
 from .episode import EpisodeResult
 from .morphology import Morphology
 from .native import NativeWorlds
@@ -244,23 +244,39 @@ class WorldBatch:
         arena, physics, drive, pickup = sim.arena, sim.physics, sim.drive, sim.pickup
         turns = self._physics.rotations[:, :n_robots]
         squares = self._physics.rotations[:, n_robots : n_robots + n_res]
-        self._drive_args = (
+        self._drive = DriveSettings(
+            steering=QUADRANT if pickup.steering is Steering.quadrant else TURN_TO_TARGET,
+            gain=pickup.guidance_gain,
+            target_heading=TARGET_HEADING,
+            shuffled=drive.shuffled_order,
+            kinematic=kinematic,
+            max_speed=arena.max_speed,
+            axle=arena.axle_length,
+            period=self._control_dt,
+            mass=arena.robot_mass,
+            inertia=arena.robot_inertia,
+            full=arena.drive_force / 2,
+            half_axle=arena.axle_length / 2,
+            ramp_start=drive.ramp_start,
+            world_x=drive.ramp_world_x,
+            damping=drive.forward_damping,
+            cap=drive.forward_damping_cap,
+            spin_cut=drive.spin_cut,
+            force_scale=self._force_scale,
+            torque_scale=self._torque_scale,
+            switching=self._switching,
+            decay=self._decay,
+            static_speed=physics.static_speed,
+            static_spin=physics.static_spin,
+        )
+        self._drive_arrays = DriveArrays(
             self._robots, turns, self._resources, self._commands, self.attached, self._done,
-            QUADRANT if pickup.steering is Steering.quadrant else TURN_TO_TARGET, pickup.guidance_gain,
-            TARGET_HEADING, self._order_draws,
-        )  # fmt: skip
-        self._drive_work = (
-            self._acts, self._after, kinematic, arena.max_speed, arena.axle_length, self._control_dt,
-            arena.robot_mass, arena.robot_inertia, arena.drive_force / 2, arena.axle_length / 2,
-            drive.ramp_start, drive.ramp_world_x, drive.forward_damping, drive.forward_damping_cap,
-            drive.spin_cut, self._force_scale, self._torque_scale, self._switching, self._decay,
-            physics.static_speed, physics.static_spin,
-            self._wheels, self._new_velocity, self._new_spin, self._velocity, self._spin,
-            self._ground_velocity, self._kinetic, self._changed,
+            self._order_draws, self._acts, self._after, self._wheels, self._new_velocity, self._new_spin,
+            self._velocity, self._spin, self._ground_velocity, self._kinetic, self._changed,
         )  # fmt: skip
         self._advance_args = (
             self._velocity, self._spin, self._driven_row, not kinematic, self._spin_cap, physics.substeps,
-            self._physics_dt, *((self._changed, self._kinetic) if self._switching else ()),
+            self._physics_dt, *((self._changed, self._kinetic) if self._switching else (None, None)),
         )  # fmt: skip
         self._kept_poses = self._contacts if sim.sensors.stale_contacts else None
         self._tally_args = (
@@ -292,6 +308,11 @@ class WorldBatch:
     @property
     def done(self) -> np.ndarray:
         return self._done.copy()
+
+    @property
+    def native(self) -> NativeWorlds:
+        """The worlds' pymunk spaces in bulk: every body's record after the last step (benchmarks)."""
+        return self._physics
 
     # ----------------------------------------------------------------- the control loop
     def observe(self) -> np.ndarray:
@@ -334,7 +355,7 @@ class WorldBatch:
                 for w in live:
                     self._order_draws[w] = self._order_rngs[w].random((_ORDER_BLOCK, self.n_robots))
         self._live_steps += 1
-        drive_step(*self._drive_args, k, *self._drive_work)
+        drive_step(self._drive, self._drive_arrays, k)
         physics = self._physics.advance(live, *self._advance_args)
         failed = self._physics.state(live, self._state, self._kept_poses)
         bad = live[self._physics.non_finite[live]] if failed else ()  # before _tally rewrites the list
