@@ -50,7 +50,6 @@ import pymunk
 import pymunk.batch as pb
 from activation import evolved_genome  # the sibling benchmark's genomes of evolved size
 from naive_sensing import isolate_robots, pymunk_observe
-from numba import njit
 
 from neatm.evaluate import EvaluatorConfig, GenomeDecoder, make_evaluator, scenario_seeds
 from neatm.evaluate.rollout import TIMING_KEYS, Unit, drive, network_commands, single_threaded, unit_worlds
@@ -59,8 +58,8 @@ from neatm.morph.population import make_population
 from neatm.neat import InnovationTable, NEATConfig, ReproductionContext
 from neatm.neat.activation import activate
 from neatm.sim import Morphology, Scenario, Sensor, SensorType, SimConfig, TaskConfig, WorldBatch, task_for
-from neatm.sim.native import _ITERATORS, _SET, _STATE, NativeWorlds, _each_body, _space_step
-from neatm.sim.physics import _VEL, World
+from neatm.sim.native import NativeWorlds
+from neatm.sim.physics import STATE_COLUMNS, World
 from neatm.sim.presets import world_config
 
 REPORT_STEPS = 10_000  # table 12
@@ -106,9 +105,9 @@ def preset(name: str) -> tuple[SimConfig, str]:
 def floor60(sim: SimConfig) -> SimConfig:
     """The same world stepped as today: six 1/60 s steps per control step, 10 iterations, 5 mm slop,
     and pymunk's defaults for every other knob."""
-    today = SimConfig()
+    today = SimConfig().physics
     knobs = ("physics_hz", "solver_iterations", "collision_slop")
-    return replace(sim, **{k: getattr(today, k) for k in knobs})
+    return sim.replace(physics={k: getattr(today, k) for k in knobs})
 
 
 #: A bare shadow's physics: its SimConfig and, for a knob SimConfig has no field for, a change to its space.
@@ -120,22 +119,21 @@ def variants(sim: SimConfig, knobs: bool) -> dict[str, Variant]:
     change at a time of pymunk's settings (the same motion replayed, so only the stepping cost differs)."""
     out: dict[str, Variant] = {"bare": (sim, None), "floor60": (floor60(sim), None)}
     if knobs:
-        n = sim.substeps
+        physics = sim.physics
+        n, iterations = physics.substeps, physics.solver_iterations
         out |= {
-            "iterations/2": (replace(sim, solver_iterations=max(1, sim.solver_iterations // 2)), None),
-            "iterations*2": (replace(sim, solver_iterations=2 * sim.solver_iterations), None),
-            "slop*2": (replace(sim, collision_slop=2 * sim.collision_slop), None),
+            "iterations/2": (sim.replace(physics={"solver_iterations": max(1, iterations // 2)}), None),
+            "iterations*2": (sim.replace(physics={"solver_iterations": 2 * iterations}), None),
+            "slop*2": (sim.replace(physics={"collision_slop": 2 * physics.collision_slop}), None),
             "hash 0.5 m": (sim, lambda space: space.use_spatial_hash(0.5, 1000)),
             "hash 1 m": (sim, lambda space: space.use_spatial_hash(1.0, 500)),
         }
         if n % 2 == 0:
-            out["physics/2"] = (replace(sim, physics_hz=sim.physics_hz / 2), None)
-            half = replace(
-                sim, physics_hz=sim.physics_hz / 2, solver_iterations=max(1, sim.solver_iterations // 2)
-            )
-            out["physics/2 iterations/2"] = (half, None)
+            out["physics/2"] = (sim.replace(physics={"physics_hz": physics.physics_hz / 2}), None)
+            half = {"physics_hz": physics.physics_hz / 2, "solver_iterations": max(1, iterations // 2)}
+            out["physics/2 iterations/2"] = (sim.replace(physics=half), None)
         if n > 1:
-            out["one step"] = (replace(sim, physics_hz=sim.control_hz), None)
+            out["one step"] = (sim.replace(physics={"physics_hz": physics.control_hz}), None)
     return out
 
 
@@ -150,7 +148,7 @@ class Shadows:
             for world in self.worlds:
                 tweak(world.space)
         self.native = NativeWorlds(self.worlds)
-        self.substeps, self.dt = sim.substeps, 1.0 / sim.physics_hz
+        self.substeps, self.dt = sim.physics.substeps, 1.0 / sim.physics.physics_hz
         self.events: list[list[tuple[str, tuple]]] = [[] for _ in starts]  # during the latest real step
         self._due: list[list[tuple[str, tuple]]] = [[] for _ in starts]  # from the step before: in force
 
@@ -168,19 +166,7 @@ class Shadows:
         self._replay(live, self.substeps)
 
     def _replay(self, worlds: np.ndarray, substeps: int) -> None:
-        n = self.native
-        _replay(n.spaces, _ITERATORS[_SET], worlds, n._counts, n._data_addresses, substeps, self.dt)
-
-
-@njit(cache=True)
-def _replay(spaces, iterator, worlds, counts, data, substeps, dt):
-    """Every body of ``worlds`` set to its state record (one bulk write with pymunk.batch's set
-    ``iterator``), then ``substeps`` steps."""
-    for w in worlds:
-        counts[_STATE, w, 0] = 0
-        _each_body(spaces[w], iterator, data[_STATE, w])
-        for _ in range(substeps):
-            _space_step(spaces[w], dt)
+        self.native.replay(worlds, substeps, self.dt)
 
 
 def kinematic_rows(space: pymunk.Space) -> np.ndarray:
@@ -268,7 +254,7 @@ def run_sample(
         shadows = [Shadows(v, task, starts) for v in bare_sims.values()]
         for w, world in enumerate(worlds.worlds):
             record_events(world, w, shadows)
-        real = worlds._physics.records  # every body's state after each step, pymunk.batch's packing
+        real = worlds.native.records  # every body's state after each step, pymunk.batch's packing
         kinematic = np.flatnonzero(kinematic_rows(worlds.worlds[0].space))
         before = real.copy()
         outputs = np.empty((worlds.n_worlds, worlds.n_robots, network.n_outputs), dtype=np.float32)
@@ -292,7 +278,8 @@ def run_sample(
             # The bodies as they were before this step, the kinematic ones with the velocity the step
             # gave them (the drive sets it before the physics runs).
             records = before
-            records[:, kinematic, _VEL : _VEL + 3] = real[:, kinematic, _VEL : _VEL + 3]
+            velocity = slice(STATE_COLUMNS[3], STATE_COLUMNS[3] + 3)  # vx, vy, spin: adjacent (physics.py)
+            records[:, kinematic, velocity] = real[:, kinematic, velocity]
             # The shadows take turns going first: whichever runs later finds the caches warmer.
             order = list(enumerate(bare_sims))
             order = order[step % len(order) :] + order[: step % len(order)]
@@ -330,8 +317,8 @@ def report_sample(name: str, source: str, sim: SimConfig, sample: Sample, bucket
     per_step = sample.per_step
     wall = sum(sample.phases.values())
     shares = ", ".join(f"{k} {100 * v / wall:.1f} %" for k, v in sample.phases.items())
-    print(f"world {name} ({source}): {sim.substeps} x 1/{sim.physics_hz:g} s physics steps, "
-          f"{sim.solver_iterations} iterations, slop {sim.collision_slop:g} m")  # fmt: skip
+    print(f"world {name} ({source}): {sim.physics.substeps} x 1/{sim.physics.physics_hz:g} s physics steps, "
+          f"{sim.physics.solver_iterations} iterations, slop {sim.physics.collision_slop:g} m")  # fmt: skip
     print(
         f"    {sample.episodes} episodes, {sample.world_steps} world-steps: {1e6 * per_step:.0f} us CPU per "
         f"world-step run alone (set-up {1e3 * sample.setup_cpu / sample.episodes:.1f} ms per episode); "

@@ -13,11 +13,78 @@ its differential-drive arc without any per-physics-step work. ``force_drive`` (t
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
+import numpy as np
 from numba import njit
 
-#: ``steering`` codes of ``wheel_commands`` (SimConfig.steering).
+#: ``steering`` codes of ``wheel_commands`` (sim.pickup.steering).
 TURN_TO_TARGET, QUADRANT = 0, 1
+
+
+class DriveSettings(NamedTuple):
+    """What ``drive_step`` reads of a batch's configs, fixed for the batch's life: the steering of the
+    heuristic, which drive law with which constants, and the ground-friction switch."""
+
+    steering: int  # TURN_TO_TARGET or QUADRANT
+    gain: float  # TURN_TO_TARGET's steering gain, wheel command per radian
+    target_heading: float  # the compass direction of the target area
+    shuffled: bool  # MASON's shuffled update order: each robot acts before or after the physics step
+    kinematic: bool  # the kinematic drive, else the force drive
+    max_speed: float
+    axle: float
+    period: float  # control period, s
+    mass: float
+    inertia: float
+    full: float  # one wheel's force at full torque, N
+    half_axle: float  # each wheel's distance from the centre line, m
+    ramp_start: float
+    world_x: bool  # the ramp reads the world-frame x velocity (the original's bug)
+    damping: float  # forward-damping fraction of min(m v_fwd, cap)
+    cap: float
+    spin_cut: float
+    force_scale: float  # force drive: velocity change -> the force that makes it in one physics step
+    torque_scale: float  # ... spin change -> torque
+    switching: bool  # ground friction switches between static and kinetic limits
+    decay: float  # damping factor of one physics step
+    static_speed: float  # static below this speed, m/s ...
+    static_spin: float  # ... and this spin, rad/s
+    bounce_e: float  # force drive: sim.pickup.weld_bounce's restitution of a welded pair, 0: off
+    before_solve: bool  # sim.physics.friction_before_solve: ground friction applied here, as forces
+    scale: float  # decay / physics dt: a velocity change -> the force per kg that makes it
+    as_velocity: bool  # sim.physics.kick_before_solve: every row's force becomes the velocity it leaves
+    split_friction: bool  # sim.physics.bounce_before_friction: the friction stays a force (``friction``)
+    passes: int  # sim.physics.friction_per_iteration: the friction joint's passes (0: one whole-step test)
+    spin_cap: float  # the cap on each body's spin, rad/s (sim.physics.max_rotation)
+
+
+class DriveArrays(NamedTuple):
+    """The arrays ``drive_step`` reads and writes, each a batch's own, written in place."""
+
+    robots: np.ndarray  # (W, R, 6) x, y, heading, vx, vy, spin
+    rotations: np.ndarray  # (W, R, 2) cos and sin of the heading
+    resources: np.ndarray  # (W, M, 6) the same of the resources
+    commands: np.ndarray  # (W, R, 2) the controller's left, right in [-1, 1]
+    attached: np.ndarray  # (W, R) resource index or -1
+    done: np.ndarray  # (W,) bool
+    draws: np.ndarray  # (W, B, R) each world's update-order numbers, a block of steps (if shuffled)
+    acts: np.ndarray  # (W, R) int, in/out: how often each robot acts before the next physics step
+    after: np.ndarray  # (W, R) int, in/out: whether it acted after the last one
+    wheels: np.ndarray  # work (W, R, 2)
+    new_velocity: np.ndarray  # work (W, R, 2)
+    new_spin: np.ndarray  # work (W, R)
+    velocity: np.ndarray  # out (W, R, 2): the control bodies' velocities (kinematic) or the robots' forces
+    spin: np.ndarray  # out (W, R): their spins or torques
+    ground: np.ndarray  # work (W, N, 3): the ground-tied bodies' velocities as the step starts (robots first)
+    kinetic: np.ndarray  # (W, N) bool, in/out (ground_states)
+    changed: np.ndarray  # out (W, N) bool
+    masses: np.ndarray  # (M,) the resources' masses
+    holders: np.ndarray  # (W, M) robots holding each resource
+    bounce: np.ndarray  # (W, R) in/out: each welded robot's separation from its face (force_drive)
+    limits: np.ndarray  # (N, 2, 2) the ground-tied bodies' (static, kinetic) x (force, torque) limits
+    ground_inertia: np.ndarray  # (N, 2) their masses and moments of inertia
+    also_force: np.ndarray  # (W, R + M, 3) out (as_velocity): each row's force and torque against damping
+    friction: np.ndarray  # (W, R + M, 3) work (split_friction; else any shape): the friction forces
 
 
 @njit(cache=True)
@@ -119,7 +186,7 @@ def force_drive(
     period,  # the time the wheels' force acts, s
     change,  # out (W, R, 2): the robots' velocity change before the solver
     spin_change,  # out (W, R)
-    bounce_e,  # SimConfig.weld_bounce: the welded pair's restitution (0: off)
+    bounce_e,  # sim.pickup.weld_bounce: the welded pair's restitution (0: off)
     attached,  # (W, R) resource index or -1
     masses,  # (M,) the resources' masses
     holders,  # (W, M) robots holding each resource
@@ -131,7 +198,7 @@ def force_drive(
 
     With ``bounce_e`` a welded robot's own readings (ramp, damping) see it ``bounce`` slower along its
     heading than its resource, by its share of the pair's mass, as JBox2D's solver leaves the pair
-    (SimConfig.weld_bounce); the change applied to the pair in pymunk is the same impulse."""
+    (sim.pickup.weld_bounce); the change applied to the pair in pymunk is the same impulse."""
     for w in range(robots.shape[0]):
         if done[w]:
             continue
@@ -227,7 +294,7 @@ def ground_states(
 
 @njit(cache=True, inline="always")
 def _friction_passes(vx, vy, om, mass, inertia, limits, dt, static_speed, static_spin, passes):
-    """SimConfig.friction_per_iteration: the change JBox2D's TopDownFrictionJoint makes to a body's velocity
+    """sim.physics.friction_per_iteration: the change JBox2D's TopDownFrictionJoint makes to a body's velocity
     in ``passes`` velocity iterations of dt / passes, contacts aside: static (stopped, while the force that
     stops it within a pass is below the static limit) if it starts below both thresholds, else kinetic
     (at most the kinetic limit per pass), and static again from the pass that leaves it below them."""
@@ -259,14 +326,14 @@ def _friction_passes(vx, vy, om, mass, inertia, limits, dt, static_speed, static
 @njit(cache=True)
 def _friction_forces(
     robots, resources, change, spin_change, done, decay, period, static_speed, static_spin, limits,
-    ground_inertia, scale, velocity, spin, friction, passes,
+    ground_inertia, scale, velocity, spin, split, friction, passes,
 ):  # fmt: skip
-    """SimConfig.friction_before_solve: each robot's drive change gains its ground friction's, found on the
+    """sim.physics.friction_before_solve: each robot's drive change gains its ground friction's, found on the
     velocity the drive and the damping leave it; each resource's friction goes into its force row of
-    ``velocity`` / ``spin`` (after the robots'), as the force that makes the change. With ``friction``
-    (W, R + M, 3), each row's friction force and torque are also written there
-    (SimConfig.bounce_before_friction); with ``passes`` > 0 the friction is the joint's own passes
-    (SimConfig.friction_per_iteration)."""
+    ``velocity`` / ``spin`` (after the robots'), as the force that makes the change. With ``split``
+    (sim.physics.bounce_before_friction), each row's friction force and torque are also written into
+    ``friction`` (W, R + M, 3); with ``passes`` > 0 the friction is the joint's own passes
+    (sim.physics.friction_per_iteration)."""
     n_robots = robots.shape[1]
     for w in range(robots.shape[0]):
         if done[w]:
@@ -288,7 +355,7 @@ def _friction_forces(
             change[w, r, 0] += dvx / decay
             change[w, r, 1] += dvy / decay
             spin_change[w, r] += dom / decay
-            if friction.shape[0] > 0:
+            if split:
                 f = ground_inertia[r, 0] * scale / decay
                 friction[w, r, 0], friction[w, r, 1] = dvx * f, dvy * f
                 friction[w, r, 2] = dom * ground_inertia[r, 1] * scale / decay
@@ -308,19 +375,20 @@ def _friction_forces(
             f = ground_inertia[k, 0] * scale / decay
             velocity[w, k, 0], velocity[w, k, 1] = dvx * f, dvy * f
             spin[w, k] = dom * ground_inertia[k, 1] * scale / decay
-            if friction.shape[0] > 0:
+            if split:
                 friction[w, k, 0], friction[w, k, 1] = velocity[w, k, 0], velocity[w, k, 1]
                 friction[w, k, 2] = spin[w, k]
 
 
 @njit(cache=True)
 def _as_velocities(
-    robots, resources, done, decay, scale, ground_inertia, velocity, spin, also_force, friction, spin_cap
+    robots, resources, done, decay, scale, ground_inertia, velocity, spin, also_force, split, friction,
+    spin_cap,
 ):  # fmt: skip
-    """SimConfig.kick_before_solve: each row's force and torque (what the drive and friction make) turned
-    into the velocity they leave the body with, damping included, written before the step (so that its
+    """sim.physics.kick_before_solve: each row's force and torque (what the drive and friction make)
+    turned into the velocity they leave the body with, damping included, written before the step (so that its
     contacts see it, as Box2D's do), and the force that keeps pymunk's own damping from taking it again.
-    With ``friction`` (W, rows, 3; SimConfig.bounce_before_friction) that part stays a force: the
+    With ``split`` (sim.physics.bounce_before_friction) ``friction``'s part (W, rows, 3) stays a force: the
     contacts' restitution does not see it; a spin written above ``spin_cap`` is written as the cap and
     its friction torque made what leaves the spin the capped total (JBox2D caps the rotation its solve
     leaves, the friction's included)."""
@@ -333,7 +401,7 @@ def _as_velocities(
             body = robots[w, k] if k < n_robots else resources[w, k - n_robots]
             m, inertia = ground_inertia[k, 0], ground_inertia[k, 1]
             fx = fy = fw = 0.0
-            if friction.shape[0] > 0:
+            if split:
                 fx, fy, fw = friction[w, k, 0], friction[w, k, 1], friction[w, k, 2]
             tx = decay * (body[3] + (velocity[w, k, 0] - fx) / (m * scale))
             ty = decay * (body[4] + (velocity[w, k, 1] - fy) / (m * scale))
@@ -351,66 +419,17 @@ def _as_velocities(
 
 
 @njit(cache=True)
-def drive_step(
-    robots,  # (W, R, 6) x, y, heading, vx, vy, spin
-    rotations,  # (W, R, 2) cos and sin of the heading
-    resources,  # (W, M, 6) the same of the resources
-    commands,  # (W, R, 2) the controller's left, right in [-1, 1]
-    attached,  # (W, R) resource index or -1
-    done,  # (W,) bool
-    steering,  # TURN_TO_TARGET or QUADRANT
-    gain,
-    target_heading,
-    draws,  # (W, B, R) each world's update-order numbers, a block of steps; (0, 0, 0): no shuffled order
-    k,  # this step's row of the block
-    acts,  # (W, R) int, in/out: how often each robot acts before the next physics step
-    after,  # (W, R) int, in/out: whether it acted after the last one
-    kinematic,  # the kinematic drive, else the force drive
-    max_speed,
-    axle,
-    period,  # control period, s
-    mass,
-    inertia,
-    full,
-    half_axle,
-    ramp_start,
-    world_x,
-    damping,
-    cap,
-    spin_cut,
-    force_scale,  # force drive: velocity change -> the force that makes it in one physics step
-    torque_scale,  # ... spin change -> torque
-    switching,  # ground friction switches between static and kinetic limits
-    decay,
-    static_speed,
-    static_spin,
-    wheels,  # work (W, R, 2)
-    new_velocity,  # work (W, R, 2)
-    new_spin,  # work (W, R)
-    velocity,  # out (W, R, 2): the control bodies' velocities (kinematic) or the robots' forces (force)
-    spin,  # out (W, R): their spins or torques
-    ground,  # work (W, N, 3): the ground-tied bodies' velocities as the step starts (robots first, force)
-    kinetic,  # (W, N) bool, in/out (ground_states)
-    changed,  # out (W, N) bool
-    bounce_e,  # force drive: SimConfig.weld_bounce's restitution, 0 off
-    masses,  # (M,) the resources' masses
-    holders,  # (W, M) robots holding each resource
-    bounce,  # (W, R) in/out (force_drive)
-    before_solve,  # SimConfig.friction_before_solve: ground friction applied here, as forces
-    limits,  # (N, 2, 2) the ground-tied bodies' (static, kinetic) x (force, torque) limits
-    ground_inertia,  # (N, 2) their masses and moments of inertia
-    scale,  # decay / physics dt: a velocity change -> the force per kg that makes it
-    as_velocity,  # SimConfig.kick_before_solve: velocity / spin become every row's velocities ...
-    also_force,  # (W, R + M, 3) out: ... and this their force and torque against pymunk's damping
-    friction=None,  # (W, R + M, 3) work, or (0, 0, 3): SimConfig.bounce_before_friction
-    passes=0,  # SimConfig.friction_per_iteration: the friction joint's passes (0: one whole-step test)
-    spin_cap=math.inf,  # the cap on each body's spin, rad/s (SimConfig.max_rotation)
-):
+def drive_step(settings, arrays, k):
     """A control step's drive phase for every live world: the heuristic's wheel commands, the update
-    order, the drive law and the ground-friction decision for the next physics step."""
-    wheel_commands(robots, commands, attached, done, steering, gain, target_heading, wheels)
+    order (row ``k`` of the draws' block), the drive law and the ground-friction decision for the next
+    physics step. ``settings`` is a DriveSettings, ``arrays`` a DriveArrays."""
+    c, a = settings, arrays
+    robots, done, acts, after = a.robots, a.done, a.acts, a.after
+    wheels, new_velocity, new_spin, velocity, spin = a.wheels, a.new_velocity, a.new_spin, a.velocity, a.spin
+    wheel_commands(robots, a.commands, a.attached, done, c.steering, c.gain, c.target_heading, wheels)
     n_worlds, n_robots = robots.shape[0], robots.shape[1]
-    if draws.shape[0] > 0:
+    if c.shuffled:
+        draws = a.draws
         for w in range(n_worlds):
             if done[w]:
                 continue
@@ -418,8 +437,8 @@ def drive_step(
                 before = 1 if draws[w, k, r] < 0.5 else 0
                 acts[w, r] = after[w, r] + before
                 after[w, r] = 1 - before
-    if kinematic:
-        kinematic_drive(robots, wheels, done, max_speed, axle, period, new_velocity, new_spin)
+    if c.kinematic:
+        kinematic_drive(robots, wheels, done, c.max_speed, c.axle, c.period, new_velocity, new_spin)
         for w in range(n_worlds):
             for r in range(n_robots):
                 if acts[w, r] > 0:  # a robot that did not act keeps its control body's motion
@@ -427,36 +446,38 @@ def drive_step(
                     spin[w, r] = new_spin[w, r]
     else:
         force_drive(
-            robots, rotations, wheels, acts, done, mass, inertia, full, half_axle, ramp_start, max_speed,
-            world_x, damping, cap, spin_cut, period, new_velocity, new_spin, bounce_e, attached, masses,
-            holders, bounce,
+            robots, a.rotations, wheels, acts, done, c.mass, c.inertia, c.full, c.half_axle, c.ramp_start,
+            c.max_speed, c.world_x, c.damping, c.cap, c.spin_cut, c.period, new_velocity, new_spin,
+            c.bounce_e, a.attached, a.masses, a.holders, a.bounce,
         )  # fmt: skip
-        if before_solve:
+        if c.before_solve:
             _friction_forces(
-                robots, resources, new_velocity, new_spin, done, decay, period, static_speed, static_spin,
-                limits, ground_inertia, scale, velocity, spin, friction, passes,
+                robots, a.resources, new_velocity, new_spin, done, c.decay, c.period, c.static_speed,
+                c.static_spin, a.limits, a.ground_inertia, c.scale, velocity, spin, c.split_friction,
+                a.friction, c.passes,
             )  # fmt: skip
         for w in range(n_worlds):
             for r in range(n_robots):
-                velocity[w, r, 0] = new_velocity[w, r, 0] * force_scale
-                velocity[w, r, 1] = new_velocity[w, r, 1] * force_scale
-                spin[w, r] = new_spin[w, r] * torque_scale
-        if as_velocity:
+                velocity[w, r, 0] = new_velocity[w, r, 0] * c.force_scale
+                velocity[w, r, 1] = new_velocity[w, r, 1] * c.force_scale
+                spin[w, r] = new_spin[w, r] * c.torque_scale
+        if c.as_velocity:
             _as_velocities(
-                robots, resources, done, decay, scale, ground_inertia, velocity, spin, also_force, friction,
-                spin_cap,
+                robots, a.resources, done, c.decay, c.scale, a.ground_inertia, velocity, spin, a.also_force,
+                c.split_friction, a.friction, c.spin_cap,
             )  # fmt: skip
-    if not switching:
+    if not c.switching:
         return
     # The force drive's robots come first, with their velocity after the drive's change (not the force
     # that makes it); the resources follow with theirs.
-    first = 0 if kinematic else n_robots
+    first = 0 if c.kinematic else n_robots
+    ground, resources = a.ground, a.resources
     for w in range(n_worlds):
         for r in range(first):
             ground[w, r, 0] = robots[w, r, 3] + new_velocity[w, r, 0]
             ground[w, r, 1] = robots[w, r, 4] + new_velocity[w, r, 1]
             ground[w, r, 2] = robots[w, r, 5] + new_spin[w, r]
         for m in range(resources.shape[1]):
-            for c in range(3):
-                ground[w, first + m, c] = resources[w, m, 3 + c]
-    ground_states(ground, decay, static_speed, static_spin, done, kinetic, changed)
+            for col in range(3):
+                ground[w, first + m, col] = resources[w, m, 3 + col]
+    ground_states(ground, c.decay, c.static_speed, c.static_spin, done, a.kinetic, a.changed)

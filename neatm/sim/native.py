@@ -145,7 +145,7 @@ def _probe(body, values):
 
 @njit(cache=True)
 def _load_position(body):
-    """A body's p and a (SimConfig.kick_keeps_positions writes them; the import-time check)."""
+    """A body's p and a (sim.physics.kick_keeps_positions writes them; the import-time check)."""
     return _load(body, _P), _load(body, _P + 8), _load(body, _ANGLE)
 
 
@@ -269,8 +269,8 @@ class NativeWorlds:
         """Every body's state of ``worlds`` into ``records`` (and ``rotations``)."""
         _advance(
             self.bodies, self.spaces, worlds, self.records, self.rotations, _NO_DRIVE, _NO_SPIN,
-            0, 0, np.inf, False, 0, 0.0, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears,
-            self.friction_limits, self._clock, _NO_FORCE, False,
+            0, 0, np.inf, False, 0, 0.0, False, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears,
+            self.friction_limits, self._clock, False, _NO_FORCE, False,
         )  # fmt: skip
 
     def advance(
@@ -300,26 +300,34 @@ class NativeWorlds:
         With ``changed``, ground-tied body k of world w first gets its kinetic (``kinetic[w, k]``) or
         static limits (``World.friction_limits``) wherever ``changed[w, k]``.
         With ``also_force`` (W, rows, 3), velocities (not ``force``) and each driven row also gets that
-        force and torque (SimConfig.kick_before_solve); with ``keep_positions`` each body so written is
+        force and torque (sim.physics.kick_before_solve); with ``keep_positions`` each body so written is
         first moved back by what the change of its velocity adds to the step's position update
-        (SimConfig.kick_keeps_positions).
+        (sim.physics.kick_keeps_positions).
         Returns the seconds spent in the physics steps themselves.
         """
-        if changed is None:
+        switching = changed is not None
+        if not switching:
             changed = kinetic = _NO_SWITCH
         return _advance(
             self.bodies, self.spaces, worlds, self.records, self.rotations, drive, spin, driven,
-            drive.shape[1], spin_cap,
-            force, substeps, dt, changed, kinetic, self.pivots, self.gears, self.friction_limits, self._clock,
+            drive.shape[1], spin_cap, force, substeps, dt, switching, changed, kinetic, self.pivots,
+            self.gears, self.friction_limits, self._clock, also_force is not None,
             _NO_FORCE if also_force is None else also_force, keep_positions,
         )  # fmt: skip
+
+    def replay(self, worlds: np.ndarray, substeps: int, dt: float) -> None:
+        """Every body of ``worlds`` set to its row of ``records`` (one bulk write with pymunk.batch's set
+        iterator), then ``substeps`` physics steps of ``dt``: bare pymunk, no drive, friction switch or
+        read back (benchmarks/evaluator.py's shadow worlds)."""
+        _replay(self.spaces, _ITERATORS[_SET], worlds, self._counts, self._data_addresses, substeps, dt)
 
     def state(self, worlds: np.ndarray, out: np.ndarray, poses: np.ndarray | None = None) -> int:
         """x, y, angle, vx, vy, spin (``out.shape[2]`` is 6) of the first ``out.shape[1]`` bodies (robots,
         then resources) into ``out``; with ``poses`` (W, bodies, 3), out's poses are first copied there. A
         value that is not finite is set to 0 and its world marked in ``non_finite``; returns how many
         worlds were."""
-        return _gather(worlds, self.records, out, _NO_POSES if poses is None else poses, self.non_finite)
+        keep = poses is not None
+        return _gather(worlds, self.records, out, keep, poses if keep else _NO_POSES, self.non_finite)
 
 
 @njit(cache=True)
@@ -337,14 +345,25 @@ def _iterate(spaces, iterator, worlds, counts, data):
 
 
 @njit(cache=True)
+def _replay(spaces, iterator, worlds, counts, data, substeps, dt):
+    """pymunk.batch's ``iterator`` over every body of ``worlds`` (the set one: the records written in),
+    then ``substeps`` steps."""
+    for w in worlds:
+        counts[_STATE, w, 0] = 0
+        _each_body(spaces[w], iterator, data[_STATE, w])
+        for _ in range(substeps):
+            _space_step(spaces[w], dt)
+
+
+@njit(cache=True)
 def _advance(
     bodies, spaces, worlds, records, rotations, drive, spin, driven, n_driven, spin_cap, force, substeps, dt,
-    changed, kinetic, pivots, gears, limits, clock, also_force, keep_positions,
+    switching, changed, kinetic, pivots, gears, limits, clock, with_force, also_force, keep_positions,
 ):  # fmt: skip
     physics = 0.0
     rows = bodies.shape[1]
     for w in worlds:
-        if changed.shape[0] > 0:
+        if switching:
             for k in range(changed.shape[1]):
                 if changed[w, k]:
                     moving = 1 if kinetic[w, k] else 0
@@ -369,7 +388,7 @@ def _advance(
                     _store(body, _P + 8, _load(body, _P + 8) - (vy - record[_VEL + 1]) * dt)
                     _store(body, _ANGLE, _load(body, _ANGLE) - (om - record[_VEL + 2]) * dt)
                 _store(bodies[w, b], _SPIN, om)
-                if also_force.shape[0] > 0:
+                if with_force:
                     _store(bodies[w, b], _F, also_force[w, b - driven, 0])
                     _store(bodies[w, b], _F + 8, also_force[w, b - driven, 1])
                     _store(bodies[w, b], _TORQUE, also_force[w, b - driven, 2])
@@ -389,10 +408,10 @@ def _advance(
 
 
 @njit(cache=True)
-def _gather(worlds, records, out, poses, non_finite):
+def _gather(worlds, records, out, keep, poses, non_finite):
     bad = 0
     for w in worlds:
-        if poses.shape[0] > 0:
+        if keep:  # the poses before this step, for stale contacts
             for b in range(out.shape[1]):
                 for c in range(3):
                     poses[w, b, c] = out[w, b, c]

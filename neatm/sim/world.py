@@ -19,7 +19,7 @@ import numpy as np
 from numba import njit
 
 from .config import Drive, Joint, SimConfig, Steering, TaskConfig
-from .drive import QUADRANT, TURN_TO_TARGET, drive_step
+from .drive import QUADRANT, TURN_TO_TARGET, DriveArrays, DriveSettings, drive_step
 from .episode import EpisodeResult
 from .morphology import Morphology
 from .native import NativeWorlds
@@ -31,7 +31,7 @@ from .sensors import CONE_COLUMNS, cone_table, sense, sense_options, sensor_mode
 TARGET_HEADING = -math.pi / 2
 #: Resource status: never collected (yellow in figure 10), collected (cyan), collected then out (magenta).
 UNCOLLECTED, COLLECTED, PUSHED_OUT = 0, 1, 2
-#: Spawn key of a world's update-order stream (SimConfig.shuffled_order), beside its placement's.
+#: Spawn key of a world's update-order stream (sim.drive.shuffled_order), beside its placement's.
 _ORDER_STREAM = 7
 #: Steps of update-order draws made at once per world.
 _ORDER_BLOCK = 256
@@ -152,7 +152,7 @@ class WorldBatch:
         self.max_inputs = max(m.n_inputs for m in morphologies)
 
         sizes = np.array(task.resource_sizes())
-        self.sides = np.array(sim.resource_sides())[sizes]
+        self.sides = np.array(sim.arena.resource_sides())[sizes]
         self.values = np.array(task.values())[sizes]
         self.value_total = float(self.values.sum())
         self._half_sides = self.sides / 2
@@ -183,36 +183,40 @@ class WorldBatch:
         self._commands = np.zeros((n_worlds, n_robots, 2))
         self._wheels = np.zeros((n_worlds, n_robots, 2))
         # The drive's output rows: robots, then (friction_before_solve) the resources' friction forces.
-        driven = n_robots + n_res if sim.friction_before_solve else n_robots
+        driven = n_robots + n_res if sim.physics.friction_before_solve else n_robots
         self._velocity = np.zeros((n_worlds, driven, 2))
         self._spin = np.zeros((n_worlds, driven))
-        self._also_force = np.zeros((n_worlds, driven, 3) if sim.kick_before_solve else (0, 0, 3))
-        self._friction_force = np.zeros((n_worlds, driven, 3) if sim.bounce_before_friction else (0, 0, 3))
+        self._also_force = np.zeros((n_worlds, driven, 3) if sim.physics.kick_before_solve else (0, 0, 3))
+        split = sim.physics.bounce_before_friction
+        self._friction_force = np.zeros((n_worlds, driven, 3) if split else (0, 0, 3))
         self._new_velocity = np.zeros((n_worlds, n_robots, 2))
         self._new_spin = np.zeros((n_worlds, n_robots))
         # Update order: how often each robot acts before the next physics step, and whether it acted
-        # after the last one (SimConfig.shuffled_order).
+        # after the last one (sim.drive.shuffled_order).
         self._acts = np.ones((n_worlds, n_robots), dtype=np.int64)
         self._after = np.zeros((n_worlds, n_robots), dtype=np.int64)
-        self._order_draws = np.zeros((n_worlds, _ORDER_BLOCK, n_robots) if sim.shuffled_order else (0, 0, 0))
+        self._order_draws = np.zeros(
+            (n_worlds, _ORDER_BLOCK, n_robots) if sim.drive.shuffled_order else (0, 0, 0)
+        )
         self._pickup = np.full((n_worlds, n_robots, 3), -1, dtype=np.int64)
         # Ground friction that switches between static and kinetic limits (the original's joint).
         limits = self.worlds[0].friction_limits
-        self._switching = bool(np.any(limits[:, 0] != limits[:, 1])) and not sim.friction_before_solve
+        self._switching = bool(np.any(limits[:, 0] != limits[:, 1])) and not sim.physics.friction_before_solve
         self._kinetic = np.zeros((n_worlds, len(limits)), dtype=bool)
         self._changed = np.zeros_like(self._kinetic)
         self._ground_velocity = np.zeros((n_worlds, len(limits), 3))
         # Attachment bookkeeping: the cap, the sticky side and its taken slots.
-        self._slots = np.array(sim.slots())[sizes].astype(np.int64)
+        self._slots = np.array(sim.pickup.slots())[sizes].astype(np.int64)
         self.holders = np.zeros((n_worlds, n_res), dtype=np.int64)
         self.sticky = np.full((n_worlds, n_res), -1, dtype=np.int64)
-        self._taken = np.zeros((n_worlds, n_res, max(1, max(sim.slots()))), dtype=bool)
+        self._taken = np.zeros((n_worlds, n_res, max(1, max(sim.pickup.slots()))), dtype=bool)
 
         self.attached = np.full((n_worlds, n_robots), -1, dtype=np.int64)
-        # SimConfig.weld_bounce: the welded pair's restitution (Box2D's max rule), and each welded robot's
+        # sim.pickup.weld_bounce: the welded pair's restitution (Box2D's max rule), and each welded robot's
         # separation from its face as the last step left it.
-        welds = sim.weld_bounce and sim.joint is Joint.weld and sim.drive is Drive.force
-        self._bounce_e = max(sim.robot_restitution, sim.resource_restitution) if welds else 0.0
+        welds = sim.pickup.weld_bounce and sim.pickup.joint is Joint.weld and sim.drive.model is Drive.force
+        restitution = max(sim.physics.robot_restitution, sim.physics.resource_restitution)
+        self._bounce_e = restitution if welds else 0.0
         self._bounce = np.zeros((n_worlds, n_robots))
         self.status = np.full((n_worlds, n_res), UNCOLLECTED, dtype=np.int8)
         self.collected_by = np.zeros((n_worlds, n_res), dtype=np.int64)
@@ -224,64 +228,99 @@ class WorldBatch:
         self._releases = np.zeros((n_worlds * n_robots, 3), dtype=np.int64)
         self.failures: list[str | None] = [None] * n_worlds
         self.timings = {"physics": 0.0, "sensing": 0.0, "control": 0.0}
-        self._control_dt = 1.0 / sim.control_hz
-        self._physics_dt = 1.0 / sim.physics_hz
+        self._control_dt = 1.0 / sim.physics.control_hz
+        self._physics_dt = 1.0 / sim.physics.physics_hz
         self._decay = self.worlds[0].space.damping ** self._physics_dt  # damping of one physics step
         # What the native step writes: the drive into the robots' rows (force) or the control bodies'
         # (kinematic; they follow the robots and resources), every body's spin capped (JBox2D's cap).
-        self._driven_row = 0 if sim.drive is Drive.force else n_robots + n_res
-        self._spin_cap = math.inf if sim.max_rotation is None else sim.max_rotation * sim.physics_hz
+        self._driven_row = 0 if sim.drive.model is Drive.force else n_robots + n_res
+        self._spin_cap = (
+            math.inf
+            if sim.physics.max_rotation is None
+            else sim.physics.max_rotation * sim.physics.physics_hz
+        )
         # pymunk moves a body with the velocity it has before the step, then adds force / m x dt and
         # damps, then solves: so the force drive's change goes in as the force that makes it, as JBox2D
         # adds it after its own position update (exact with one physics step per control step, the
         # original's).
         scale = self._decay / self._physics_dt
-        self._force_scale, self._torque_scale = sim.robot_mass * scale, sim.robot_inertia * scale
+        self._force_scale, self._torque_scale = sim.arena.robot_mass * scale, sim.arena.robot_inertia * scale
         self._robots, self._resources = self._state[:, :n_robots], self._state[:, n_robots:]
         # The live worlds, in order, in front (the bookkeeping rewrites them), and the steps they took.
         self._live = np.arange(n_worlds)
         self._n_live, self._live_view, self._live_steps = n_worlds, self._live, 0
         # Each kernel's arguments but the live worlds (and the update-order row): fixed objects (arrays
         # written in place), gathered once, since a step's Python runs with cold caches.
-        kinematic = sim.drive is Drive.kinematic
+        kinematic = sim.drive.model is Drive.kinematic
+        arena, physics, drive, pickup = sim.arena, sim.physics, sim.drive, sim.pickup
         turns = self._physics.rotations[:, :n_robots]
         squares = self._physics.rotations[:, n_robots : n_robots + n_res]
-        self._drive_args = (
+        self._drive = DriveSettings(
+            steering=QUADRANT if pickup.steering is Steering.quadrant else TURN_TO_TARGET,
+            gain=pickup.guidance_gain,
+            target_heading=TARGET_HEADING,
+            shuffled=drive.shuffled_order,
+            kinematic=kinematic,
+            max_speed=arena.max_speed,
+            axle=arena.axle_length,
+            period=self._control_dt,
+            mass=arena.robot_mass,
+            inertia=arena.robot_inertia,
+            full=arena.drive_force / 2,
+            half_axle=arena.axle_length / 2,
+            ramp_start=drive.ramp_start,
+            world_x=drive.ramp_world_x,
+            damping=drive.forward_damping,
+            cap=drive.forward_damping_cap,
+            spin_cut=drive.spin_cut,
+            force_scale=self._force_scale,
+            torque_scale=self._torque_scale,
+            switching=self._switching,
+            decay=self._decay,
+            static_speed=physics.static_speed,
+            static_spin=physics.static_spin,
+            bounce_e=self._bounce_e,
+            before_solve=physics.friction_before_solve,
+            scale=self._decay / self._physics_dt,
+            as_velocity=physics.kick_before_solve,
+            split_friction=physics.bounce_before_friction,
+            passes=physics.solver_iterations if physics.friction_per_iteration else 0,
+            spin_cap=self._spin_cap,
+        )
+        self._drive_arrays = DriveArrays(
             self._robots, turns, self._resources, self._commands, self.attached, self._done,
-            QUADRANT if sim.steering is Steering.quadrant else TURN_TO_TARGET, sim.guidance_gain,
-            TARGET_HEADING, self._order_draws,
+            self._order_draws, self._acts, self._after, self._wheels, self._new_velocity, self._new_spin,
+            self._velocity, self._spin, self._ground_velocity, self._kinetic, self._changed,
+            masses=np.array(arena.resource_masses())[sizes],
+            holders=self.holders,
+            bounce=self._bounce,
+            limits=limits,
+            ground_inertia=self.worlds[0].ground_inertia,
+            also_force=self._also_force,
+            friction=self._friction_force,
         )  # fmt: skip
-        self._drive_work = (
-            self._acts, self._after, kinematic, sim.max_speed, sim.axle_length, self._control_dt,
-            sim.robot_mass, sim.robot_inertia, sim.drive_force / 2, sim.axle_length / 2, sim.ramp_start,
-            sim.ramp_world_x, sim.forward_damping, sim.forward_damping_cap, sim.spin_cut, self._force_scale,
-            self._torque_scale, self._switching, self._decay, sim.static_speed, sim.static_spin,
-            self._wheels, self._new_velocity, self._new_spin, self._velocity, self._spin,
-            self._ground_velocity, self._kinetic, self._changed, self._bounce_e,
-            np.array(sim.resource_masses())[sizes], self.holders, self._bounce, sim.friction_before_solve,
-            limits, self.worlds[0].ground_inertia, self._decay / self._physics_dt, sim.kick_before_solve,
-            self._also_force, self._friction_force,
-            sim.solver_iterations if sim.friction_per_iteration else 0, self._spin_cap,
-        )  # fmt: skip
+        kick = physics.kick_before_solve
         self._advance_args = (
-            self._velocity, self._spin, self._driven_row, not kinematic and not sim.kick_before_solve,
-            self._spin_cap, sim.substeps, self._physics_dt,
-            *((self._changed, self._kinetic) if self._switching else ()),
+            self._velocity, self._spin, self._driven_row, not kinematic and not kick, self._spin_cap,
+            physics.substeps, self._physics_dt,
+            *((self._changed, self._kinetic) if self._switching else (None, None)),
             # (never switching with kick_before_solve)
-            *((None, None, self._also_force, sim.kick_keeps_positions) if sim.kick_before_solve else ()),
+            *((self._also_force, physics.kick_keeps_positions) if kick else ()),
         )  # fmt: skip
-        self._kept_poses = self._contacts if sim.stale_contacts else None
+        self._kept_poses = self._contacts if sim.sensors.stale_contacts else None
         self._tally_args = (
-            self._resources, self._half_sides, sim.target_depth, task.max_steps, self.attached, self.status,
+            self._resources, self._half_sides, arena.target_depth, task.max_steps, self.attached, self.status,
             self.collected_by, self.holders, self.sticky, self._taken, self.steps, self._done, self._active,
             self._available, self._releases, self._live,
         )  # fmt: skip
-        offset = sim.robot_radius + sim.pickup_depth / 2 if sim.pickup_in_front else 0.0  # the field's
+        offset = (
+            arena.robot_radius + pickup.pickup_depth / 2 if pickup.pickup_in_front else 0.0
+        )  # the field's
         self._pickup_args = (
             self._robots, self._resources, turns, squares, self._half_sides, self._slots, self.attached,
-            self._available, self._active, self.holders, self.sticky, self._taken, sim.robot_radius,
-            sim.pickup_depth, sim.pickup_width, offset,
-            sim.pickup_skin, sim.pickup_alignment, sim.sticky_side, sim.anchor_reach, self._pickup,
+            self._available, self._active, self.holders, self.sticky, self._taken, arena.robot_radius,
+            pickup.pickup_depth, pickup.pickup_width, offset, pickup.pickup_skin, pickup.pickup_alignment,
+            pickup.sticky_side, pickup.anchor_reach, self._pickup,
         )  # fmt: skip
 
     # ----------------------------------------------------------------- views of the state
@@ -299,12 +338,17 @@ class WorldBatch:
     def done(self) -> np.ndarray:
         return self._done.copy()
 
+    @property
+    def native(self) -> NativeWorlds:
+        """The worlds' pymunk spaces in bulk: every body's record after the last step (benchmarks)."""
+        return self._physics
+
     # ----------------------------------------------------------------- the control loop
     def observe(self) -> np.ndarray:
         """Sensor readings of every robot: float32 (W, R, max_inputs); a finished world's rows are stale."""
         t = time.perf_counter()
         robots, resources = self.robots, self.resources
-        if self.sim.stale_contacts:  # what is in a field is decided at the poses before the last step
+        if self.sim.sensors.stale_contacts:  # what is in a field is decided at the poses before the last step
             contacts = (self._contacts[:, : self.n_robots], self._contacts[:, self.n_robots :])
         else:
             contacts = (robots, resources)
@@ -332,7 +376,7 @@ class WorldBatch:
             self._live_view = self._live[: self._n_live]
         live = self._live_view
         k = 0
-        if self.sim.shuffled_order:
+        if self.sim.drive.shuffled_order:
             # Every live world has taken as many steps; each world's stream is drawn a block at a time
             # (the same numbers as one draw per step).
             k = self._live_steps % _ORDER_BLOCK
@@ -340,7 +384,7 @@ class WorldBatch:
                 for w in live:
                     self._order_draws[w] = self._order_rngs[w].random((_ORDER_BLOCK, self.n_robots))
         self._live_steps += 1
-        drive_step(*self._drive_args, k, *self._drive_work)
+        drive_step(self._drive, self._drive_arrays, k)
         physics = self._physics.advance(live, *self._advance_args)
         failed = self._physics.state(live, self._state, self._kept_poses)
         bad = live[self._physics.non_finite[live]] if failed else ()  # before _tally rewrites the list
@@ -350,7 +394,7 @@ class WorldBatch:
         if released:
             for w, r, m in self._releases[:released]:
                 self.worlds[w].release(int(r), int(m))
-        if self.sim.guidance and pickups(*self._pickup_args):
+        if self.sim.pickup.guidance and pickups(*self._pickup_args):
             self._join_pickups()
         self.timings["physics"] += physics
         self.timings["control"] += time.perf_counter() - t0 - physics
@@ -405,7 +449,7 @@ class WorldBatch:
         (neatm.sim.pickup.LEFT ... BOTTOM), whatever the pickup field sees (scripted scenes)."""
         if self.attached[w, robot] >= 0:
             raise ValueError(f"robot {robot} of world {w} already holds resource {self.attached[w, robot]}")
-        if self.sim.sticky_side:
+        if self.sim.pickup.sticky_side:
             if not 0 <= slot < self._slots[resource] or self._taken[w, resource, slot]:
                 raise ValueError(f"slot {slot} of resource {resource} is not free")
             self.sticky[w, resource] = side

@@ -4,7 +4,6 @@ checked against a recomputation straight from the store and from neatm's evaluat
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import math
 import os
@@ -74,7 +73,7 @@ def sample(client: MlflowClient, setup: str, method: str, metric: str) -> list[f
 def heldout_score(config: dict, genome_path: Path, **sim_changes) -> float:
     c = to_train_config(config)
     c.evaluator.backend = "serial"
-    sim = dataclasses.replace(c.sim, **sim_changes)
+    sim = c.sim.replace(**sim_changes)
     champion = load_genome(genome_path, SENSOR_CODEC)
     with make_evaluator(c.evaluator, c.task, sim, c.seed, GenomeDecoder.for_run(c.neat, c.evaluator)) as ev:
         return float(ev.evaluate_heldout([champion]).fitness[0])
@@ -156,7 +155,7 @@ def test_the_sensitivity_table_recomputes_with_the_evaluator(study, tmp_path, ca
         json.loads(genome.read_text())  # a readable artifact
         base = heldout_score(config, genome)
         assert base == pytest.approx(r.data.metrics["heldout_fitness"], abs=1e-9)
-        deltas.append(heldout_score(config, genome, shuffled_order=False) - base)
+        deltas.append(heldout_score(config, genome, drive={"shuffled_order": False}) - base)
     cell = table["`shuffled_order`"][1 + cases.index("NEAT, setup=original")]
     assert float(cell.split()[0]) == pytest.approx(statistics.mean(deltas), abs=0.006)
     assert f"(n={len(deltas)})" in cell

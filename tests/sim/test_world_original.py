@@ -3,7 +3,7 @@
 The running original's figures (MASON's shuffled order and a fixed one) are data measured by its own
 harness (neatm/sim/data/original_calibration.json, benchmarks/original): each calibration figure is
 checked against them. The facts sheet's emulated drive figures have no shuffled order, so those are
-checked with ``shuffled_order=False``.
+checked with ``drive={"shuffled_order": False}``.
 """
 
 import json
@@ -32,8 +32,8 @@ from neatm.sim.sensors import jbox2d_sincos
 
 from ._sim_scenes import FAR, carry, drive, scene, spin_rate, top_speed
 
-FIXED = world_config("original", guidance=False, shuffled_order=False)
-SHUFFLED = world_config("original", guidance=False)
+FIXED = world_config("original", pickup={"guidance": False}, drive={"shuffled_order": False})
+SHUFFLED = world_config("original", pickup={"guidance": False})
 
 
 @pytest.mark.parametrize(
@@ -107,7 +107,7 @@ def test_figure_against_the_running_original(label, unit):
 def test_fixed_order_drive_figures_match_the_original(label):
     # The fixed order's drive figures matched the original to three digits before issue 19; the weld
     # and friction changes must leave them so (top speeds within 0.01 m/s, turning within 0.2 rad/s).
-    mine = measure_original(label, world_config("original", shuffled_order=False), 1)[0]
+    mine = measure_original(label, world_config("original", drive={"shuffled_order": False}), 1)[0]
     theirs = original_row(label)["fixed"]
     assert mine == pytest.approx(theirs, abs=0.01 if label.startswith("top") else 0.2)
 
@@ -118,21 +118,21 @@ def test_weld_bounce_is_what_carries_a_large_resource():
     # it moving backwards. Without weld_bounce pymunk's pair moves together, its momentum is damped away
     # and two robots barely move a large box (0.008 m/s against the original's 0.216).
     label = "large, 2 joined robot(s), at weld pose, steps 0-30 (m/s)"
-    assert np.mean(measure_original(label, world_config("original", weld_bounce=False), 5)) < 0.03
+    assert np.mean(measure_original(label, world_config("original", pickup={"weld_bounce": False}), 5)) < 0.03
     assert np.mean(measure_original(label, world_config("original"), 5)) > 0.15
 
 
 def test_weld_bounce_leaves_pushing_alone():
     # weld_bounce only changes what a welded robot's drive reads: unwelded pushers are bit for bit the same
     label = "large, 2 robot(s) pushing, pickup off (m/s)"
-    off = world_config("original", weld_bounce=False)
+    off = world_config("original", pickup={"weld_bounce": False})
     assert measure_original(label, off, 3) == measure_original(label, world_config("original"), 3)
 
 
 def test_full_static_friction_would_hold_a_small_resource_against_one_robot():
     # Why static_friction_scale: with pymunk's whole-step static limit (0.6 g = 5.9 N) one robot's 5 N
     # never breaks a small resource loose, which JBox2D's per-iteration test does (facts sheet (a)).
-    sim = world_config("original", shuffled_order=False, static_friction_scale=1.0)
+    sim = world_config("original", drive={"shuffled_order": False}, physics={"static_friction_scale": 1.0})
     assert carry(sim, 0, 1) < 0.01
 
 
@@ -140,7 +140,7 @@ def test_carrier_cannot_turn():
     # facts sheet (b), Steering: welded to a face whose normal points east, the quadrant rule asks for
     # (1, 0) to turn south; |left - right| = 1 < 1.47, so neither robot nor resource turns (and one
     # wheel's 2.5 N, facing east, cannot even slide them)
-    sim = world_config("original", shuffled_order=False)
+    sim = world_config("original", drive={"shuffled_order": False})
     batch = scene([[9.5, 12.0, 0.0]], [[10.0, 12.0, 0.0], FAR], sizes=(0, 0), sim=sim)
     batch.attach(0, 0, 0, LEFT, 0)
     heading = batch.robots[0, 0, 2]
@@ -351,27 +351,30 @@ def test_pickup_binds_as_late_as_in_the_original(heading):
 def test_the_skin_made_pickups_too_eager():
     # With the facts sheet's 2 cm of JBox2D polygon skin the field fires at the first impacts: a robot
     # driving north into a box face is bound by step 114 in every run, the original's median is 162
-    sim = world_config("original", pickup_skin=0.02)
+    sim = world_config("original", pickup={"pickup_skin": 0.02})
     steps = [pickup_probe(sim, math.pi / 2, seed=k) for k in range(10)]
     assert max(steps) < 120
 
 
-#: The solver-order switches (off in world=original; measured trade-offs in the README).
-BEFORE = {"friction_before_solve": True}
-KICK = {"friction_before_solve": True, "kick_before_solve": True, "weld_bounce": False}
+#: The solver-order switches (off in world=original; measured trade-offs in docs/worlds.md).
+BEFORE = {"physics": {"friction_before_solve": True}}
+KICK = {
+    "physics": {"friction_before_solve": True, "kick_before_solve": True},
+    "pickup": {"weld_bounce": False},
+}
 #: JBox2D's order as far as pymunk follows it: the kick seen by restitution, bodies moved with the
 #: solved velocity, the friction not seen by restitution and run as the joint's own passes.
-JBOX2D = {
+JBOX2D = {"physics": {
     "friction_before_solve": True, "kick_before_solve": True, "kick_keeps_positions": True,
     "bounce_before_friction": True, "friction_per_iteration": True,
-}  # fmt: skip
+}}  # fmt: skip
 ORDERS = [BEFORE, KICK, JBOX2D]
 ORDER_IDS = ["friction_before_solve", "kick_before_solve", "jbox2d_order"]
 
 
 @pytest.mark.parametrize("switches", ORDERS, ids=ORDER_IDS)
 def test_solver_order_switches_keep_the_fixed_drive_figures(switches):
-    fixed = world_config("original", shuffled_order=False, **switches)
+    fixed = world_config("original", drive={"shuffled_order": False}, **switches)
     for heading, figure in ((math.pi, 0.637), (0.0, 0.256), (math.pi / 4, 0.363)):
         assert top_speed(fixed, heading) == pytest.approx(figure, abs=0.002)
     assert [spin_rate(fixed, d) for d in (0.5, 1.0, 1.4)] == [0.0, 0.0, 0.0]
@@ -381,7 +384,7 @@ def test_kick_before_solve_turns_exactly_as_the_original_in_fixed_order():
     # the original's fixed order: 0.672 / 3.965 / 15.396 rad/s at wheel differences 1.5 / 1.6 / 2.0
     # (pymunk's force path: 0.658 / 3.886 / 15.237): Box2D moves a body after its solve, with the
     # velocity the drive and friction leave it
-    fixed = world_config("original", shuffled_order=False, **KICK)
+    fixed = world_config("original", drive={"shuffled_order": False}, **KICK)
     got = [spin_rate(fixed, d) for d in (1.5, 1.6, 2.0)]
     assert got == pytest.approx([0.672, 3.965, 15.396], abs=0.002)
 
@@ -417,7 +420,7 @@ ORIGINAL_PUSHTRACE = json.loads(ORIGINAL_DATA.with_name("original_pushtrace.json
 
 
 def _push_trace(sim, steps=30):
-    side = sim.resource_sides()[1]
+    side = sim.arena.resource_sides()[1]
     batch = scene([[10.0, 12.0 - side / 2 - 0.152, math.pi / 2]], [[10.0, 12.0, 0.0]], sizes=(1,), sim=sim)
     out = []
     for _ in range(steps):
@@ -433,7 +436,8 @@ def test_jbox2d_order_pushes_a_medium_box_step_by_step_as_the_original_in_fixed_
     # polygon skin makes the first contact one step before pymunk's, so the cycles are compared a step
     # apart. world=original (robot -0.38 m/s after an impact, the box never stopped) misses by 0.1.
     theirs = [(r["box_vy"], r["robot_vy"]) for r in ORIGINAL_PUSHTRACE["fixed"]]
-    mine = _push_trace(world_config("original", shuffled_order=False, guidance=False, **JBOX2D))
+    sim = world_config("original", drive={"shuffled_order": False}, pickup={"guidance": False}, **JBOX2D)
+    mine = _push_trace(sim)
     assert np.allclose(mine[4:30], theirs[3:29], atol=0.01)
 
 
