@@ -15,13 +15,12 @@ from __future__ import annotations
 import json
 import math
 import sys
-from dataclasses import replace
 from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
-from .config import SimConfig, TaskConfig, task_for
+from .config import PARTS, SimConfig, TaskConfig, task_for
 from .morphology import KHEPERA, Morphology, Sensor, SensorType
 from .pickup import BOTTOM, LEFT, RIGHT, TOP
 from .presets import world_config
@@ -65,7 +64,7 @@ def speed_over(batch: WorldBatch, wheels, warmup: int, steps: int, body: str = "
     drive(batch, wheels, warmup)
     start = getattr(batch, body)[0, 0, :2].copy()
     drive(batch, wheels, steps)
-    return float(np.hypot(*(getattr(batch, body)[0, 0, :2] - start))) * batch.sim.control_hz / steps
+    return float(np.hypot(*(getattr(batch, body)[0, 0, :2] - start))) * batch.sim.physics.control_hz / steps
 
 
 def top_speed(sim: SimConfig, heading: float, seed: int = 0) -> float:
@@ -90,13 +89,13 @@ def spin_rate(sim: SimConfig, difference: float, seed: int = 0) -> float:
 def carry(sim: SimConfig, size: int, n: int, steps: int = 30, seed: int = 0) -> float:
     """Speed (m/s) of a resource with n robots joined to its north face as a pickup joins them, guided
     south by the heuristic; NaN when the resource has fewer slots than n."""
-    if 0 < sim.slots()[size] < n:
+    if 0 < sim.pickup.slots()[size] < n:
         return math.nan
-    side = sim.resource_sides()[size]
+    side = sim.arena.resource_sides()[size]
     robots = [[10.0 + (i - (n - 1) / 2) * 0.35, 12.0 + side / 2 + 0.3, -math.pi / 2] for i in range(n)]
     batch = scene(robots, [[10.0, 12.0, 0.0]], sizes=(size,), sim=sim, seed=seed)
     for r in range(n):
-        batch.attach(0, r, 0, TOP, r if sim.slots()[size] else -1)
+        batch.attach(0, r, 0, TOP, r if sim.pickup.slots()[size] else -1)
     return speed_over(batch, (1.0, 1.0), 0, steps, body="resources")
 
 
@@ -111,8 +110,9 @@ def push(
 def push_bound(
     sim: SimConfig, size: int, n: int, line: bool = False, steps: int = 30, error: float = 0.0, seed: int = 0
 ) -> tuple[float, int]:
-    """``push``'s speed and how many of the pushers the pickup has bound at the end (``sim.guidance``)."""
-    side = sim.resource_sides()[size]
+    """``push``'s speed and how many of the pushers the pickup has bound at the end
+    (``sim.pickup.guidance``)."""
+    side = sim.arena.resource_sides()[size]
     robots = []
     for i in range(n):
         if line:
@@ -122,16 +122,16 @@ def push_bound(
         robots.append([x, y, math.pi / 2 + error])
     batch = scene(robots, [[10.0, 12.0, 0.0]], sizes=(size,), sim=sim, seed=seed)
     drive(batch, (1.0, 1.0), steps)
-    speed = float(np.hypot(*(batch.resources[0, 0, :2] - [10.0, 12.0]))) * sim.control_hz / steps
+    speed = float(np.hypot(*(batch.resources[0, 0, :2] - [10.0, 12.0]))) * sim.physics.control_hz / steps
     return speed, int((batch.attached[0] >= 0).sum())
 
 
 def carrier_east(sim: SimConfig, seed: int = 0, steps: int = 100) -> tuple[float, float]:
     """A robot welded to the west face of a small resource at (10, 12), facing east (the quadrant rule
     asks for (1, 0)): its heading change (rad) and the resource's displacement (m) after ``steps``."""
-    r = sim.robot_radius
+    r = sim.arena.robot_radius
     batch = scene([[10.0 - 0.2 - r - 0.01, 12.0, 0.0]], [[10.0, 12.0, 0.0]], sim=sim, seed=seed)
-    batch.attach(0, 0, 0, LEFT, 0 if sim.slots()[0] else -1)
+    batch.attach(0, 0, 0, LEFT, 0 if sim.pickup.slots()[0] else -1)
     heading, turned = batch.robots[0, 0, 2], 0.0
     for _ in range(steps):
         drive(batch, (0.0, 0.0), 1)  # the heuristic drives a carrier
@@ -143,7 +143,7 @@ def carrier_east(sim: SimConfig, seed: int = 0, steps: int = 100) -> tuple[float
 def pickup_probe(sim: SimConfig, heading: float, seed: int = 0, steps: int = 200) -> int:
     """A robot driving (1, 1) at a small resource's face from 0.5 m away, facing ``heading``: the step
     at which the pickup binds it, or 0 if it does not within ``steps``."""
-    d = 0.2 + sim.robot_radius + 0.5
+    d = 0.2 + sim.arena.robot_radius + 0.5
     start = [10.0 - d * math.cos(heading), 10.0 - d * math.sin(heading), heading]
     batch = scene([start], [[10.0, 10.0, 0.0]], sim=sim, seed=seed)
     for t in range(1, steps + 1):
@@ -156,7 +156,7 @@ def pickup_probe(sim: SimConfig, heading: float, seed: int = 0, steps: int = 200
 def figures() -> list[tuple[str, str, str, str]]:
     """Rows of (figure, facts sheet, world=original: fixed order (shuffled), world=report)."""
     worlds = [
-        world_config("original", shuffled_order=False),
+        world_config("original", drive={"shuffled_order": False}),
         world_config("original"),
         world_config("report"),
     ]
@@ -176,7 +176,9 @@ def figures() -> list[tuple[str, str, str, str]]:
     for size, name in enumerate(("small", "medium", "large")):
         for n in range(1, 4):
             label = f"{name}, {n} robot(s) pushing, unattached (m/s)"
-            measures.append((label, "-", lambda s, size=size, n=n: push(replace(s, guidance=False), size, n)))
+            measures.append(
+                (label, "-", lambda s, size=size, n=n: push(s.replace(pickup={"guidance": False}), size, n))
+            )
     rows = []
     for label, fact, measure in measures:
         fixed, shuffled, report = (measure(sim) for sim in worlds)
@@ -191,11 +193,11 @@ def carrier_delivery(sim: SimConfig, facing: str, seed: int = 0, steps: int = 30
     steers it. The control step at which the resource is collected, 0 if not within ``steps``."""
     heading = {"east": 0.0, "east-wall": 0.0, "west": math.pi, "north": math.pi / 2}[facing]
     side = {"east": LEFT, "east-wall": LEFT, "west": RIGHT, "north": BOTTOM}[facing]
-    x = sim.arena_size - 0.2 - 0.001 if facing == "east-wall" else 10.0
-    off = 0.2 + sim.robot_radius + 0.01
+    x = sim.arena.arena_size - 0.2 - 0.001 if facing == "east-wall" else 10.0
+    off = 0.2 + sim.arena.robot_radius + 0.01
     start = [x - off * math.cos(heading), 12.0 - off * math.sin(heading), heading]
     batch = scene([start], [[x, 12.0, 0.0]], sim=sim, seed=seed, max_steps=steps)
-    batch.attach(0, 0, 0, side, 0 if sim.slots()[0] else -1)
+    batch.attach(0, 0, 0, side, 0 if sim.pickup.slots()[0] else -1)
     for t in range(1, steps + 1):
         drive(batch, (0.0, 0.0), 1)  # the heuristic drives a carrier
         if batch.status[0, 0] == COLLECTED:
@@ -217,7 +219,7 @@ def wall_squaring(sim: SimConfig, seed: int = 0) -> tuple[float, float]:
 def approach(sim: SimConfig, size: int, n: int, seed: int = 0) -> tuple[int, float]:
     """n robots abreast 0.5 m south of a resource at (10, 12), driving (1, 1) north with the pickup on:
     after 100 steps how many are bound and the resource's displacement (m)."""
-    side = sim.resource_sides()[size]
+    side = sim.arena.resource_sides()[size]
     y = 12.0 - side / 2 - 0.152 - 0.5
     robots = [[10.0 + (i - (n - 1) / 2) * 0.302, y, math.pi / 2] for i in range(n)]
     batch = scene(robots, [[10.0, 12.0, 0.0]], sizes=(size,), sim=sim, seed=seed)
@@ -295,7 +297,7 @@ def original_figures() -> list[tuple[str, str, object]]:
                 (
                     f"{name}, {n} robot(s) pushing, pickup off (m/s)",
                     "m/s",
-                    lambda s, k, size=size, n=n: push(replace(s, guidance=False), size, n, seed=k),
+                    lambda s, k, size=size, n=n: push(s.replace(pickup={"guidance": False}), size, n, seed=k),
                 )
             )
             rows.append((f"{name}, {n} robot(s) pushing, pickup on: robots bound after 30 steps", "robots",
@@ -338,7 +340,9 @@ def comparison(seeds: int = SEEDS, **overrides) -> list[tuple[str, ...]]:
     """Rows of (figure, the original shuffled mean [min, max], the original fixed, world=original
     shuffled mean [min, max], world=original fixed, ratio of the shuffled means, match)."""
     shuffled = world_config("original", **overrides)
-    fixed = world_config("original", **{**overrides, "shuffled_order": False})
+    fixed = world_config(
+        "original", **{**overrides, "drive": {**overrides.get("drive", {}), "shuffled_order": False}}
+    )
     rows = []
     for label, unit, _ in original_figures():
         ref = original_row(label)
@@ -421,7 +425,9 @@ def us_metres(value: float, sim: SimConfig) -> float:
     """The distance an ultrasonic reading beyond its blind distance stands for (span curve); NaN for 0."""
     if value == 0.0:
         return math.nan
-    return sim.ultrasonic_blind + (1 - value) * (sim.ultrasonic_range - sim.ultrasonic_blind)
+    return sim.sensors.ultrasonic_blind + (1 - value) * (
+        sim.sensors.ultrasonic_range - sim.sensors.ultrasonic_blind
+    )
 
 
 def ahead(distance: float, angle: float = 0.0, turn: float = 0.0) -> list[float]:
@@ -437,6 +443,10 @@ def sensor_figures() -> list[tuple[str, str, str, str]]:
 
     def ir_gap(mm):
         return lambda s: reading(s, [me, [10.3 + mm / 1000, 10.0, 0.0]], morphology=IR)
+
+    def edge(sim: SimConfig) -> float:
+        """The ultrasonic field's half-angle: its edge rays' bearing."""
+        return sim.sensors.ultrasonic_fov / 2
 
     measures = [(f"IR, robot {mm} mm ahead", fact, ir_gap(mm)) for mm, fact in ir_facts.items()]
     measures += [
@@ -455,9 +465,9 @@ def sensor_figures() -> list[tuple[str, str, str, str]]:
         ("US m, 40 cm square 2 m out, 20 degrees off the axis", "missed by 3 rays",
          lambda s: us_metres(reading(s, [me], [ahead(2.0, math.radians(20))]), s)),
         ("US m, square face 1.8 m along the edge ray", "x cos(fov/2) = 1.475",
-         lambda s: us_metres(reading(s, [me], [ahead(2.0, s.ultrasonic_fov / 2, s.ultrasonic_fov / 2)]), s)),
+         lambda s: us_metres(reading(s, [me], [ahead(2.0, edge(s), edge(s))]), s)),
         ("US m, robot straddling the edge line (near side 1.890)", "-",
-         lambda s: us_metres(reading(s, [me, ahead(2.0, s.ultrasonic_fov / 2 + math.radians(3))]), s)),
+         lambda s: us_metres(reading(s, [me, ahead(2.0, edge(s) + math.radians(3))]), s)),
         ("US m, wall 0.351 m ahead at a 0.1 rad slant", "-",
          lambda s: us_metres(reading(s, [[19.5, 10.0, 0.1]]), s)),
     ]  # fmt: skip
@@ -468,12 +478,36 @@ def sensor_figures() -> list[tuple[str, str, str, str]]:
     ]
 
 
+def parse_overrides(pairs: dict[str, str]) -> dict[str, dict[str, str]]:
+    """FIELD=VALUE overrides as world_config's per-part ones: FIELD is ``part.field`` (e.g.
+    ``physics.friction_before_solve``) or a bare field name that one part alone has."""
+    owners: dict[str, list[str]] = {}
+    for part, cls in PARTS.items():
+        for name in cls.__dataclass_fields__:
+            owners.setdefault(name, []).append(part)
+    out: dict[str, dict[str, str]] = {}
+    for key, value in pairs.items():
+        part, dot, name = key.rpartition(".")
+        if not dot:
+            parts = owners.get(name, [])
+            if len(parts) != 1:
+                where = f"is in {parts}" if parts else "is no field of any part"
+                raise SystemExit(f"{key}: {where}; name it as part.field (parts: {list(PARTS)})")
+            part = parts[0]
+        elif part not in PARTS or name not in PARTS[part].__dataclass_fields__:
+            raise SystemExit(f"{key}: no such field (name it as part.field; parts: {list(PARTS)})")
+        out.setdefault(part, {})[name] = value
+    return out
+
+
 def main() -> None:
     """``python -m neatm.sim.calibration [--no-episodes] [FIELD=VALUE ...]``: the overrides change
-    world=original (e.g. ``friction_before_solve=true``) in the comparison with the running original."""
-    overrides = dict(arg.split("=", 1) for arg in sys.argv[1:] if "=" in arg)
-    if overrides:
-        print(f"world=original with {overrides}")
+    world=original (e.g. ``physics.friction_before_solve=true``, or a bare field name one part alone
+    has) in the comparison with the running original."""
+    given = dict(arg.split("=", 1) for arg in sys.argv[1:] if "=" in arg)
+    overrides = parse_overrides(given)
+    if given:
+        print(f"world=original with {given}")
     print(f"world=original against the running original ({original_data()['command']})")
     print(f"shuffled: mean [min, max] over the original's MASON seeds 1-10 and neatm's seeds 0-{SEEDS - 1};")
     print("fixed: one run in insertion order; ratio: neatm's shuffled mean over the original's")
