@@ -262,8 +262,9 @@ def progress(runs: list[RunRecord]) -> str:
     if not going:
         return ""
     return (
-        f"**In progress:** {len(going)} of these {len(runs)} runs are still {going[0].status.lower()}; their "
-        "figures are their best so far, and they have no held-out score until they end.\n"
+        f"**In progress:** {len(going)} of these {len(runs)} runs are still running or stopped to be resumed "
+        f"({', '.join(sorted({r.status for r in going}))}); their figures are their best so far, and they "
+        "have no held-out score until they end.\n"
     )
 
 

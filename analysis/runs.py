@@ -133,7 +133,7 @@ class Query:
     sweeps: tuple[str, ...] = ()
     #: Only these methods; empty: every method.
     methods: tuple[str, ...] = ()
-    #: Count runs still going, with their best so far.
+    #: Count runs still going, and runs stopped to be resumed (KILLED), with their best so far.
     include_running: bool = False
 
     def __post_init__(self) -> None:
@@ -242,7 +242,7 @@ def load_runs(client: MlflowClient, query: Query, notes: Notes | None = None) ->
         if missing:
             notes.add(f"{_short(run)}: left out, no {'/'.join(missing)} tag")
             continue
-        if status in FAILED_STATES:
+        if status in FAILED_STATES and not (query.include_running and status == "KILLED"):
             notes.add(f"{_short(run)}: left out, status {status}")
             continue
         if query.methods and tags["method"] not in query.methods:
