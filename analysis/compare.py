@@ -35,9 +35,9 @@ from analysis.runs import (
     Notes,
     Query,
     RunRecord,
-    add_query_arguments,
     best_run,
     by_group,
+    command_parser,
     fetch_morphology,
     find_experiment,
     load_runs,
@@ -183,10 +183,7 @@ def log_analysis(client: MlflowClient, query: Query, result: Analysis, n_runs: i
 
 
 def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, Query]:
-    p = argparse.ArgumentParser(
-        prog="python -m analysis.compare", description=__doc__.split("\n\n")[0].split(": ", 1)[1]
-    )
-    add_query_arguments(p)
+    p = command_parser("analysis.compare", __doc__)
     p.add_argument("--method", action="append", default=[], help="only this method (repeatable)")
     p.add_argument(
         "--out", type=Path, default=Path("outputs/analysis"), help="output folder (default: outputs/analysis)"

@@ -33,7 +33,7 @@ from analysis.runs import (
     Notes,
     Query,
     RunRecord,
-    add_query_arguments,
+    command_parser,
     load_runs,
     run_command,
     tracking_uri,
@@ -216,14 +216,15 @@ def curve_figure(cases: dict[Case, list[RunRecord]], path: Path) -> None:
 
 def sensitivity_section(client: MlflowClient, query: Query, runs: list[RunRecord], notes: Notes) -> str:
     ids = {r.run_id for r in runs}
-    rows = sensitivity.table(client, query, ids)
+    found = sensitivity.sensitivity_runs(client, query)
+    rows = sensitivity.table(found, ids)
     if not rows:
         return (
             "Not measured yet: `python -m analysis.sensitivity "
             + " ".join(f"--sweep {s}" for s in query.sweeps)
             + "` scores the champions, then run this command again.\n"
         )
-    checks = sensitivity.baselines(client, query)
+    checks = sensitivity.baselines(found)
     lines = [
         "Each run's final champion scored again, evaluation only: on its training layouts, on the run's "
         f"{heldout_layouts(runs)} held-out layouts, and on those held-out layouts with one switch flipped "
@@ -308,10 +309,7 @@ def write(client: MlflowClient, query: Query, out: Path, uri: str) -> tuple[Path
 
 
 def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, Query]:
-    p = argparse.ArgumentParser(
-        prog="python -m analysis.reproduce", description=__doc__.split("\n\n")[0].split(": ", 1)[1]
-    )
-    add_query_arguments(p)
+    p = command_parser("analysis.reproduce", __doc__)
     p.add_argument(
         "--out",
         type=Path,

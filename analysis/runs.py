@@ -153,6 +153,16 @@ class Query:
         return ", ".join(parts)
 
 
+def command_parser(module: str, doc: str) -> argparse.ArgumentParser:
+    """An analysis command's parser: ``python -m MODULE``, described by its docstring's first sentence
+    after the colon, with the options every analysis command shares."""
+    p = argparse.ArgumentParser(
+        prog=f"python -m {module}", description=doc.split("\n\n")[0].split(": ", 1)[1]
+    )
+    add_query_arguments(p)
+    return p
+
+
 def add_query_arguments(parser: argparse.ArgumentParser) -> None:
     """The options every analysis command shares: which store, which MLflow experiment, which sweeps."""
     parser.add_argument(

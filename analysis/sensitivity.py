@@ -45,7 +45,7 @@ from analysis.runs import (
     Notes,
     Query,
     RunRecord,
-    add_query_arguments,
+    command_parser,
     find_experiment,
     load_runs,
     run_command,
@@ -393,11 +393,11 @@ def case_of(tags: dict[str, str]) -> str:
     return case_label(tags.get("setup", "?"), tags.get("method", "?"))
 
 
-def table(client: MlflowClient, query: Query, sources: set[str] | None = None) -> list[Row]:
-    """The sensitivity table from the store: per case and switch, each champion's held-out score with the
-    switch flipped minus its held-out score. ``sources``: only these training runs."""
+def table(found: dict[str, Any], sources: set[str] | None = None) -> list[Row]:
+    """The sensitivity table of ``found`` (``sensitivity_runs``): per case and switch, each champion's
+    held-out score with the switch flipped minus its held-out score. ``sources``: only these training runs."""
     per: dict[tuple[str, str], dict[str, Any]] = {}
-    for source, run in sorted(sensitivity_runs(client, query).items()):
+    for source, run in sorted(found.items()):
         if sources is not None and source not in sources:
             continue
         m, params, case = run.data.metrics, run.data.params, case_of(run.data.tags)
@@ -418,11 +418,12 @@ def table(client: MlflowClient, query: Query, sources: set[str] | None = None) -
     )
 
 
-def baselines(client: MlflowClient, query: Query) -> dict[str, dict[str, float]]:
-    """Each training run's re-scored training and held-out scores: source run id -> {training, heldout}."""
+def baselines(found: dict[str, Any]) -> dict[str, dict[str, float]]:
+    """Each training run's re-scored training and held-out scores in ``found`` (``sensitivity_runs``):
+    source run id -> {training, heldout}."""
     return {
         source: {k: run.data.metrics[k] for k in (TRAINING, HELDOUT) if k in run.data.metrics}
-        for source, run in sensitivity_runs(client, query).items()
+        for source, run in found.items()
     }
 
 
@@ -454,10 +455,7 @@ def markdown(rows: list[Row]) -> str:
 
 
 def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, Query]:
-    p = argparse.ArgumentParser(
-        prog="python -m analysis.sensitivity", description=__doc__.split("\n\n")[0].split(": ", 1)[1]
-    )
-    add_query_arguments(p)
+    p = command_parser("analysis.sensitivity", __doc__)
     p.add_argument("--method", action="append", default=[], help="only this method (repeatable)")
     p.add_argument(
         "--workers", type=int, default=0, help="processes scoring in parallel (default: one per core)"
@@ -496,7 +494,7 @@ def report(client: MlflowClient, args: argparse.Namespace, query: Query) -> str:
                 lines += [f"  {s.id}: {s.summary()}" for s in c.switches]
         return "\n".join(lines + [notes.markdown()])
     ids = measure(client, query, args.workers or usable_cores(), notes, tuple(args.switch))
-    return markdown(table(client, query, set(ids))) + "\n" + notes.markdown()
+    return markdown(table(sensitivity_runs(client, query), set(ids))) + "\n" + notes.markdown()
 
 
 def main(argv: list[str] | None = None) -> int:
