@@ -323,6 +323,19 @@ def _friction_passes(vx, vy, om, mass, inertia, limits, dt, static_speed, static
     return x - vx, y - vy, w - om
 
 
+@njit(cache=True, inline="always")
+def _body_friction(vx, vy, om, mass_inertia, limits, dt, static_speed, static_spin, passes):
+    """One body's ground-friction change: the joint's own ``passes`` (friction_per_iteration) if > 0, else
+    the one-step rule."""
+    if passes > 0:
+        return _friction_passes(
+            vx, vy, om, mass_inertia[0], mass_inertia[1], limits, dt, static_speed, static_spin, passes
+        )
+    return _ground_friction(
+        vx, vy, om, mass_inertia[0], mass_inertia[1], limits, dt, static_speed, static_spin
+    )
+
+
 @njit(cache=True)
 def _friction_forces(
     robots, resources, change, spin_change, done, decay, period, static_speed, static_spin, limits,
@@ -342,16 +355,9 @@ def _friction_forces(
             vx = (robots[w, r, 3] + change[w, r, 0]) * decay
             vy = (robots[w, r, 4] + change[w, r, 1]) * decay
             om = (robots[w, r, 5] + spin_change[w, r]) * decay
-            if passes > 0:
-                dvx, dvy, dom = _friction_passes(
-                    vx, vy, om, ground_inertia[r, 0], ground_inertia[r, 1], limits[r], period, static_speed,
-                    static_spin, passes,
-                )  # fmt: skip
-            else:
-                dvx, dvy, dom = _ground_friction(
-                    vx, vy, om, ground_inertia[r, 0], ground_inertia[r, 1], limits[r], period, static_speed,
-                    static_spin,
-                )  # fmt: skip
+            dvx, dvy, dom = _body_friction(
+                vx, vy, om, ground_inertia[r], limits[r], period, static_speed, static_spin, passes
+            )
             change[w, r, 0] += dvx / decay
             change[w, r, 1] += dvy / decay
             spin_change[w, r] += dom / decay
@@ -362,16 +368,9 @@ def _friction_forces(
         for m in range(resources.shape[1]):
             k = n_robots + m
             vx, vy, om = resources[w, m, 3] * decay, resources[w, m, 4] * decay, resources[w, m, 5] * decay
-            if passes > 0:
-                dvx, dvy, dom = _friction_passes(
-                    vx, vy, om, ground_inertia[k, 0], ground_inertia[k, 1], limits[k], period, static_speed,
-                    static_spin, passes,
-                )  # fmt: skip
-            else:
-                dvx, dvy, dom = _ground_friction(
-                    vx, vy, om, ground_inertia[k, 0], ground_inertia[k, 1], limits[k], period, static_speed,
-                    static_spin,
-                )  # fmt: skip
+            dvx, dvy, dom = _body_friction(
+                vx, vy, om, ground_inertia[k], limits[k], period, static_speed, static_spin, passes
+            )
             f = ground_inertia[k, 0] * scale / decay
             velocity[w, k, 0], velocity[w, k, 1] = dvx * f, dvy * f
             spin[w, k] = dom * ground_inertia[k, 1] * scale / decay
