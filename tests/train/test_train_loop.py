@@ -112,7 +112,7 @@ def test_resume_auto_goes_on_in_the_runs_own_folder_and_leaves_a_finished_run_al
 ):
     uri = f"sqlite:///{in_tmp}/mlflow.db"
     folder = in_tmp / "job"
-    with pytest.raises(Interrupt):
+    with pytest.raises(Stopped):
         train(
             train_config(*RUN, f"tracking.uri={uri}", "resume=auto"), folder, extra_recorders=[StopAfter(1)]
         )
