@@ -19,9 +19,11 @@ def fail(x: int) -> int:
 def die_once(arg: tuple[str, int]) -> int:
     """Kill this worker the first time any worker sees unit ``arg`` (marked by a file), then square."""
     marker, x = Path(arg[0]), arg[1]
-    if not marker.exists():
-        marker.touch()
+    try:  # O_EXCL: exactly one worker creates the marker, even when two start at the same moment
+        os.close(os.open(marker, os.O_CREAT | os.O_EXCL))
         os.kill(os.getpid(), signal.SIGKILL)
+    except FileExistsError:
+        pass
     return x * x
 
 
