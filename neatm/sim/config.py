@@ -211,6 +211,17 @@ class PhysicsConfig:
     #: the passes left stop it (its bytecode, JBox2D fork 2.3.1-SNAPSHOT; PushTrace: a box slowing from
     #: 0.17 m/s is stopped within the step). neatm, world=report: False (unused).
     friction_per_iteration: bool = False
+    #: With ``friction_per_iteration``: where the robots' ground friction acts among the contacts. JBox2D
+    #: solves its joints, then its contacts, in each of its velocity iterations, so a robot that bounces off
+    #: a box in the first iteration meets its friction's other passes moving backwards: they push it
+    #: forwards, and the contact hands that to the box (measured in the original: PushTrace, a robot kicked
+    #: into a moving medium box leaves it at 0.3755 m/s where friction found before the solve gives 0.314;
+    #: a 1-D replay of JBox2D's iterations gives 0.3754). False: all of the robot's passes before pymunk's
+    #: solve, on the velocity the drive leaves it. True: the first pass there, the others' kinetic limits
+    #: (force and torque x (solver_iterations - 1) / solver_iterations) as a pivot and a gear to the ground
+    #: that Chipmunk solves after the contacts in each iteration. Resources keep all their passes before the
+    #: solve (their velocity does not turn round in a push). neatm, world=report: False (unused).
+    friction_between_contacts: bool = False
     #: With ``kick_before_solve``: whether the contacts' restitution sees the ground friction's change.
     #: False: it goes in with the drive's, as velocity. True: only the drive's kick does; the friction's
     #: goes in as a force, which Chipmunk adds after it has set its contacts' bounce and before it solves,
@@ -219,6 +230,26 @@ class PhysicsConfig:
     #: kicked to 0.707 m/s into a medium box leaves it separating at exactly 0.707 m/s, box 0.226, robot
     #: -0.481, though both bodies' friction acted). neatm, world=report: False (unused).
     bounce_before_friction: bool = False
+    #: Box2D's polygon skin, m: resources' boxes and the walls collide as their shapes grown by this much
+    #: (rounded corners; the cores, which the sensors and the pickup test read, are unchanged). Box2D
+    #: gives every polygon and edge a radius of 2 x linearSlop (0.01 m, ``Settings.polygonRadius``), and
+    #: makes a contact point wherever two shapes' cores are closer than their radii' sum, at the start of
+    #: the step, whose velocity constraint then blocks approach (with restitution) though the cores have
+    #: not met; the position solver leaves them ``collision_slop`` into it. So in JBox2D a robot closing on
+    #: a box is stopped or bounced from up to 1 cm away, and rests about 0.5 cm off its face. 0 (neatm,
+    #: world=report): shapes collide where they touch, as pymunk's do. 0.01: the original's (measured,
+    #: issue 19: benchmarks/original/README.md).
+    polygon_skin: float = ranged(0.0, **NON_NEGATIVE)
+    #: How much of a contact's overlap pymunk pushes out per second, as ``Space.collision_bias``: the share
+    #: of it left after one second. None (neatm, world=report): pymunk's default, 0.9 ** 60 (0.0018;
+    #: at 10 Hz 47 % of the overlap found before the solve is pushed out in the next step, on top of the
+    #: velocities the solve leaves). Box2D corrects only what still overlaps after its bodies have moved
+    #: with the solved velocities (its position solver runs after the move): a robot bouncing off a box it
+    #: sank into moves back by exactly its velocities (PushTrace: the gap grows by the relative velocity x
+    #: dt to 0.1 mm), where pymunk's correction adds up to 5 cm more after a deep impact, so the robot meets
+    #: the box later. 1.0: no correction (overlap is left to the velocities, nearest Box2D's for bouncing
+    #: bodies; resting overlaps stay but do not grow).
+    collision_bias: Optional[float] = ranged(None, low=0.0, high=1.0)  # noqa: UP045
     #: Contact friction of each material; a pair's coefficient is sqrt(a b) (Box2D's rule). Report: silent.
     #: neatm: 0.5 for every pair. Original: robot 0.7, resource 0.3, wall 0.8 (facts sheet (a)).
     robot_friction: float = ranged(0.5, **NON_NEGATIVE)
@@ -263,6 +294,7 @@ class PhysicsConfig:
         for name, needs in (
             ("kick_before_solve", "friction_before_solve"),
             ("friction_per_iteration", "friction_before_solve"),
+            ("friction_between_contacts", "friction_per_iteration"),
             ("bounce_before_friction", "kick_before_solve"),
             ("kick_keeps_positions", "kick_before_solve"),
         ):

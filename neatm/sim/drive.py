@@ -55,6 +55,7 @@ class DriveSettings(NamedTuple):
     as_velocity: bool  # sim.physics.kick_before_solve: every row's force becomes the velocity it leaves
     split_friction: bool  # sim.physics.bounce_before_friction: the friction stays a force (``friction``)
     passes: int  # sim.physics.friction_per_iteration: the friction joint's passes (0: one whole-step test)
+    robot_passes: int  # how many of them the robots get here (sim.physics.friction_between_contacts: 1)
     spin_cap: float  # the cap on each body's spin, rad/s (sim.physics.max_rotation)
 
 
@@ -293,15 +294,16 @@ def ground_states(
 
 
 @njit(cache=True, inline="always")
-def _friction_passes(vx, vy, om, mass, inertia, limits, dt, static_speed, static_spin, passes):
+def _friction_passes(vx, vy, om, mass, inertia, limits, dt, static_speed, static_spin, passes, run):
     """sim.physics.friction_per_iteration: the change JBox2D's TopDownFrictionJoint makes to a body's velocity
-    in ``passes`` velocity iterations of dt / passes, contacts aside: static (stopped, while the force that
-    stops it within a pass is below the static limit) if it starts below both thresholds, else kinetic
-    (at most the kinetic limit per pass), and static again from the pass that leaves it below them."""
+    in the first ``run`` of ``passes`` velocity iterations of dt / passes, contacts aside: static (stopped,
+    while the force that stops it within a pass is below the static limit) if it starts below both
+    thresholds, else kinetic (at most the kinetic limit per pass), and static again from the pass that
+    leaves it below them."""
     h = dt / passes
     x, y, w = vx, vy, om
     static = x * x + y * y < static_speed * static_speed and abs(w) < static_spin
-    for _ in range(passes):
+    for _ in range(run):
         fx, fy = mass * x / h, mass * y / h
         f = math.sqrt(fx * fx + fy * fy)
         if static and f > limits[0, 0]:
@@ -324,12 +326,12 @@ def _friction_passes(vx, vy, om, mass, inertia, limits, dt, static_speed, static
 
 
 @njit(cache=True, inline="always")
-def _body_friction(vx, vy, om, mass_inertia, limits, dt, static_speed, static_spin, passes):
-    """One body's ground-friction change: the joint's own ``passes`` (friction_per_iteration) if > 0, else
-    the one-step rule."""
+def _body_friction(vx, vy, om, mass_inertia, limits, dt, static_speed, static_spin, passes, run):
+    """One body's ground-friction change: the first ``run`` of the joint's own ``passes``
+    (friction_per_iteration) if > 0, else the one-step rule."""
     if passes > 0:
         return _friction_passes(
-            vx, vy, om, mass_inertia[0], mass_inertia[1], limits, dt, static_speed, static_spin, passes
+            vx, vy, om, mass_inertia[0], mass_inertia[1], limits, dt, static_speed, static_spin, passes, run
         )
     return _ground_friction(
         vx, vy, om, mass_inertia[0], mass_inertia[1], limits, dt, static_speed, static_spin
@@ -339,14 +341,14 @@ def _body_friction(vx, vy, om, mass_inertia, limits, dt, static_speed, static_sp
 @njit(cache=True)
 def _friction_forces(
     robots, resources, change, spin_change, done, decay, period, static_speed, static_spin, limits,
-    ground_inertia, scale, velocity, spin, split, friction, passes,
+    ground_inertia, scale, velocity, spin, split, friction, passes, robot_passes,
 ):  # fmt: skip
     """sim.physics.friction_before_solve: each robot's drive change gains its ground friction's, found on the
     velocity the drive and the damping leave it; each resource's friction goes into its force row of
     ``velocity`` / ``spin`` (after the robots'), as the force that makes the change. With ``split``
     (sim.physics.bounce_before_friction), each row's friction force and torque are also written into
     ``friction`` (W, R + M, 3); with ``passes`` > 0 the friction is the joint's own passes
-    (sim.physics.friction_per_iteration)."""
+    (sim.physics.friction_per_iteration), of which the robots get the first ``robot_passes``."""
     n_robots = robots.shape[1]
     for w in range(robots.shape[0]):
         if done[w]:
@@ -356,7 +358,7 @@ def _friction_forces(
             vy = (robots[w, r, 4] + change[w, r, 1]) * decay
             om = (robots[w, r, 5] + spin_change[w, r]) * decay
             dvx, dvy, dom = _body_friction(
-                vx, vy, om, ground_inertia[r], limits[r], period, static_speed, static_spin, passes
+                vx, vy, om, ground_inertia[r], limits[r], period, static_speed, static_spin, passes, robot_passes
             )
             change[w, r, 0] += dvx / decay
             change[w, r, 1] += dvy / decay
@@ -369,7 +371,7 @@ def _friction_forces(
             k = n_robots + m
             vx, vy, om = resources[w, m, 3] * decay, resources[w, m, 4] * decay, resources[w, m, 5] * decay
             dvx, dvy, dom = _body_friction(
-                vx, vy, om, ground_inertia[k], limits[k], period, static_speed, static_spin, passes
+                vx, vy, om, ground_inertia[k], limits[k], period, static_speed, static_spin, passes, passes
             )
             f = ground_inertia[k, 0] * scale / decay
             velocity[w, k, 0], velocity[w, k, 1] = dvx * f, dvy * f
@@ -453,7 +455,7 @@ def drive_step(settings, arrays, k):
             _friction_forces(
                 robots, a.resources, new_velocity, new_spin, done, c.decay, c.period, c.static_speed,
                 c.static_spin, a.limits, a.ground_inertia, c.scale, velocity, spin, c.split_friction,
-                a.friction, c.passes,
+                a.friction, c.passes, c.robot_passes,
             )  # fmt: skip
         for w in range(n_worlds):
             for r in range(n_robots):

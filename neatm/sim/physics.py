@@ -188,6 +188,8 @@ class World:
         space = pymunk.Space()
         space.iterations = sim.physics.solver_iterations
         space.collision_slop = sim.physics.collision_slop
+        if sim.physics.collision_bias is not None:
+            space.collision_bias = sim.physics.collision_bias
         # Box2D damps v /= 1 + c dt per step; pymunk multiplies by damping ** dt.
         dt = 1.0 / sim.physics.physics_hz
         space.damping = (1.0 / (1.0 + sim.physics.damping * dt)) ** (1.0 / dt)
@@ -229,7 +231,7 @@ class World:
             body.angle = a
             space.add(body)
             material(
-                pymunk.Poly.create_box(body, (side, side), radius=0.0),
+                pymunk.Poly.create_box(body, (side, side), radius=sim.physics.polygon_skin),
                 RESOURCE,
                 sim.physics.resource_friction,
             )
@@ -263,7 +265,8 @@ class World:
             ((-t, -t), (-t, s + t)),
             ((s + t, -t), (s + t, s + t)),
         ):
-            material(pymunk.Segment(space.static_body, a, b, t), WALL, sim.physics.wall_friction)
+            skin = sim.physics.polygon_skin  # the inner faces move in by the skin
+            material(pymunk.Segment(space.static_body, a, b, t + skin), WALL, sim.physics.wall_friction)
 
         # Every body starts static: its static limits hold until it moves (NativeWorlds.advance).
         k = 1.0 if sim.physics.friction_before_solve else sim.physics.static_friction_scale
@@ -271,7 +274,14 @@ class World:
         self.friction_limits = np.array(limits).reshape(-1, 2, 2)  # (bodies, static/kinetic, force/torque)
         #: Mass and moment of inertia of each ground-tied body (sim.physics.friction_before_solve).
         self.ground_inertia = np.array([[g[0].mass, g[0].moment] for g in ground]).reshape(-1, 2)
-        if sim.physics.friction_before_solve:  # the drive kernel applies it: no joints
+        if sim.physics.friction_between_contacts:  # the robots' passes after the first, as kinetic joints
+            n = sim.physics.solver_iterations
+            share = (n - 1) / n
+            self.ground = [
+                self._tie(space.static_body, g[0], g[2] * share, g[4] * share)
+                for g in ground[: self.n_robots if force_drive else 0]
+            ]
+        elif sim.physics.friction_before_solve:  # the drive kernel applies it: no joints
             self.ground = []
         else:
             self.ground = [self._tie(space.static_body, g[0], *limits[i][0]) for i, g in enumerate(ground)]

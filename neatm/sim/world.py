@@ -285,6 +285,7 @@ class WorldBatch:
             as_velocity=physics.kick_before_solve,
             split_friction=physics.bounce_before_friction,
             passes=physics.solver_iterations if physics.friction_per_iteration else 0,
+            robot_passes=1 if physics.friction_between_contacts else physics.solver_iterations,
             spin_cap=self._spin_cap,
         )
         self._drive_arrays = DriveArrays(
