@@ -211,16 +211,19 @@ class PhysicsConfig:
     #: the passes left stop it (its bytecode, JBox2D fork 2.3.1-SNAPSHOT; PushTrace: a box slowing from
     #: 0.17 m/s is stopped within the step). neatm, world=report: False (unused).
     friction_per_iteration: bool = False
-    #: With ``friction_per_iteration``: where the robots' ground friction acts among the contacts. JBox2D
-    #: solves its joints, then its contacts, in each of its velocity iterations, so a robot that bounces off
-    #: a box in the first iteration meets its friction's other passes moving backwards: they push it
-    #: forwards, and the contact hands that to the box (measured in the original: PushTrace, a robot kicked
-    #: into a moving medium box leaves it at 0.3755 m/s where friction found before the solve gives 0.314;
-    #: a 1-D replay of JBox2D's iterations gives 0.3754). False: all of the robot's passes before pymunk's
-    #: solve, on the velocity the drive leaves it. True: the first pass there, the others' kinetic limits
-    #: (force and torque x (solver_iterations - 1) / solver_iterations) as a pivot and a gear to the ground
-    #: that Chipmunk solves after the contacts in each iteration. Resources keep all their passes before the
-    #: solve (their velocity does not turn round in a push). neatm, world=report: False (unused).
+    #: With ``friction_per_iteration``: where the ground friction acts among the contacts. JBox2D solves its
+    #: joints, then its contacts, in each of its velocity iterations, so a robot that bounces off a box in
+    #: the first iteration meets its friction's other passes moving backwards (they push it forwards, and
+    #: the contact hands that to the box), and a box a robot knocks off rest meets its kinetic friction in
+    #: those passes (PushTrace, one robot and a medium box, MASON's order: a robot kicked into the moving
+    #: box leaves it at 0.3755 m/s; friction found before the solve gives 0.314, a 1-D replay of JBox2D's
+    #: iterations 0.3754). False: every pass before pymunk's solve, on the velocity the drive leaves. True:
+    #: the linear friction's first pass there, the others' kinetic limit (x (solver_iterations - 1) /
+    #: solver_iterations, or what stops the body where the passes alone would bring it to rest) as a pivot
+    #: to the ground that Chipmunk solves after the contacts in each iteration. The spin friction keeps all
+    #: its passes before the solve: as a joint solved after the contacts it would cancel the contacts'
+    #: friction spin, which JBox2D's contacts have the last word on (walls no longer square robots, and
+    #: carriers facing east stop delivering; measured). neatm, world=report: False (unused).
     friction_between_contacts: bool = False
     #: With ``kick_before_solve``: whether the contacts' restitution sees the ground friction's change.
     #: False: it goes in with the drive's, as velocity. True: only the drive's kick does; the friction's

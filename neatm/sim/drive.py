@@ -55,7 +55,7 @@ class DriveSettings(NamedTuple):
     as_velocity: bool  # sim.physics.kick_before_solve: every row's force becomes the velocity it leaves
     split_friction: bool  # sim.physics.bounce_before_friction: the friction stays a force (``friction``)
     passes: int  # sim.physics.friction_per_iteration: the friction joint's passes (0: one whole-step test)
-    robot_passes: int  # how many of them the robots get here (sim.physics.friction_between_contacts: 1)
+    between: bool  # sim.physics.friction_between_contacts: the passes after the first as ground joints
     spin_cap: float  # the cap on each body's spin, rad/s (sim.physics.max_rotation)
 
 
@@ -86,6 +86,8 @@ class DriveArrays(NamedTuple):
     ground_inertia: np.ndarray  # (N, 2) their masses and moments of inertia
     also_force: np.ndarray  # (W, R + M, 3) out (as_velocity): each row's force and torque against damping
     friction: np.ndarray  # (W, R + M, 3) work (split_friction; else any shape): the friction forces
+    joint_limits: np.ndarray  # (W, R + M, 2) out (friction_between_contacts; else any shape): the ground
+    # joints' force and torque limits for the next step
 
 
 @njit(cache=True)
@@ -326,29 +328,49 @@ def _friction_passes(vx, vy, om, mass, inertia, limits, dt, static_speed, static
 
 
 @njit(cache=True, inline="always")
-def _body_friction(vx, vy, om, mass_inertia, limits, dt, static_speed, static_spin, passes, run):
-    """One body's ground-friction change: the first ``run`` of the joint's own ``passes``
-    (friction_per_iteration) if > 0, else the one-step rule."""
+def _body_friction(vx, vy, om, mass_inertia, limits, dt, static_speed, static_spin, passes):
+    """One body's ground-friction change: the joint's own ``passes`` (friction_per_iteration) if > 0, else
+    the one-step rule."""
     if passes > 0:
-        return _friction_passes(
-            vx, vy, om, mass_inertia[0], mass_inertia[1], limits, dt, static_speed, static_spin, passes, run
-        )
+        m, inertia = mass_inertia[0], mass_inertia[1]
+        return _friction_passes(vx, vy, om, m, inertia, limits, dt, static_speed, static_spin, passes, passes)
     return _ground_friction(
         vx, vy, om, mass_inertia[0], mass_inertia[1], limits, dt, static_speed, static_spin
     )
 
 
+@njit(cache=True, inline="always")
+def _between_contacts(vx, vy, om, mass_inertia, limits, dt, static_speed, static_spin, passes, out):
+    """sim.physics.friction_between_contacts: a body's ground friction split as JBox2D interleaves it with
+    the contacts. Returns the change the first pass makes to the velocity and all passes to the spin;
+    ``out`` (2,) gets the force limit of the ground pivot that Chipmunk solves after the contacts for
+    the other passes, their kinetic share or, where the passes alone (no contact) would bring the body to
+    rest (static again), what stops it from the velocity the first pass leaves, and 0 for the gear."""
+    m, inertia = mass_inertia[0], mass_inertia[1]
+    ss, sw = static_speed, static_spin
+    fx, fy, _ = _friction_passes(vx, vy, om, m, inertia, limits, dt, ss, sw, passes, 1)
+    ax, ay, aw = _friction_passes(vx, vy, om, m, inertia, limits, dt, ss, sw, passes, passes)
+    limit = limits[1, 0] * (passes - 1) / passes
+    if (vx + ax) ** 2 + (vy + ay) ** 2 < 1e-24:
+        x, y = vx + fx, vy + fy
+        limit = max(limit, m * math.sqrt(x * x + y * y) / dt)
+    out[0], out[1] = limit, 0.0
+    return fx, fy, aw
+
+
 @njit(cache=True)
 def _friction_forces(
     robots, resources, change, spin_change, done, decay, period, static_speed, static_spin, limits,
-    ground_inertia, scale, velocity, spin, split, friction, passes, robot_passes,
+    ground_inertia, scale, velocity, spin, split, friction, passes, between, joint_limits,
 ):  # fmt: skip
     """sim.physics.friction_before_solve: each robot's drive change gains its ground friction's, found on the
     velocity the drive and the damping leave it; each resource's friction goes into its force row of
     ``velocity`` / ``spin`` (after the robots'), as the force that makes the change. With ``split``
     (sim.physics.bounce_before_friction), each row's friction force and torque are also written into
     ``friction`` (W, R + M, 3); with ``passes`` > 0 the friction is the joint's own passes
-    (sim.physics.friction_per_iteration), of which the robots get the first ``robot_passes``."""
+    (sim.physics.friction_per_iteration); with ``between`` (sim.physics.friction_between_contacts) only
+    the first pass of the linear part acts here and ``joint_limits`` (W, R + M, 2) gets each body's
+    ground joints' limits for the rest (``_between_contacts``)."""
     n_robots = robots.shape[1]
     for w in range(robots.shape[0]):
         if done[w]:
@@ -357,9 +379,15 @@ def _friction_forces(
             vx = (robots[w, r, 3] + change[w, r, 0]) * decay
             vy = (robots[w, r, 4] + change[w, r, 1]) * decay
             om = (robots[w, r, 5] + spin_change[w, r]) * decay
-            dvx, dvy, dom = _body_friction(
-                vx, vy, om, ground_inertia[r], limits[r], period, static_speed, static_spin, passes, robot_passes
-            )
+            if between:
+                dvx, dvy, dom = _between_contacts(
+                    vx, vy, om, ground_inertia[r], limits[r], period, static_speed, static_spin, passes,
+                    joint_limits[w, r],
+                )  # fmt: skip
+            else:
+                dvx, dvy, dom = _body_friction(
+                    vx, vy, om, ground_inertia[r], limits[r], period, static_speed, static_spin, passes
+                )
             change[w, r, 0] += dvx / decay
             change[w, r, 1] += dvy / decay
             spin_change[w, r] += dom / decay
@@ -370,9 +398,15 @@ def _friction_forces(
         for m in range(resources.shape[1]):
             k = n_robots + m
             vx, vy, om = resources[w, m, 3] * decay, resources[w, m, 4] * decay, resources[w, m, 5] * decay
-            dvx, dvy, dom = _body_friction(
-                vx, vy, om, ground_inertia[k], limits[k], period, static_speed, static_spin, passes, passes
-            )
+            if between:
+                dvx, dvy, dom = _between_contacts(
+                    vx, vy, om, ground_inertia[k], limits[k], period, static_speed, static_spin, passes,
+                    joint_limits[w, k],
+                )  # fmt: skip
+            else:
+                dvx, dvy, dom = _body_friction(
+                    vx, vy, om, ground_inertia[k], limits[k], period, static_speed, static_spin, passes
+                )
             f = ground_inertia[k, 0] * scale / decay
             velocity[w, k, 0], velocity[w, k, 1] = dvx * f, dvy * f
             spin[w, k] = dom * ground_inertia[k, 1] * scale / decay
@@ -455,7 +489,7 @@ def drive_step(settings, arrays, k):
             _friction_forces(
                 robots, a.resources, new_velocity, new_spin, done, c.decay, c.period, c.static_speed,
                 c.static_spin, a.limits, a.ground_inertia, c.scale, velocity, spin, c.split_friction,
-                a.friction, c.passes, c.robot_passes,
+                a.friction, c.passes, c.between, a.joint_limits,
             )  # fmt: skip
         for w in range(n_worlds):
             for r in range(n_robots):

@@ -79,6 +79,7 @@ _NO_POSES = np.zeros((0, 0, 3))
 _NO_DRIVE, _NO_SPIN = np.zeros((0, 0, 2)), np.zeros((0, 0))
 #: No force beside the velocities (``advance``).
 _NO_FORCE = np.zeros((0, 0, 3))
+_NO_LIMITS = np.zeros((0, 0, 2))
 #: Byte offsets in Chipmunk's ``struct cpBody`` (chipmunk_structs.h: two function pointers, m, m_inv, i,
 #: i_inv, cog, then p, v, f, a, w, t and the transform a, b, c, d, tx, ty); checked below.
 _P, _V, _F, _ANGLE, _SPIN, _TORQUE, _TRANSFORM = 64, 80, 96, 112, 120, 128, 136
@@ -270,7 +271,7 @@ class NativeWorlds:
         _advance(
             self.bodies, self.spaces, worlds, self.records, self.rotations, _NO_DRIVE, _NO_SPIN,
             0, 0, np.inf, False, 0, 0.0, False, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears,
-            self.friction_limits, self._clock, False, _NO_FORCE, False,
+            self.friction_limits, self._clock, False, _NO_FORCE, False, _NO_LIMITS,
         )  # fmt: skip
 
     def advance(
@@ -287,6 +288,7 @@ class NativeWorlds:
         kinetic: np.ndarray | None = None,
         also_force: np.ndarray | None = None,
         keep_positions: bool = False,
+        joint_limits: np.ndarray | None = None,
     ) -> float:
         """One control step of ``worlds``: switch the ground friction, write the drive, take ``substeps``
         physics steps, read back.
@@ -302,7 +304,9 @@ class NativeWorlds:
         With ``also_force`` (W, rows, 3), velocities (not ``force``) and each driven row also gets that
         force and torque (sim.physics.kick_before_solve); with ``keep_positions`` each body so written is
         first moved back by what the change of its velocity adds to the step's position update
-        (sim.physics.kick_keeps_positions).
+        (sim.physics.kick_keeps_positions). With ``joint_limits`` (W, ground-tied bodies, 2) each
+        ground-tied body's joints first get those force and torque limits
+        (sim.physics.friction_between_contacts).
         Returns the seconds spent in the physics steps themselves.
         """
         switching = changed is not None
@@ -313,6 +317,7 @@ class NativeWorlds:
             drive.shape[1], spin_cap, force, substeps, dt, switching, changed, kinetic, self.pivots,
             self.gears, self.friction_limits, self._clock, also_force is not None,
             _NO_FORCE if also_force is None else also_force, keep_positions,
+            _NO_LIMITS if joint_limits is None else joint_limits,
         )  # fmt: skip
 
     def replay(self, worlds: np.ndarray, substeps: int, dt: float) -> None:
@@ -359,10 +364,15 @@ def _replay(spaces, iterator, worlds, counts, data, substeps, dt):
 def _advance(
     bodies, spaces, worlds, records, rotations, drive, spin, driven, n_driven, spin_cap, force, substeps, dt,
     switching, changed, kinetic, pivots, gears, limits, clock, with_force, also_force, keep_positions,
+    joint_limits,
 ):  # fmt: skip
     physics = 0.0
     rows = bodies.shape[1]
     for w in worlds:
+        if joint_limits.shape[0] > 0:
+            for k in range(joint_limits.shape[1]):
+                _store(pivots[w, k], _MAX_FORCE, joint_limits[w, k, 0])
+                _store(gears[w, k], _MAX_FORCE, joint_limits[w, k, 1])
         if switching:
             for k in range(changed.shape[1]):
                 if changed[w, k]:

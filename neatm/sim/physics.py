@@ -274,13 +274,8 @@ class World:
         self.friction_limits = np.array(limits).reshape(-1, 2, 2)  # (bodies, static/kinetic, force/torque)
         #: Mass and moment of inertia of each ground-tied body (sim.physics.friction_before_solve).
         self.ground_inertia = np.array([[g[0].mass, g[0].moment] for g in ground]).reshape(-1, 2)
-        if sim.physics.friction_between_contacts:  # the robots' passes after the first, as kinetic joints
-            n = sim.physics.solver_iterations
-            share = (n - 1) / n
-            self.ground = [
-                self._tie(space.static_body, g[0], g[2] * share, g[4] * share)
-                for g in ground[: self.n_robots if force_drive else 0]
-            ]
+        if sim.physics.friction_between_contacts:  # the drive kernel sets their limits each step
+            self.ground = [self._tie(space.static_body, g[0], 0.0, 0.0) for g in ground]
         elif sim.physics.friction_before_solve:  # the drive kernel applies it: no joints
             self.ground = []
         else:

@@ -189,6 +189,8 @@ class WorldBatch:
         self._also_force = np.zeros((n_worlds, driven, 3) if sim.physics.kick_before_solve else (0, 0, 3))
         split = sim.physics.bounce_before_friction
         self._friction_force = np.zeros((n_worlds, driven, 3) if split else (0, 0, 3))
+        between = sim.physics.friction_between_contacts
+        self._joint_limits = np.zeros((n_worlds, driven, 2) if between else (0, 0, 2))
         self._new_velocity = np.zeros((n_worlds, n_robots, 2))
         self._new_spin = np.zeros((n_worlds, n_robots))
         # Update order: how often each robot acts before the next physics step, and whether it acted
@@ -285,7 +287,7 @@ class WorldBatch:
             as_velocity=physics.kick_before_solve,
             split_friction=physics.bounce_before_friction,
             passes=physics.solver_iterations if physics.friction_per_iteration else 0,
-            robot_passes=1 if physics.friction_between_contacts else physics.solver_iterations,
+            between=physics.friction_between_contacts,
             spin_cap=self._spin_cap,
         )
         self._drive_arrays = DriveArrays(
@@ -299,6 +301,7 @@ class WorldBatch:
             ground_inertia=self.worlds[0].ground_inertia,
             also_force=self._also_force,
             friction=self._friction_force,
+            joint_limits=self._joint_limits,
         )  # fmt: skip
         kick = physics.kick_before_solve
         self._advance_args = (
@@ -306,7 +309,8 @@ class WorldBatch:
             physics.substeps, self._physics_dt,
             *((self._changed, self._kinetic) if self._switching else (None, None)),
             # (never switching with kick_before_solve)
-            *((self._also_force, physics.kick_keeps_positions) if kick else ()),
+            *((self._also_force, physics.kick_keeps_positions) if kick else (None, False)),
+            *((self._joint_limits,) if physics.friction_between_contacts else ()),
         )  # fmt: skip
         self._kept_poses = self._contacts if sim.sensors.stale_contacts else None
         self._tally_args = (
