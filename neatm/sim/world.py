@@ -309,9 +309,11 @@ class WorldBatch:
             physics.substeps, self._physics_dt,
             *((self._changed, self._kinetic) if self._switching else (None, None)),
             # (never switching with kick_before_solve)
-            *((self._also_force, physics.kick_keeps_positions) if kick else (None, False)),
-            *((self._joint_limits,) if physics.friction_between_contacts else ()),
+            *((self._also_force, physics.kick_keeps_positions) if kick else ()),
         )  # fmt: skip
+        # sim.physics.friction_between_contacts: the ground joints' limits the drive kernel sets
+        between = physics.friction_between_contacts
+        self._advance_kwargs = {"joint_limits": self._joint_limits} if between else {}
         self._kept_poses = self._contacts if sim.sensors.stale_contacts else None
         self._tally_args = (
             self._resources, self._half_sides, arena.target_depth, task.max_steps, self.attached, self.status,
@@ -390,7 +392,7 @@ class WorldBatch:
                     self._order_draws[w] = self._order_rngs[w].random((_ORDER_BLOCK, self.n_robots))
         self._live_steps += 1
         drive_step(self._drive, self._drive_arrays, k)
-        physics = self._physics.advance(live, *self._advance_args)
+        physics = self._physics.advance(live, *self._advance_args, **self._advance_kwargs)
         failed = self._physics.state(live, self._state, self._kept_poses)
         bad = live[self._physics.non_finite[live]] if failed else ()  # before _tally rewrites the list
         released, self._n_live = _tally(live, self._physics.non_finite, *self._tally_args)

@@ -199,6 +199,7 @@ def test_issue_19_fields_migrate_into_their_parts():
         ({"friction_per_iteration": True}, "friction_before_solve"),
         ({"friction_before_solve": True, "bounce_before_friction": True}, "kick_before_solve"),
         ({"friction_before_solve": True, "kick_keeps_positions": True}, "kick_before_solve"),
+        ({"friction_before_solve": True, "friction_between_contacts": True}, "friction_per_iteration"),
     ],
 )
 def test_solver_order_switches_need_the_ones_they_build_on(switches, needs):

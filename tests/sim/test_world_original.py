@@ -467,3 +467,80 @@ def test_jbox2d_sincos_is_the_original_fork_s_lookup_table():
     c, s = jbox2d_sincos(rows[:, 0])
     assert np.array_equal(c, rows[:, 1]) and np.array_equal(s, rows[:, 2])
     assert np.array_equal(rows[:, 1], rows[:, 3]) and np.array_equal(rows[:, 2], rows[:, 4])
+
+
+#: JBox2D's order with its polygon skin, its position correction and its friction between the contacts.
+CONTACTS = {"physics": {
+    **JBOX2D["physics"], "polygon_skin": 0.01, "collision_bias": 0.107, "friction_between_contacts": True,
+}}  # fmt: skip
+
+
+class _Draws:
+    """An update-order stream that replays the original's: robot 0 before the physics or after it."""
+
+    def __init__(self, before):
+        self.draws, self.i = np.array([0.25 if b else 0.75 for b in before] + [0.75] * 1024), 0
+
+    def random(self, shape):
+        block = self.draws[self.i : self.i + shape[0]]
+        self.i += shape[0]
+        return np.repeat(block[:, None], shape[1], axis=1)
+
+
+def _replayed_push(sim, trace):
+    """One robot pushing a medium box (PushTrace's scene) with the original's update order of ``trace``;
+    the velocities as PushTrace prints them (after the whole MASON step: a robot that acted after the
+    physics has its damping impulse already, 80 % of its forward momentum, capped at 1 N s)."""
+    side = sim.arena.resource_sides()[1]
+    batch = scene([[10.0, 12.0 - side / 2 - 0.152, math.pi / 2]], [[10.0, 12.0, 0.0]], sizes=(1,), sim=sim)
+    batch._order_rngs[0] = _Draws([r["robot_before_physics"] for r in trace])
+    out = []
+    for row in trace:
+        drive(batch, (1.0, 1.0), 1)
+        robot = float(batch.robots[0, 0, 4])
+        if not row["robot_before_physics"]:
+            robot -= 0.8 * min(max(sim.arena.robot_mass * robot, -1.0), 1.0) / sim.arena.robot_mass
+        out.append((float(batch.resources[0, 0, 4]), robot))
+    return out
+
+
+def test_polygon_skin_makes_the_first_contact_when_the_original_does():
+    # JBox2D's 1 cm polygon skin: the robot, 2 mm from the face, meets the box in the first step, so the
+    # fixed-order push repeats PushTrace's velocities step for step with no step's lag (without the skin,
+    # a step later: the test above)
+    theirs = [(r["box_vy"], r["robot_vy"]) for r in ORIGINAL_PUSHTRACE["fixed"]]
+    sim = world_config("original", drive={"shuffled_order": False}, pickup={"guidance": False}, **CONTACTS)
+    assert np.allclose(_push_trace(sim), theirs, atol=0.006)
+
+
+def test_contact_switches_replay_the_original_s_shuffled_push_step_by_step():
+    # PushTrace with MASON seed 1, neatm driven by the same update order: with the skin, Box2D-like
+    # position correction and the friction between the contacts, every impact of the first 15 steps
+    # agrees to 1e-4 m/s (the JBox2D order alone: the box 0.045 m/s slower after step 16's impact, the
+    # robot having met its friction's passes before the contact, not after it); step 15 differs as
+    # neatm's gap ends 0.7 mm inside the skin's edge where the original's ends 0.2 mm outside it
+    trace = ORIGINAL_PUSHTRACE["shuffled_seed_1"]
+    sim = world_config("original", pickup={"guidance": False}, **CONTACTS)
+    mine = _replayed_push(sim, trace)
+    theirs = [(r["box_vy"], r["robot_vy"]) for r in trace]
+    assert np.allclose(mine[:15], theirs[:15], atol=0.002)
+    jbox2d = _replayed_push(world_config("original", pickup={"guidance": False}, **JBOX2D), trace)
+    assert not np.allclose(jbox2d[:15], theirs[:15], atol=0.002)
+
+
+@pytest.mark.xfail(strict=True, reason="with the contact switches shuffled pushes are 15-25 % slow: 0.255 vs "
+                   "0.305 m/s for one robot and a medium box (the JBox2D order alone: 0.208)")
+def test_contact_switches_push_a_medium_box_as_fast_as_the_original_in_shuffled_order():
+    label = "medium, 1 robot(s) pushing, pickup off (m/s)"
+    mine = float(np.mean(measure_original(label, world_config("original", **CONTACTS))))
+    assert matches("m/s", mine, original_row(label)["shuffled"]["mean"])
+
+
+def test_contact_switches_keep_carriers_and_walls_as_the_original():
+    # the skin, the position correction and the friction between the contacts leave what the JBox2D
+    # order fixed: walls square the robot (0.000 rad, 0.09 m against 0.000, 0.07) and carriers facing
+    # east deliver (10 of 10, median step 1500 against 391)
+    sim = world_config("original", **CONTACTS)
+    off, moved = zip(*(wall_squaring(sim, seed=k) for k in range(3)), strict=True)
+    assert max(off) < 0.01 and np.mean(moved) < 0.3
+    assert all(carrier_delivery(sim, "east", seed=k) > 0 for k in range(2))
