@@ -274,8 +274,9 @@ class World:
         self.friction_limits = np.array(limits).reshape(-1, 2, 2)  # (bodies, static/kinetic, force/torque)
         #: Mass and moment of inertia of each ground-tied body (sim.physics.friction_before_solve).
         self.ground_inertia = np.array([[g[0].mass, g[0].moment] for g in ground]).reshape(-1, 2)
-        if sim.physics.friction_between_contacts:  # the drive kernel sets their limits each step
-            self.ground = [self._tie(space.static_body, g[0], 0.0, 0.0) for g in ground]
+        if sim.physics.friction_between_contacts:  # the drive kernel sets the pivots' limits each step
+            # (the gears, left at 0, stay out of the space: solving them would cost and change nothing)
+            self.ground = [self._tie(space.static_body, g[0], 0.0, 0.0, gear=False) for g in ground]
         elif sim.physics.friction_before_solve:  # the drive kernel applies it: no joints
             self.ground = []
         else:
@@ -284,14 +285,17 @@ class World:
         self.n_bodies = self._check_order()
         self.joints: dict[tuple[int, int], list[pymunk.Constraint]] = {}
 
-    def _tie(self, anchor: pymunk.Body, body: pymunk.Body, max_force: float, max_torque: float):
+    def _tie(
+        self, anchor: pymunk.Body, body: pymunk.Body, max_force: float, max_torque: float, gear: bool = True
+    ):
+        """A pivot and a gear from ``anchor`` to ``body`` (the gear made but not added without ``gear``)."""
         pivot = pymunk.PivotJoint(anchor, body, (0, 0), (0, 0))
-        gear = pymunk.GearJoint(anchor, body, 0.0, 1.0)
-        for joint, limit in ((pivot, max_force), (gear, max_torque)):
+        spin = pymunk.GearJoint(anchor, body, 0.0, 1.0)
+        for joint, limit in ((pivot, max_force), (spin, max_torque)):
             joint.max_bias = 0.0  # velocity constraint only: friction, not a spring back to the start
             joint.max_force = limit
-        self.space.add(pivot, gear)
-        return pivot, gear
+        self.space.add(*((pivot, spin) if gear else (pivot,)))
+        return pivot, spin
 
     def _check_order(self) -> int:
         buffer = pb.Buffer()
