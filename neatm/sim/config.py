@@ -251,7 +251,8 @@ class PhysicsConfig:
     #: sank into moves back by exactly its velocities (PushTrace: the gap grows by the relative velocity x
     #: dt to 0.1 mm), where pymunk's correction adds up to 5 cm more after a deep impact, so the robot meets
     #: the box later. 1.0: no correction (overlap is left to the velocities, nearest Box2D's for bouncing
-    #: bodies; resting overlaps stay but do not grow).
+    #: bodies; resting overlaps stay but do not grow). 0.107: 20 % a step at 10 Hz, Box2D's baumgarte for an
+    #: overlap that stays (the contact switches' setting, benchmarks/original/README.md).
     collision_bias: Optional[float] = ranged(None, low=0.0, high=1.0)  # noqa: UP045
     #: Contact friction of each material; a pair's coefficient is sqrt(a b) (Box2D's rule). Report: silent.
     #: neatm: 0.5 for every pair. Original: robot 0.7, resource 0.3, wall 0.8 (facts sheet (a)).
