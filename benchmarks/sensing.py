@@ -8,7 +8,8 @@ the ratios mean much on a shared machine.
 
 ``--against REV`` also times the sensor kernel of another revision (``neatm/sim/sensors.py`` as git has it
 at REV, e.g. ``main`` or a commit) on the same worlds in the same rounds, alternating with this one, and
-checks that both read the same bits; it prints REV's figures and this one's as a ratio per world.
+checks that both read the same bits; it prints REV's figures and this one's as a ratio per world. REV's
+kernel must take this one's records (``sense(SenseSettings, SenseArrays)``, issue 20 on).
 
 Last line: ``sensing: today=X report=Y original=Z us/world original/today=R`` (and, with ``--against``,
 ``this/REV: today=... report=... original=...``).
@@ -50,6 +51,8 @@ def kernel_at(rev: str, folder: Path):
     module = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = module
     spec.loader.exec_module(module)
+    if not hasattr(module, "SenseArrays"):
+        raise SystemExit(f"--against: {rev!r} predates sense(SenseSettings, SenseArrays); name a later one")
     return module.sense
 
 

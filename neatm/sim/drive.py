@@ -18,6 +18,8 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from .state import ANGLE, COS, SIN, SPIN, VX, VY
+
 #: ``steering`` codes of ``wheel_commands`` (sim.pickup.steering).
 TURN_TO_TARGET, QUADRANT = 0, 1
 
@@ -106,7 +108,7 @@ def wheel_commands(
             if attached[w, r] < 0:
                 wheels[w, r, 0], wheels[w, r, 1] = commands[w, r, 0], commands[w, r, 1]
                 continue
-            error = (target_heading - robots[w, r, 2] + math.pi) % (2 * math.pi) - math.pi
+            error = (target_heading - robots[w, r, ANGLE] + math.pi) % (2 * math.pi) - math.pi
             if steering == TURN_TO_TARGET:
                 turn = min(max(gain * error, -1.0), 1.0)
                 forward = max(math.cos(error), 0.0)
@@ -140,7 +142,7 @@ def kinematic_drive(
         if done[w]:
             continue
         for r in range(robots.shape[1]):
-            h = robots[w, r, 2]
+            h = robots[w, r, ANGLE]
             left, right = wheels[w, r, 0], wheels[w, r, 1]
             speed = max_speed * (left + right) / 2
             omega = max_speed * (right - left) / axle
@@ -203,8 +205,8 @@ def force_drive(
         if done[w]:
             continue
         for r in range(robots.shape[1]):
-            ux, uy = rotations[w, r, 0], rotations[w, r, 1]
-            vx, vy, om = robots[w, r, 3], robots[w, r, 4], robots[w, r, 5]
+            ux, uy = rotations[w, r, COS], rotations[w, r, SIN]
+            vx, vy, om = robots[w, r, VX], robots[w, r, VY], robots[w, r, SPIN]
             lag = 0.0
             if bounce_e > 0.0:
                 m = attached[w, r]
@@ -229,8 +231,8 @@ def force_drive(
                 om -= spin_cut * om
             kick = period * (f_left + f_right) / mass
             if lag == 0.0:  # (the same numbers as before weld_bounce when it is off)
-                change[w, r, 0] = vx + kick * ux - robots[w, r, 3]
-                change[w, r, 1] = vy + kick * uy - robots[w, r, 4]
+                change[w, r, 0] = vx + kick * ux - robots[w, r, VX]
+                change[w, r, 1] = vy + kick * uy - robots[w, r, VY]
             else:
                 change[w, r, 0] = vx - vx0 + kick * ux
                 change[w, r, 1] = vy - vy0 + kick * uy
@@ -239,7 +241,7 @@ def force_drive(
                 # resource kept; the contact sends it back at restitution x that (none if it recedes)
                 approach = (vx - vx0 + kick * ux) * ux + (vy - vy0 + kick * uy) * uy - bounce[w, r]
                 bounce[w, r] = bounce_e * approach if approach > 0.0 else 0.0
-            spin_change[w, r] = om + period * half_axle * (f_right - f_left) / inertia - robots[w, r, 5]
+            spin_change[w, r] = om + period * half_axle * (f_right - f_left) / inertia - robots[w, r, SPIN]
 
 
 @njit(cache=True, inline="always")
@@ -352,9 +354,9 @@ def _friction_forces(
         if done[w]:
             continue
         for r in range(n_robots):
-            vx = (robots[w, r, 3] + change[w, r, 0]) * decay
-            vy = (robots[w, r, 4] + change[w, r, 1]) * decay
-            om = (robots[w, r, 5] + spin_change[w, r]) * decay
+            vx = (robots[w, r, VX] + change[w, r, 0]) * decay
+            vy = (robots[w, r, VY] + change[w, r, 1]) * decay
+            om = (robots[w, r, SPIN] + spin_change[w, r]) * decay
             dvx, dvy, dom = _body_friction(
                 vx, vy, om, ground_inertia[r], limits[r], period, static_speed, static_spin, passes
             )
@@ -367,7 +369,8 @@ def _friction_forces(
                 friction[w, r, 2] = dom * ground_inertia[r, 1] * scale / decay
         for m in range(resources.shape[1]):
             k = n_robots + m
-            vx, vy, om = resources[w, m, 3] * decay, resources[w, m, 4] * decay, resources[w, m, 5] * decay
+            vx, vy = resources[w, m, VX] * decay, resources[w, m, VY] * decay
+            om = resources[w, m, SPIN] * decay
             dvx, dvy, dom = _body_friction(
                 vx, vy, om, ground_inertia[k], limits[k], period, static_speed, static_spin, passes
             )
@@ -402,11 +405,11 @@ def _as_velocities(
             fx = fy = fw = 0.0
             if split:
                 fx, fy, fw = friction[w, k, 0], friction[w, k, 1], friction[w, k, 2]
-            tx = decay * (body[3] + (velocity[w, k, 0] - fx) / (m * scale))
-            ty = decay * (body[4] + (velocity[w, k, 1] - fy) / (m * scale))
-            tw = decay * (body[5] + (spin[w, k] - fw) / (inertia * scale))
+            tx = decay * (body[VX] + (velocity[w, k, 0] - fx) / (m * scale))
+            ty = decay * (body[VY] + (velocity[w, k, 1] - fy) / (m * scale))
+            tw = decay * (body[SPIN] + (spin[w, k] - fw) / (inertia * scale))
             if fw != 0.0 and abs(tw) > spin_cap:
-                total = decay * (body[5] + spin[w, k] / (inertia * scale))
+                total = decay * (body[SPIN] + spin[w, k] / (inertia * scale))
                 tw = spin_cap if tw > 0.0 else -spin_cap
                 fw = (min(max(total, -spin_cap), spin_cap) - tw) * inertia * scale / decay
             velocity[w, k, 0], velocity[w, k, 1], spin[w, k] = tx, ty, tw
@@ -473,10 +476,10 @@ def drive_step(settings, arrays, k):
     ground, resources = a.ground, a.resources
     for w in range(n_worlds):
         for r in range(first):
-            ground[w, r, 0] = robots[w, r, 3] + new_velocity[w, r, 0]
-            ground[w, r, 1] = robots[w, r, 4] + new_velocity[w, r, 1]
-            ground[w, r, 2] = robots[w, r, 5] + new_spin[w, r]
+            ground[w, r, 0] = robots[w, r, VX] + new_velocity[w, r, 0]
+            ground[w, r, 1] = robots[w, r, VY] + new_velocity[w, r, 1]
+            ground[w, r, 2] = robots[w, r, SPIN] + new_spin[w, r]
         for m in range(resources.shape[1]):
             for col in range(3):
-                ground[w, first + m, col] = resources[w, m, 3 + col]
+                ground[w, first + m, col] = resources[w, m, VX + col]
     ground_states(ground, c.decay, c.static_speed, c.static_spin, done, a.kinetic, a.changed)

@@ -40,6 +40,7 @@ from numba.extending import intrinsic
 from pymunk._chipmunk import ffi
 
 from .physics import _STATE_FIELDS, _STRIDE, _VEL, STATE_COLUMNS, World
+from .state import ANGLE, POSE_WIDTH, SPIN, VX, VY, X, Y
 
 # Chipmunk's functions, by name, from the library pymunk loaded (the same code and data), made visible to
 # numba's linker so that the kernels call them directly and can be cached on disk. Pointers go as 64-bit
@@ -413,7 +414,7 @@ def _gather(worlds, records, out, keep, poses, non_finite):
     for w in worlds:
         if keep:  # the poses before this step, for stale contacts
             for b in range(out.shape[1]):
-                for c in range(3):
+                for c in range(POSE_WIDTH):
                     poses[w, b, c] = out[w, b, c]
         finite = True
         for b in range(out.shape[1]):
@@ -425,8 +426,8 @@ def _gather(worlds, records, out, keep, poses, non_finite):
                     finite = finite and np.isfinite(value)
                 x, y, angle = _finite(x), _finite(y), _finite(angle)
                 vx, vy, spin = _finite(vx), _finite(vy), _finite(spin)
-            out[w, b, 0], out[w, b, 1], out[w, b, 2] = x, y, angle
-            out[w, b, 3], out[w, b, 4], out[w, b, 5] = vx, vy, spin
+            out[w, b, X], out[w, b, Y], out[w, b, ANGLE] = x, y, angle
+            out[w, b, VX], out[w, b, VY], out[w, b, SPIN] = vx, vy, spin
         non_finite[w] = not finite
         bad += not finite
     return bad

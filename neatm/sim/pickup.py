@@ -11,9 +11,12 @@ makes the joints.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
+
+from .state import ANGLE, COS, SIN, X, Y
 
 #: Sides of a resource in its own frame, and the heading (relative to the resource's angle) of a robot
 #: square to each, facing into it.
@@ -46,31 +49,47 @@ def anchor(side, slot, n_slots, half):
     return along, -half
 
 
+class PickupSettings(NamedTuple):
+    """What ``pickups`` reads of a batch's configs, fixed for the batch's life: the pickup field and the
+    rules of the heuristic."""
+
+    depth: float  # the field's extent along the heading ...
+    width: float  # ... and across it
+    offset: float  # distance of the field's centre ahead of the robot's centre
+    skin: float  # tolerance of the overlap test
+    alignment: float  # largest angle between heading and a face normal; >= pi/4 is any heading
+    use_sticky: bool  # sticky side, slots and reach apply
+    reach: float  # largest distance of the robot's centre from its slot
+
+
+class PickupArrays(NamedTuple):
+    """The arrays ``pickups`` reads and writes, each a batch's own, written in place."""
+
+    robots: np.ndarray  # (W, R, >=3)
+    centers: np.ndarray  # (W, M, >=3) resource poses
+    turns: np.ndarray  # (W, R, 2) cos and sin of the robots' headings
+    squares: np.ndarray  # (W, M, 2) ... of the resources' angles
+    half_sides: np.ndarray  # (M,)
+    slots: np.ndarray  # (M,) int: the cap (slots per side); 0 no cap
+    attached: np.ndarray  # (W, R) resource index or -1
+    available: np.ndarray  # (W, M) bool: may be picked up (not collected)
+    active: np.ndarray  # (W,) bool
+    holders: np.ndarray  # (W, M) int, in/out: robots holding each resource
+    sticky: np.ndarray  # (W, M) int, in/out: the sticky side, -1 none
+    taken: np.ndarray  # (W, M, max slots) bool, in/out: slots taken on the sticky side
+    out: np.ndarray  # (W, R, 3) int: resource to attach (or -1), side, slot (-1 the side's middle)
+
+
 @njit(cache=True)
-def pickups(
-    robots,  # (W, R, >=3)
-    centers,  # (W, M, >=3) resource poses
-    turns,  # (W, R, 2) cos and sin of the robots' headings
-    squares,  # (W, M, 2) ... of the resources' angles
-    half_sides,  # (M,)
-    slots,  # (M,) int: the cap (slots per side); 0 no cap
-    attached,  # (W, R) resource index or -1
-    available,  # (W, M) bool: may be picked up (not collected)
-    active,  # (W,) bool
-    holders,  # (W, M) int, in/out: robots holding each resource
-    sticky,  # (W, M) int, in/out: the sticky side, -1 none
-    taken,  # (W, M, max slots) bool, in/out: slots taken on the sticky side
-    radius,
-    depth,
-    width,
-    offset,  # distance of the field's centre ahead of the robot's centre
-    skin,  # tolerance of the overlap test
-    alignment,  # largest angle between heading and a face normal; >= pi/4 is any heading
-    use_sticky,  # sticky side, slots and reach apply
-    reach,  # largest distance of the robot's centre from its slot
-    out,  # (W, R, 3) int: resource to attach (or -1), side, slot (-1 the side's middle)
-):
-    """Returns how many robots pick something up."""
+def pickups(settings, arrays):
+    """Writes ``arrays.out`` and returns how many robots pick something up; ``settings`` is a
+    PickupSettings, ``arrays`` a PickupArrays."""
+    a = arrays  # (the loop's c and s are a resource's cosine and sine)
+    depth, width, offset, skin = settings.depth, settings.width, settings.offset, settings.skin
+    alignment, use_sticky, reach = settings.alignment, settings.use_sticky, settings.reach
+    robots, centers, turns, squares, half_sides = a.robots, a.centers, a.turns, a.squares, a.half_sides
+    slots, attached, available, active, out = a.slots, a.attached, a.available, a.active, a.out
+    holders, sticky, taken = a.holders, a.sticky, a.taken
     quarter = math.pi / 2
     field_bound = math.sqrt(depth * depth + width * width) / 2 + skin
     picked = 0
@@ -82,12 +101,12 @@ def pickups(
             out[w, r, 0] = -1
             if not active[w] or attached[w, r] >= 0:
                 continue
-            x, y, h = robots[w, r, 0], robots[w, r, 1], robots[w, r, 2]
-            ux, uy = turns[w, r, 0], turns[w, r, 1]
+            x, y, h = robots[w, r, X], robots[w, r, Y], robots[w, r, ANGLE]
+            ux, uy = turns[w, r, COS], turns[w, r, SIN]
             fx, fy = x + offset * ux, y + offset * uy
             nearest, best = np.inf, -1
             for m in range(centers.shape[1]):
-                dx, dy = centers[w, m, 0] - fx, centers[w, m, 1] - fy
+                dx, dy = centers[w, m, X] - fx, centers[w, m, Y] - fy
                 if (  # the distance first: it leaves out the most
                     dx * dx + dy * dy > bound[m]
                     or not available[w, m]
@@ -95,11 +114,11 @@ def pickups(
                 ):
                     continue
                 hs = half_sides[m]
-                theta = centers[w, m, 2]
+                theta = centers[w, m, ANGLE]
                 skew = (h - theta + quarter / 2) % quarter - quarter / 2
                 if abs(skew) > alignment:
                     continue
-                c, s = squares[w, m, 0], squares[w, m, 1]
+                c, s = squares[w, m, COS], squares[w, m, SIN]
                 overlap = True  # separating axes; the skin widens the field (square corners, < 1 cm off)
                 for axx, axy in ((ux, uy), (-uy, ux), (c, s), (-s, c)):
                     rect = depth / 2 * abs(axx * ux + axy * uy) + width / 2 * abs(-axx * uy + axy * ux)
@@ -108,14 +127,14 @@ def pickups(
                         overlap = False
                         break
                 if overlap:
-                    d = (centers[w, m, 0] - x) ** 2 + (centers[w, m, 1] - y) ** 2
+                    d = (centers[w, m, X] - x) ** 2 + (centers[w, m, Y] - y) ** 2
                     if d < nearest:
                         nearest, best = d, m
             if best < 0:
                 continue
             m, hs = best, half_sides[best]
-            c, s = squares[w, m, 0], squares[w, m, 1]
-            rx, ry = x - centers[w, m, 0], y - centers[w, m, 1]
+            c, s = squares[w, m, COS], squares[w, m, SIN]
+            rx, ry = x - centers[w, m, X], y - centers[w, m, Y]
             lx, ly = c * rx + s * ry, -s * rx + c * ry  # the robot's centre in the resource's frame
             side = _closest_side(lx, ly, hs)
             slot = -1

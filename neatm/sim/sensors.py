@@ -20,12 +20,14 @@ to 2 cm wider; it computes in float32.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
-from .config import BottomResponse, FieldShape, Response, Sensing, SimConfig
+from .config import FieldShape, Response, SimConfig
 from .morphology import Sensor, SensorType
+from .state import ANGLE, X, Y
 
 _EPS = 1e-12
 #: The original's IR curve (facts sheet (c)): min(GAIN x Gamma(SHAPE, SCALE) pdf at the distance in mm, 1).
@@ -375,9 +377,11 @@ def field_outline(bearing, orientation, reach, fov, sim: SimConfig) -> list[tupl
     ]
 
 
-#: Columns of a cone table row: rim direction, axis, the two edge rays (unit vectors in the robot's frame),
-#: cos(half field of view), range, blind distance, response code, tan(half field of view).
-CONE_COLUMNS = 13
+#: Columns of a cone table row: first the DIRECTIONS, the rim direction, axis and the two edge rays as
+#: (x, y) unit vectors in the robot's frame (``_field`` reads them in this order), then the field's numbers.
+DIRECTIONS = 8
+COS_HALF, RANGE, BLIND, RESPONSE, TAN_HALF = range(DIRECTIONS, DIRECTIONS + 5)
+CONE_COLUMNS = TAN_HALF + 1
 
 
 def cone_table(sensors) -> np.ndarray:
@@ -389,29 +393,19 @@ def cone_table(sensors) -> np.ndarray:
     table = np.zeros((len(sensors), CONE_COLUMNS))
     for i, (bearing, orientation, reach, fov, blind, response) in enumerate(sensors):
         axis, half = bearing + orientation, fov / 2
-        table[i] = (
+        table[i, :DIRECTIONS] = (
             math.cos(bearing), math.sin(bearing), math.cos(axis), math.sin(axis),
             math.cos(axis + half), math.sin(axis + half), math.cos(axis - half), math.sin(axis - half),
-            math.cos(half), reach, blind, _RESPONSE_CODE[response], math.tan(half),
         )  # fmt: skip
+        table[i, COS_HALF], table[i, RANGE], table[i, TAN_HALF] = math.cos(half), reach, math.tan(half)
+        table[i, BLIND], table[i, RESPONSE] = blind, _RESPONSE_CODE[response]
     return table
-
-
-def sense_options(sim: SimConfig) -> tuple:
-    """The kernel's arguments after ``cones`` that come from the SimConfig, in order."""
-    a, s = sim.arena, sim.sensors
-    return (
-        a.robot_radius, a.arena_size, a.target_depth, s.sensor_field is FieldShape.triangle,
-        s.resource_sensing is Sensing.original, s.robot_sensing is Sensing.original,
-        s.wall_sensing is Sensing.original, s.stale_contacts, s.bottom_offset,
-        s.bottom_response is BottomResponse.gamma, s.bottom_radius, s.bottom_height,
-    )  # fmt: skip
 
 
 @njit(cache=True, inline="always")
 def _field(x, y, ch, sh, row, radius):
     """A field's apex, axis and edge directions in the world, for a robot at (x, y) whose heading has
-    cosine ch and sine sh; ``row`` holds the first 8 columns of the sensor's cone_table row (a tuple)."""
+    cosine ch and sine sh; ``row`` holds the DIRECTIONS columns of the sensor's cone_table row (a tuple)."""
     return (
         x + radius * (ch * row[0] - sh * row[1]), y + radius * (sh * row[0] + ch * row[1]),
         ch * row[2] - sh * row[3], sh * row[2] + ch * row[3],
@@ -428,12 +422,12 @@ def _exact(f, shape, k, robots, squares, cos_res, sin_res, half_sides, radius, b
     cos_half, rng, far, wide = shape
     n_robots = robots.shape[0]
     if k < n_robots:
-        cx, cy = robots[k, 0], robots[k, 1]
+        cx, cy = robots[k, X], robots[k, Y]
         return _circle(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, cx, cy, radius, bound)
     m = k - n_robots
     return _square(
         ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide,
-        squares[m, 0], squares[m, 1], cos_res[m], sin_res[m], half_sides[m], bound,
+        squares[m, X], squares[m, Y], cos_res[m], sin_res[m], half_sides[m], bound,
     )  # fmt: skip
 
 
@@ -450,7 +444,7 @@ def _column(fields, s):
 def _field_shape(cones, w, s, triangle):
     """Field s of world w: cos and tan of half its field of view, its range, and (triangle) the far
     edge's axial distance and half width, inf and 0 for a cone."""
-    cos_half, rng, tan_half = cones[w, s, 8], cones[w, s, 9], cones[w, s, 12]
+    cos_half, rng, tan_half = cones[w, s, COS_HALF], cones[w, s, RANGE], cones[w, s, TAN_HALF]
     if triangle:
         return cos_half, rng, tan_half, rng * cos_half, rng * tan_half * cos_half
     return cos_half, rng, tan_half, np.inf, 0.0
@@ -494,36 +488,53 @@ def _area_gaps(x, y, ch, sh, offset, arena, depth):
     return max(-px, px - arena, 0.0), max(-py, py - depth, 0.0)
 
 
+class SenseSettings(NamedTuple):
+    """What ``sense`` reads of a batch's configs, fixed for the batch's life: the arena, the fields' shape,
+    each kind of object's rule and the bottom sensor."""
+
+    radius: float  # the robots' radius
+    arena: float  # the arena's side
+    target_depth: float
+    triangle: bool  # fields are the original's triangles, else cones
+    ray_resources: bool  # resources read by the original's three rays, else exactly
+    original_robots: bool  # robots read by the original's circle rule, else exactly
+    original_walls: bool  # walls read by the original's line rule, else exactly
+    stale: bool  # what is in a field is decided at the contact poses, else at the current ones
+    bottom_offset: float
+    bottom_gamma: bool  # the bottom sensor reads the Gamma curve, else a step
+    bottom_radius: float
+    bottom_height: float
+
+
+class SenseArrays(NamedTuple):
+    """The arrays ``sense`` reads and writes, each a batch's own, written in place."""
+
+    robots: np.ndarray  # (W, R, >=3) x, y, heading
+    squares: np.ndarray  # (W, M, >=3) resource x, y, angle
+    contact_robots: np.ndarray  # (W, R, >=3) the poses that decide what is in a field: the robots' or earlier
+    contact_squares: np.ndarray  # (W, M, >=3)
+    half_sides: np.ndarray  # (M,)
+    cones: np.ndarray  # (W, S, CONE_COLUMNS) each world's morphology, see cone_table
+    n_sensors: np.ndarray  # (W,)
+    done: np.ndarray  # (W,) bool: finished worlds are not read
+    out: np.ndarray  # (W, R, >= 1 + S) float32
+
+
 @njit(cache=True)
-def sense(
-    robots,  # (W, R, >=3) x, y, heading
-    squares,  # (W, M, >=3) resource x, y, angle
-    contact_robots,  # (W, R, >=3) the poses that decide what is in a field: the robots' or earlier ones
-    contact_squares,  # (W, M, >=3)
-    half_sides,  # (M,)
-    cones,  # (W, S, CONE_COLUMNS) each world's morphology, see cone_table
-    n_sensors,  # (W,)
-    radius,
-    arena,
-    target_depth,
-    triangle,  # fields are the original's triangles, else cones
-    ray_resources,  # resources read by the original's three rays, else exactly
-    original_robots,  # robots read by the original's circle rule, else exactly
-    original_walls,  # walls read by the original's line rule, else exactly
-    stale,  # what is in a field is decided at the contact poses, else at the current ones
-    bottom_offset,
-    bottom_gamma,  # the bottom sensor reads the Gamma curve, else a step
-    bottom_radius,
-    bottom_height,
-    active,  # (W,) bool
-    out,  # (W, R, >= 1 + S) float32
-):
-    """Fill ``out`` with every active world's observations: column 0 the bottom sensor, then the fields.
+def sense(settings, arrays):
+    """Fill ``arrays.out`` with every unfinished world's observations: column 0 the bottom sensor, then the
+    fields. ``settings`` is a SenseSettings, ``arrays`` a SenseArrays.
 
     An object counts when it is in a field at the contact poses (its exact distance there below the
     range); its distance is then measured at the current poses, exactly or by the original's rule. When
     both are the same and every object is read exactly, the nearest distance so far bounds the search.
     """
+    c, a = settings, arrays
+    radius, arena, target_depth, triangle, stale = c.radius, c.arena, c.target_depth, c.triangle, c.stale
+    ray_resources, original_robots, original_walls = c.ray_resources, c.original_robots, c.original_walls
+    bottom_offset, bottom_gamma = c.bottom_offset, c.bottom_gamma
+    robots, squares, half_sides, cones, n_sensors = a.robots, a.squares, a.half_sides, a.cones, a.n_sensors
+    contact_robots, contact_squares, done, out = a.contact_robots, a.contact_squares, a.done, a.out
     n_worlds, n_robots = robots.shape[0], robots.shape[1]
     n_res, n_objects = squares.shape[1], robots.shape[1] + squares.shape[1]
     prune = not (ray_resources or original_robots or original_walls or stale)
@@ -548,23 +559,23 @@ def sense(
     bound, nearest, limit = np.empty(n_columns), np.empty(n_columns), np.empty(n_columns)
     hit = np.empty(n_columns, dtype=np.bool_)
     for w in range(n_worlds):
-        if not active[w]:
+        if done[w]:
             continue
         now_r, now_s, old_r, old_s = robots[w], squares[w], contact_robots[w], contact_squares[w]
         n_fields = n_sensors[w]
         for m in range(n_res):
-            cos_res[m], sin_res[m] = math.cos(now_s[m, 2]), math.sin(now_s[m, 2])
+            cos_res[m], sin_res[m] = math.cos(now_s[m, ANGLE]), math.sin(now_s[m, ANGLE])
             if stale:
-                cos_old[m], sin_old[m] = math.cos(old_s[m, 2]), math.sin(old_s[m, 2])
+                cos_old[m], sin_old[m] = math.cos(old_s[m, ANGLE]), math.sin(old_s[m, ANGLE])
         reach = 0.0
         for s in range(n_fields):
-            reach = max(reach, cones[w, s, 9])
+            reach = max(reach, cones[w, s, RANGE])
         for r in range(n_robots):
-            x, y, h = now_r[r, 0], now_r[r, 1], now_r[r, 2]
+            x, y, h = now_r[r, X], now_r[r, Y], now_r[r, ANGLE]
             ch, sh = math.cos(h), math.sin(h)
             if stale:
-                ox, oy = old_r[r, 0], old_r[r, 1]
-                och, osh = math.cos(old_r[r, 2]), math.sin(old_r[r, 2])
+                ox, oy = old_r[r, X], old_r[r, Y]
+                och, osh = math.cos(old_r[r, ANGLE]), math.sin(old_r[r, ANGLE])
             else:  # the same poses
                 ox, oy, och, osh = x, y, ch, sh
             if not bottom_gamma:
@@ -573,18 +584,18 @@ def sense(
                 # The area is in the bottom sensor's field when within its radius at the contact pose; the
                 # reading is taken at the current one.
                 gx, gy = _area_gaps(ox, oy, och, osh, bottom_offset, arena, target_depth)
-                touching = gx * gx + gy * gy <= bottom_radius * bottom_radius
+                touching = gx * gx + gy * gy <= c.bottom_radius * c.bottom_radius
                 gx, gy = _area_gaps(x, y, ch, sh, bottom_offset, arena, target_depth)
-                out[w, r, 0] = gamma_curve((gx if gx > 0.0 else gy) + bottom_height) if touching else 0.0
+                out[w, r, 0] = gamma_curve((gx if gx > 0.0 else gy) + c.bottom_height) if touching else 0.0
             n_near = 0
             for k in range(n_objects):
                 if k < n_robots:
                     if k == r:
                         continue
-                    cx, cy, size = old_r[k, 0], old_r[k, 1], radius
+                    cx, cy, size = old_r[k, X], old_r[k, Y], radius
                 else:
                     m = k - n_robots
-                    cx, cy, size = old_s[m, 0], old_s[m, 1], bounds[m]
+                    cx, cy, size = old_s[m, X], old_s[m, Y], bounds[m]
                 vx, vy = cx - ox, cy - oy
                 if vx * vx + vy * vy >= (reach + radius + size) ** 2:
                     continue
@@ -610,7 +621,7 @@ def sense(
                         old_f[j, s] = f[j]
                 normals[0, s], normals[1, s] = old_f[5, s], -old_f[4, s]
                 normals[2, s], normals[3, s] = -old_f[7, s], old_f[6, s]
-                limit[s] = cones[w, s, 9] * (1.0 + 1e-12)
+                limit[s] = cones[w, s, RANGE] * (1.0 + 1e-12)
                 bound[s], nearest[s] = limit[s], np.inf
             for k in range(4):
                 # The apex is within the radius of the centre: a wall this far beyond a field's reach or
@@ -621,7 +632,7 @@ def sense(
                     continue
                 for s in range(n_fields):
                     if original_walls or stale:
-                        if gap > cones[w, s, 9] * (1.0 + 1e-9) + _SLACK:
+                        if gap > cones[w, s, RANGE] * (1.0 + 1e-9) + _SLACK:
                             continue
                     elif gap - _SLACK >= bound[s]:
                         continue
@@ -660,12 +671,12 @@ def sense(
                         continue
                     nax, nay, ndx, ndy = now_f[0, s], now_f[1, s], now_f[2, s], now_f[3, s]
                     if k < n_robots and original_robots:
-                        d = _circle_original(nax, nay, ndx, ndy, tan_half, now_r[k, 0], now_r[k, 1], radius)
+                        d = _circle_original(nax, nay, ndx, ndy, tan_half, now_r[k, X], now_r[k, Y], radius)
                     elif k >= n_robots and ray_resources:
                         m = k - n_robots
                         d = _rays_square(
                             nax, nay, ndx, ndy, cos_half, now_f[4, s], now_f[5, s], now_f[6, s], now_f[7, s],
-                            rng, now_s[m, 0], now_s[m, 1], cos_res[m], sin_res[m], half_sides[m],
+                            rng, now_s[m, X], now_s[m, Y], cos_res[m], sin_res[m], half_sides[m],
                         )  # fmt: skip
                     elif stale:
                         d = _exact(
@@ -678,7 +689,7 @@ def sense(
                     if prune:
                         bound[s] = d
             for s in range(n_fields):
-                rng, blind, code = cones[w, s, 9], cones[w, s, 10], cones[w, s, 11]
+                rng, blind, code = cones[w, s, RANGE], cones[w, s, BLIND], cones[w, s, RESPONSE]
                 out[w, r, 1 + s] = _response(code, nearest[s], rng, blind) if nearest[s] < np.inf else 0.0
             for s in range(1 + n_fields, out.shape[2]):
                 out[w, r, s] = 0.0

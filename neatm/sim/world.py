@@ -14,18 +14,20 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
-from .config import Drive, Joint, SimConfig, Steering, TaskConfig
+from .config import BottomResponse, Drive, FieldShape, Joint, Sensing, SimConfig, Steering, TaskConfig
 from .drive import QUADRANT, TURN_TO_TARGET, DriveArrays, DriveSettings, drive_step
 from .episode import EpisodeResult
 from .morphology import Morphology
 from .native import NativeWorlds
 from .physics import World, place
-from .pickup import SIDE_ANGLES, anchor, pickups
-from .sensors import CONE_COLUMNS, cone_table, sense, sense_options, sensor_model
+from .pickup import SIDE_ANGLES, PickupArrays, PickupSettings, anchor, pickups
+from .sensors import CONE_COLUMNS, SenseArrays, SenseSettings, cone_table, sense, sensor_model
+from .state import ANGLE, POSE_WIDTH, STATE_WIDTH, Y
 
 #: The target area lies along the wall y = 0: the guidance heuristic steers attached robots this way.
 TARGET_HEADING = -math.pi / 2
@@ -174,11 +176,11 @@ class WorldBatch:
             if m.sensors:
                 self._cones[w, : len(m.sensors)] = cone_table([sensor_model(s, sim) for s in m.sensors])
 
-        self._sense_options = sense_options(sim)
-        self._state = np.zeros((n_worlds, n_robots + n_res, 6))  # x, y, angle, vx, vy, spin
+        self._state = np.zeros((n_worlds, n_robots + n_res, STATE_WIDTH))  # sim.state's columns
         self._physics = NativeWorlds(self.worlds)  # every world's bodies written, stepped and read in bulk
         self._physics.state(np.arange(n_worlds), self._state)
-        self._contacts = self._state[..., :3].copy()  # the poses before the last step (stale_contacts)
+        # the poses before the last step (stale_contacts)
+        self._contacts = self._state[..., :POSE_WIDTH].copy()
         self._obs = np.zeros((n_worlds, n_robots, self.max_inputs), dtype=np.float32)
         self._commands = np.zeros((n_worlds, n_robots, 2))
         self._wheels = np.zeros((n_worlds, n_robots, 2))
@@ -198,7 +200,7 @@ class WorldBatch:
         self._order_draws = np.zeros(
             (n_worlds, _ORDER_BLOCK, n_robots) if sim.drive.shuffled_order else (0, 0, 0)
         )
-        self._pickup = np.full((n_worlds, n_robots, 3), -1, dtype=np.int64)
+        self._picked = np.full((n_worlds, n_robots, 3), -1, dtype=np.int64)
         # Ground friction that switches between static and kinetic limits (the original's joint).
         limits = self.worlds[0].friction_limits
         self._switching = bool(np.any(limits[:, 0] != limits[:, 1])) and not sim.physics.friction_before_solve
@@ -249,8 +251,9 @@ class WorldBatch:
         # The live worlds, in order, in front (the bookkeeping rewrites them), and the steps they took.
         self._live = np.arange(n_worlds)
         self._n_live, self._live_view, self._live_steps = n_worlds, self._live, 0
-        # Each kernel's arguments but the live worlds (and the update-order row): fixed objects (arrays
-        # written in place), gathered once, since a step's Python runs with cold caches.
+        # Each kernel's arguments but the live worlds (and the update-order row), gathered once, since a
+        # step's Python runs with cold caches: a settings record (numbers and flags from the configs) and
+        # an arrays record (arrays written in place), NamedTuples that numba unpacks at compile time.
         kinematic = sim.drive.model is Drive.kinematic
         arena, physics, drive, pickup = sim.arena, sim.physics, sim.drive, sim.pickup
         turns = self._physics.rotations[:, :n_robots]
@@ -308,19 +311,46 @@ class WorldBatch:
             *((self._also_force, physics.kick_keeps_positions) if kick else ()),
         )  # fmt: skip
         self._kept_poses = self._contacts if sim.sensors.stale_contacts else None
-        self._tally_args = (
-            self._resources, self._half_sides, arena.target_depth, task.max_steps, self.attached, self.status,
+        sensors = sim.sensors
+        self._sense = SenseSettings(
+            radius=arena.robot_radius,
+            arena=arena.arena_size,
+            target_depth=arena.target_depth,
+            triangle=sensors.sensor_field is FieldShape.triangle,
+            ray_resources=sensors.resource_sensing is Sensing.original,
+            original_robots=sensors.robot_sensing is Sensing.original,
+            original_walls=sensors.wall_sensing is Sensing.original,
+            stale=sensors.stale_contacts,
+            bottom_offset=sensors.bottom_offset,
+            bottom_gamma=sensors.bottom_response is BottomResponse.gamma,
+            bottom_radius=sensors.bottom_radius,
+            bottom_height=sensors.bottom_height,
+        )
+        # what is in a field is decided at the poses before the last step (stale_contacts), else now
+        contacts = self._contacts if sensors.stale_contacts else self._state
+        self._sense_arrays = SenseArrays(
+            self._robots, self._resources, contacts[:, :n_robots], contacts[:, n_robots:], self._half_sides,
+            self._cones, self._n_sensors, self._done, self._obs,
+        )  # fmt: skip
+        self._tally = TallySettings(target_depth=arena.target_depth, max_steps=task.max_steps)
+        self._tally_arrays = TallyArrays(
+            self._physics.non_finite, self._resources, self._half_sides, self.attached, self.status,
             self.collected_by, self.holders, self.sticky, self._taken, self.steps, self._done, self._active,
             self._available, self._releases, self._live,
         )  # fmt: skip
-        offset = (
-            arena.robot_radius + pickup.pickup_depth / 2 if pickup.pickup_in_front else 0.0
-        )  # the field's
-        self._pickup_args = (
+        self._pickup = PickupSettings(
+            depth=pickup.pickup_depth,
+            width=pickup.pickup_width,
+            # the field's centre: ahead of the robot's rim, or on its centre
+            offset=arena.robot_radius + pickup.pickup_depth / 2 if pickup.pickup_in_front else 0.0,
+            skin=pickup.pickup_skin,
+            alignment=pickup.pickup_alignment,
+            use_sticky=pickup.sticky_side,
+            reach=pickup.anchor_reach,
+        )
+        self._pickup_arrays = PickupArrays(
             self._robots, self._resources, turns, squares, self._half_sides, self._slots, self.attached,
-            self._available, self._active, self.holders, self.sticky, self._taken, arena.robot_radius,
-            pickup.pickup_depth, pickup.pickup_width, offset, pickup.pickup_skin, pickup.pickup_alignment,
-            pickup.sticky_side, pickup.anchor_reach, self._pickup,
+            self._available, self._active, self.holders, self.sticky, self._taken, self._picked,
         )  # fmt: skip
 
     # ----------------------------------------------------------------- views of the state
@@ -347,15 +377,7 @@ class WorldBatch:
     def observe(self) -> np.ndarray:
         """Sensor readings of every robot: float32 (W, R, max_inputs); a finished world's rows are stale."""
         t = time.perf_counter()
-        robots, resources = self.robots, self.resources
-        if self.sim.sensors.stale_contacts:  # what is in a field is decided at the poses before the last step
-            contacts = (self._contacts[:, : self.n_robots], self._contacts[:, self.n_robots :])
-        else:
-            contacts = (robots, resources)
-        sense(
-            robots, resources, *contacts, self._half_sides, self._cones, self._n_sensors,
-            *self._sense_options, ~self._done, self._obs,
-        )  # fmt: skip
+        sense(self._sense, self._sense_arrays)
         self.timings["sensing"] += time.perf_counter() - t
         return self._obs.copy()
 
@@ -388,13 +410,13 @@ class WorldBatch:
         physics = self._physics.advance(live, *self._advance_args)
         failed = self._physics.state(live, self._state, self._kept_poses)
         bad = live[self._physics.non_finite[live]] if failed else ()  # before _tally rewrites the list
-        released, self._n_live = _tally(live, self._physics.non_finite, *self._tally_args)
+        released, self._n_live = _tally(self._tally, self._tally_arrays, live)
         for w in bad:
             self.failures[w] = f"non-finite physics state at control step {int(self.steps[w])}"
         if released:
             for w, r, m in self._releases[:released]:
                 self.worlds[w].release(int(r), int(m))
-        if self.sim.pickup.guidance and pickups(*self._pickup_args):
+        if self.sim.pickup.guidance and pickups(self._pickup, self._pickup_arrays):
             self._join_pickups()
         self.timings["physics"] += physics
         self.timings["control"] += time.perf_counter() - t0 - physics
@@ -426,8 +448,8 @@ class WorldBatch:
         n = self.n_robots
         return Snapshot(
             step=int(self.steps[w]),
-            robots=self._state[w, :n, :3].copy(),
-            resources=self._state[w, n:, :3].copy(),
+            robots=self._state[w, :n, :POSE_WIDTH].copy(),
+            resources=self._state[w, n:, :POSE_WIDTH].copy(),
             sides=self.sides.copy(),
             status=self.status[w].copy(),
             attached=self.attached[w].copy(),
@@ -438,8 +460,8 @@ class WorldBatch:
     def _join_pickups(self) -> None:
         """The joints of the pickups the step's pickup test found."""
         moved = set()
-        for w, r in zip(*np.nonzero(self._pickup[..., 0] >= 0), strict=True):
-            self._join(int(w), int(r), *(int(v) for v in self._pickup[w, r]))
+        for w, r in zip(*np.nonzero(self._picked[..., 0] >= 0), strict=True):
+            self._join(int(w), int(r), *(int(v) for v in self._picked[w, r]))
             moved.add(int(w))
         for w in moved:
             self._reread(w)
@@ -482,31 +504,45 @@ def _take_commands(commands, out):
     return True
 
 
+class TallySettings(NamedTuple):
+    """What ``_tally`` reads of a batch's configs."""
+
+    target_depth: float
+    max_steps: int
+
+
+class TallyArrays(NamedTuple):
+    """The arrays ``_tally`` reads and writes, each a batch's own, written in place."""
+
+    non_finite: np.ndarray  # (W,) bool: the step left a value that is not finite (the world fails)
+    resources: np.ndarray  # (W, M, >=3)
+    half_sides: np.ndarray  # (M,)
+    attached: np.ndarray  # (W, R), in/out
+    status: np.ndarray  # (W, M), in/out
+    collected_by: np.ndarray  # (W, M), in/out
+    holders: np.ndarray  # (W, M), in/out
+    sticky: np.ndarray  # (W, M), in/out
+    taken: np.ndarray  # (W, M, slots), in/out
+    steps: np.ndarray  # (W,), in/out
+    done: np.ndarray  # (W,), in/out
+    active: np.ndarray  # out (W,): still running when the pickup test comes
+    available: np.ndarray  # out (W, M): may be picked up (not collected)
+    releases: np.ndarray  # out (W * R, 3): world, robot, resource of each joint to remove, in order
+    still: np.ndarray  # out (W,): the worlds still running, in order, in front
+
+
 @njit(cache=True)
-def _tally(
-    live,  # (L,) the worlds stepped
-    non_finite,  # (W,) bool: the step left a value that is not finite (the world fails)
-    resources,  # (W, M, >=3)
-    half_sides,  # (M,)
-    target_depth,
-    max_steps,
-    attached,  # (W, R), in/out
-    status,  # (W, M), in/out
-    collected_by,  # (W, M), in/out
-    holders,  # (W, M), in/out
-    sticky,  # (W, M), in/out
-    taken,  # (W, M, slots), in/out
-    steps,  # (W,), in/out
-    done,  # (W,), in/out
-    active,  # out (W,): still running when the pickup test comes
-    available,  # out (W, M): may be picked up (not collected)
-    releases,  # out (W * R, 3): world, robot, resource of each joint to remove, in order
-    still,  # out (W,): the worlds still running, in order, in front
-):
-    """The step's bookkeeping after the physics: steps, failures, collected when wholly inside the
-    target area and uncollected once any part leaves (4.1.1; the wall bounds the area's other sides,
-    only its inner edge can be crossed), the holders of a collected resource released, then done.
-    Returns how many joints to remove and how many worlds still run."""
+def _tally(settings, arrays, live):
+    """The step's bookkeeping after the physics of the worlds ``live``: steps, failures, collected when
+    wholly inside the target area and uncollected once any part leaves (4.1.1; the wall bounds the area's
+    other sides, only its inner edge can be crossed), the holders of a collected resource released, then
+    done. ``settings`` is a TallySettings, ``arrays`` a TallyArrays. Returns how many joints to remove and
+    how many worlds still run."""
+    target_depth, a = settings.target_depth, arrays
+    non_finite, resources, half_sides, attached = a.non_finite, a.resources, a.half_sides, a.attached
+    status, collected_by, holders, sticky, taken = a.status, a.collected_by, a.holders, a.sticky, a.taken
+    steps = a.steps
+    done, active, available, releases, still = a.done, a.active, a.available, a.releases, a.still
     for w in live:
         steps[w] += 1
         if non_finite[w]:
@@ -518,12 +554,12 @@ def _tally(
             continue
         collected = 0
         for m in range(status.shape[1]):
-            y = resources[w, m, 1]
+            y = resources[w, m, Y]
             # |cos| + |sin| >= 1: a centre more than a half side beyond the edge is not inside, whatever
             # the angle (the margin covers the rounding of the exact test), and needs no trigonometry.
             inside = y + half_sides[m] * 0.999999 <= target_depth
             if inside:
-                angle = resources[w, m, 2]
+                angle = resources[w, m, ANGLE]
                 reach = half_sides[m] * (abs(math.cos(angle)) + abs(math.sin(angle)))
                 inside = y + reach <= target_depth
             if status[w, m] == COLLECTED and not inside:
@@ -544,7 +580,7 @@ def _tally(
             available[w, m] = status[w, m] != COLLECTED
             collected += status[w, m] == COLLECTED
         # The pickup test still runs for a world that finishes now (``active``).
-        done[w] = steps[w] >= max_steps or collected == status.shape[1]
+        done[w] = steps[w] >= settings.max_steps or collected == status.shape[1]
     running = 0
     for w in range(done.shape[0]):
         if not done[w]:

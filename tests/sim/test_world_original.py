@@ -26,7 +26,7 @@ from neatm.sim.calibration import (
     pickup_probe,
     wall_squaring,
 )
-from neatm.sim.pickup import BOTTOM, LEFT, TOP, pickups
+from neatm.sim.pickup import BOTTOM, LEFT, TOP, PickupArrays, PickupSettings, pickups
 from neatm.sim.presets import world_config
 from neatm.sim.sensors import jbox2d_sincos
 
@@ -175,11 +175,14 @@ def field_hits(resource, heading=0.0, in_front=False, skin=0.02, holders=0, stic
     offset = 0.2 if in_front else 0.0
     turns = np.stack([np.cos(robots[..., 2]), np.sin(robots[..., 2])], axis=-1)
     squares = np.stack([np.cos(centers[..., 2]), np.sin(centers[..., 2])], axis=-1)
-    pickups(
+    settings = PickupSettings(
+        depth=0.1, width=0.2, offset=offset, skin=skin, alignment=math.pi / 4, use_sticky=True, reach=0.375
+    )
+    arrays = PickupArrays(
         robots, centers, turns, squares, np.array([0.2]), np.array([slots]), np.array([[-1]]),
-        np.array([[True]]), np.array([True]), hold, stick, taken, 0.15, 0.1, 0.2, offset, skin, math.pi / 4,
-        True, 0.375, out,
+        np.array([[True]]), np.array([True]), hold, stick, taken, out,
     )  # fmt: skip
+    pickups(settings, arrays)
     return int(out[0, 0, 0]), int(out[0, 0, 1])
 
 
