@@ -17,7 +17,7 @@ from scipy.stats import gamma
 
 from neatm.sim import Morphology, SensorType, SimConfig
 from neatm.sim.config import BottomResponse, FieldShape, Response, Sensing
-from neatm.sim.sensors import _wall_original
+from neatm.sim.sensors import wall_original
 
 _FAR = 1e3  # "infinite" lines for segment queries, metres
 
@@ -164,7 +164,7 @@ def field_reading(
                 continue
             k = _SIDE_INDEX[info.shape]
             if original_walls:
-                d = _wall_original(
+                d = wall_original(
                     ax, ay, math.cos(axis), math.sin(axis), math.tan(half), k, sim.arena.arena_size
                 )
             else:  # measured now: the nearest point in the field of the outside beyond that side

@@ -52,7 +52,7 @@ def full(n_worlds: int, steps: int, sim: SimConfig, rng: np.random.Generator):
         batch.observe()
         batch.act(rng.uniform(-1, 1, (n_worlds, batch.n_robots, 2)))
         batch.step()
-        motion.append((batch._velocity.copy(), batch._spin.copy()))
+        motion.append(tuple(a.copy() for a in batch.drive_output))
     seconds = time.process_time() - start
     total = sum(batch.timings.values())
     phases = {k: v / total for k, v in batch.timings.items()}  # wall-clock shares of the step
@@ -66,16 +66,11 @@ def bare(n_worlds: int, sim: SimConfig, motion) -> float:
     nothing is driven and the robots stand."""
     batch = make_batch(n_worlds, sim)
     dt, substeps = 1.0 / sim.physics.physics_hz, sim.physics.substeps
-    worlds = np.arange(n_worlds)
-    force = sim.drive.model is Drive.force
     steps = len(motion) if motion else 100
     start = time.process_time()
     for k in range(steps):
         if motion:
-            velocity, spin = motion[k]
-            batch._physics.advance(
-                worlds, velocity, spin, batch._driven_row, force, batch._spin_cap, substeps, dt
-            )
+            batch.advance_physics(*motion[k])
         else:
             for world in batch.worlds:
                 world.step(substeps, dt)

@@ -221,7 +221,7 @@ def _circle_original(ax, ay, dx, dy, tan_half, cx, cy, rad):
 
 
 @njit(cache=True, inline="always")
-def _wall_original(ax, ay, dx, dy, tan_half, k, size):
+def wall_original(ax, ay, dx, dy, tan_half, k, size):
     """The original's line arithmetic for wall k (see sim.sensors.wall_sensing), in the sensor's frame (x
     along the axis, y to the left); the apex is (ax, ay) in the world."""
     p1x, p1y = _WALL_NORMALS[k, 3] * size, _WALL_NORMALS[k, 4] * size
@@ -474,7 +474,7 @@ def _wall_reading(w, s, k, cones, now_f, old_f, triangle, original_walls, stale,
         return np.inf
     nax, nay, ndx, ndy = now_f[0, s], now_f[1, s], now_f[2, s], now_f[3, s]
     if original_walls:
-        return _wall_original(nax, nay, ndx, ndy, tan_half, k, size)
+        return wall_original(nax, nay, ndx, ndy, tan_half, k, size)
     limit = rng * (1.0 + 1e-12)
     ne1x, ne1y, ne2x, ne2y = now_f[4, s], now_f[5, s], now_f[6, s], now_f[7, s]
     d = _wall(nax, nay, ndx, ndy, cos_half, ne1x, ne1y, ne2x, ne2y, rng, far, wide, k, size, limit)

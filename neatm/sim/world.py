@@ -373,6 +373,20 @@ class WorldBatch:
         """The worlds' pymunk spaces in bulk: every body's record after the last step (benchmarks)."""
         return self._physics
 
+    @property
+    def drive_output(self) -> tuple[np.ndarray, np.ndarray]:
+        """What the last step's drive gave the physics: velocity (W, rows, 2) and spin (W, rows), the
+        control bodies' velocities (kinematic drive) or the robots' forces and torques (force drive)
+        (views: do not write)."""
+        return self._velocity, self._spin
+
+    def advance_physics(self, velocity: np.ndarray, spin: np.ndarray) -> float:
+        """The physics part of a step alone, for every world: ``velocity`` and ``spin`` (as ``drive_output``
+        gives them) written into the bodies, the physics steps taken, the bodies read back; no sensing,
+        drive law or bookkeeping (benchmarks/sim.py's bare rate). Returns the seconds of physics steps."""
+        self._velocity[:], self._spin[:] = velocity, spin
+        return self._physics.advance(np.arange(self.n_worlds), *self._advance_args)
+
     # ----------------------------------------------------------------- the control loop
     def observe(self) -> np.ndarray:
         """Sensor readings of every robot: float32 (W, R, max_inputs); a finished world's rows are stale."""
