@@ -203,7 +203,7 @@ class WorldBatch:
         self._picked = np.full((n_worlds, n_robots, 3), -1, dtype=np.int64)
         # Ground friction that switches between static and kinetic limits (the original's joint).
         limits = self.worlds[0].friction_limits
-        self._switching = bool(np.any(limits[:, 0] != limits[:, 1])) and not sim.physics.friction_before_solve
+        switching = bool(np.any(limits[:, 0] != limits[:, 1])) and not sim.physics.friction_before_solve
         self._kinetic = np.zeros((n_worlds, len(limits)), dtype=bool)
         self._changed = np.zeros_like(self._kinetic)
         self._ground_velocity = np.zeros((n_worlds, len(limits), 3))
@@ -218,7 +218,7 @@ class WorldBatch:
         # separation from its face as the last step left it.
         welds = sim.pickup.weld_bounce and sim.pickup.joint is Joint.weld and sim.drive.model is Drive.force
         restitution = max(sim.physics.robot_restitution, sim.physics.resource_restitution)
-        self._bounce_e = restitution if welds else 0.0
+        bounce_e = restitution if welds else 0.0
         self._bounce = np.zeros((n_worlds, n_robots))
         self.status = np.full((n_worlds, n_res), UNCOLLECTED, dtype=np.int8)
         self.collected_by = np.zeros((n_worlds, n_res), dtype=np.int64)
@@ -230,13 +230,13 @@ class WorldBatch:
         self._releases = np.zeros((n_worlds * n_robots, 3), dtype=np.int64)
         self.failures: list[str | None] = [None] * n_worlds
         self.timings = {"physics": 0.0, "sensing": 0.0, "control": 0.0}
-        self._control_dt = 1.0 / sim.physics.control_hz
-        self._physics_dt = 1.0 / sim.physics.physics_hz
-        self._decay = self.worlds[0].space.damping ** self._physics_dt  # damping of one physics step
+        control_dt = 1.0 / sim.physics.control_hz
+        physics_dt = 1.0 / sim.physics.physics_hz
+        decay = self.worlds[0].space.damping ** physics_dt  # damping of one physics step
         # What the native step writes: the drive into the robots' rows (force) or the control bodies'
         # (kinematic; they follow the robots and resources), every body's spin capped (JBox2D's cap).
-        self._driven_row = 0 if sim.drive.model is Drive.force else n_robots + n_res
-        self._spin_cap = (
+        driven_row = 0 if sim.drive.model is Drive.force else n_robots + n_res
+        spin_cap = (
             math.inf
             if sim.physics.max_rotation is None
             else sim.physics.max_rotation * sim.physics.physics_hz
@@ -245,8 +245,8 @@ class WorldBatch:
         # damps, then solves: so the force drive's change goes in as the force that makes it, as JBox2D
         # adds it after its own position update (exact with one physics step per control step, the
         # original's).
-        scale = self._decay / self._physics_dt
-        self._force_scale, self._torque_scale = sim.arena.robot_mass * scale, sim.arena.robot_inertia * scale
+        scale = decay / physics_dt
+        force_scale, torque_scale = sim.arena.robot_mass * scale, sim.arena.robot_inertia * scale
         self._robots, self._resources = self._state[:, :n_robots], self._state[:, n_robots:]
         # The live worlds, in order, in front (the bookkeeping rewrites them), and the steps they took.
         self._live = np.arange(n_worlds)
@@ -266,7 +266,7 @@ class WorldBatch:
             kinematic=kinematic,
             max_speed=arena.max_speed,
             axle=arena.axle_length,
-            period=self._control_dt,
+            period=control_dt,
             mass=arena.robot_mass,
             inertia=arena.robot_inertia,
             full=arena.drive_force / 2,
@@ -276,19 +276,19 @@ class WorldBatch:
             damping=drive.forward_damping,
             cap=drive.forward_damping_cap,
             spin_cut=drive.spin_cut,
-            force_scale=self._force_scale,
-            torque_scale=self._torque_scale,
-            switching=self._switching,
-            decay=self._decay,
+            force_scale=force_scale,
+            torque_scale=torque_scale,
+            switching=switching,
+            decay=decay,
             static_speed=physics.static_speed,
             static_spin=physics.static_spin,
-            bounce_e=self._bounce_e,
+            bounce_e=bounce_e,
             before_solve=physics.friction_before_solve,
-            scale=self._decay / self._physics_dt,
+            scale=scale,
             as_velocity=physics.kick_before_solve,
             split_friction=physics.bounce_before_friction,
             passes=physics.solver_iterations if physics.friction_per_iteration else 0,
-            spin_cap=self._spin_cap,
+            spin_cap=spin_cap,
         )
         self._drive_arrays = DriveArrays(
             self._robots, turns, self._resources, self._commands, self.attached, self._done,
@@ -303,13 +303,18 @@ class WorldBatch:
             friction=self._friction_force,
         )  # fmt: skip
         kick = physics.kick_before_solve
-        self._advance_args = (
-            self._velocity, self._spin, self._driven_row, not kinematic and not kick, self._spin_cap,
-            physics.substeps, self._physics_dt,
-            *((self._changed, self._kinetic) if self._switching else (None, None)),
+        self._advance = dict(
+            driven=driven_row,
+            force=not kinematic and not kick,
+            spin_cap=spin_cap,
+            substeps=physics.substeps,
+            dt=physics_dt,
             # (never switching with kick_before_solve)
-            *((self._also_force, physics.kick_keeps_positions) if kick else ()),
-        )  # fmt: skip
+            changed=self._changed if switching else None,
+            kinetic=self._kinetic if switching else None,
+            also_force=self._also_force if kick else None,
+            keep_positions=kick and physics.kick_keeps_positions,
+        )  # native.advance's keywords
         self._kept_poses = self._contacts if sim.sensors.stale_contacts else None
         sensors = sim.sensors
         self._sense = SenseSettings(
@@ -385,7 +390,7 @@ class WorldBatch:
         gives them) written into the bodies, the physics steps taken, the bodies read back; no sensing,
         drive law or bookkeeping (benchmarks/sim.py's bare rate). Returns the seconds of physics steps."""
         self._velocity[:], self._spin[:] = velocity, spin
-        return self._physics.advance(np.arange(self.n_worlds), *self._advance_args)
+        return self._physics.advance(np.arange(self.n_worlds), self._velocity, self._spin, **self._advance)
 
     # ----------------------------------------------------------------- the control loop
     def observe(self) -> np.ndarray:
@@ -421,7 +426,7 @@ class WorldBatch:
                     self._order_draws[w] = self._order_rngs[w].random((_ORDER_BLOCK, self.n_robots))
         self._live_steps += 1
         drive_step(self._drive, self._drive_arrays, k)
-        physics = self._physics.advance(live, *self._advance_args)
+        physics = self._physics.advance(live, self._velocity, self._spin, **self._advance)
         failed = self._physics.state(live, self._state, self._kept_poses)
         bad = live[self._physics.non_finite[live]] if failed else ()  # before _tally rewrites the list
         released, self._n_live = _tally(self._tally, self._tally_arrays, live)
