@@ -152,8 +152,8 @@ def test_non_finite_physics_ends_that_episode_with_a_recorded_failure(monkeypatc
     original = NativeWorlds.advance
     calls = {"n": 0}
 
-    def advance(self, worlds, *args):
-        physics = original(self, worlds, *args)
+    def advance(self, worlds, *args, **keywords):
+        physics = original(self, worlds, *args, **keywords)
         calls["n"] += 1
         if calls["n"] == 5:  # a few control steps into the generation, as if one world's solver blew up
             self.records[worlds[0], 0] = math.nan

@@ -24,7 +24,11 @@ def python_advance(batch: WorldBatch, capped: list[int]):
     """NativeWorlds.advance made of pymunk attribute writes and Space.step, world by world (``capped``
     counts the spins it caps)."""
 
-    def advance(worlds, drive, spin, driven, force, spin_cap, substeps, dt, changed=None, kinetic=None):
+    def advance(
+        worlds, drive, spin, driven, force, spin_cap, substeps, dt, changed=None, kinetic=None,
+        also_force=None, keep_positions=False,
+    ):  # fmt: skip
+        assert also_force is None and not keep_positions  # (no preset kicks before the solve)
         limits = batch.worlds[0].friction_limits
         for w in worlds:
             world = batch.worlds[w]
