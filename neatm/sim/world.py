@@ -14,18 +14,20 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
-from .config import Drive, Joint, SimConfig, Steering, TaskConfig
+from .config import BottomResponse, Drive, FieldShape, Joint, Sensing, SimConfig, Steering, TaskConfig
 from .drive import QUADRANT, TURN_TO_TARGET, DriveArrays, DriveSettings, drive_step
 from .episode import EpisodeResult
 from .morphology import Morphology
 from .native import NativeWorlds
 from .physics import World, place
-from .pickup import SIDE_ANGLES, anchor, pickups
-from .sensors import CONE_COLUMNS, cone_table, sense, sense_options, sensor_model
+from .pickup import SIDE_ANGLES, PickupArrays, PickupSettings, anchor, pickups
+from .sensors import CONE_COLUMNS, SenseArrays, SenseSettings, cone_table, sense, sensor_model
+from .state import ANGLE, POSE_WIDTH, STATE_WIDTH, Y
 
 #: The target area lies along the wall y = 0: the guidance heuristic steers attached robots this way.
 TARGET_HEADING = -math.pi / 2
@@ -174,11 +176,11 @@ class WorldBatch:
             if m.sensors:
                 self._cones[w, : len(m.sensors)] = cone_table([sensor_model(s, sim) for s in m.sensors])
 
-        self._sense_options = sense_options(sim)
-        self._state = np.zeros((n_worlds, n_robots + n_res, 6))  # x, y, angle, vx, vy, spin
+        self._state = np.zeros((n_worlds, n_robots + n_res, STATE_WIDTH))  # sim.state's columns
         self._physics = NativeWorlds(self.worlds)  # every world's bodies written, stepped and read in bulk
         self._physics.state(np.arange(n_worlds), self._state)
-        self._contacts = self._state[..., :3].copy()  # the poses before the last step (stale_contacts)
+        # the poses before the last step (stale_contacts)
+        self._contacts = self._state[..., :POSE_WIDTH].copy()
         self._obs = np.zeros((n_worlds, n_robots, self.max_inputs), dtype=np.float32)
         self._commands = np.zeros((n_worlds, n_robots, 2))
         self._wheels = np.zeros((n_worlds, n_robots, 2))
@@ -200,10 +202,10 @@ class WorldBatch:
         self._order_draws = np.zeros(
             (n_worlds, _ORDER_BLOCK, n_robots) if sim.drive.shuffled_order else (0, 0, 0)
         )
-        self._pickup = np.full((n_worlds, n_robots, 3), -1, dtype=np.int64)
+        self._picked = np.full((n_worlds, n_robots, 3), -1, dtype=np.int64)
         # Ground friction that switches between static and kinetic limits (the original's joint).
         limits = self.worlds[0].friction_limits
-        self._switching = bool(np.any(limits[:, 0] != limits[:, 1])) and not sim.physics.friction_before_solve
+        switching = bool(np.any(limits[:, 0] != limits[:, 1])) and not sim.physics.friction_before_solve
         self._kinetic = np.zeros((n_worlds, len(limits)), dtype=bool)
         self._changed = np.zeros_like(self._kinetic)
         self._ground_velocity = np.zeros((n_worlds, len(limits), 3))
@@ -218,7 +220,7 @@ class WorldBatch:
         # separation from its face as the last step left it.
         welds = sim.pickup.weld_bounce and sim.pickup.joint is Joint.weld and sim.drive.model is Drive.force
         restitution = max(sim.physics.robot_restitution, sim.physics.resource_restitution)
-        self._bounce_e = restitution if welds else 0.0
+        bounce_e = restitution if welds else 0.0
         self._bounce = np.zeros((n_worlds, n_robots))
         self.status = np.full((n_worlds, n_res), UNCOLLECTED, dtype=np.int8)
         self.collected_by = np.zeros((n_worlds, n_res), dtype=np.int64)
@@ -230,13 +232,13 @@ class WorldBatch:
         self._releases = np.zeros((n_worlds * n_robots, 3), dtype=np.int64)
         self.failures: list[str | None] = [None] * n_worlds
         self.timings = {"physics": 0.0, "sensing": 0.0, "control": 0.0}
-        self._control_dt = 1.0 / sim.physics.control_hz
-        self._physics_dt = 1.0 / sim.physics.physics_hz
-        self._decay = self.worlds[0].space.damping ** self._physics_dt  # damping of one physics step
+        control_dt = 1.0 / sim.physics.control_hz
+        physics_dt = 1.0 / sim.physics.physics_hz
+        decay = self.worlds[0].space.damping ** physics_dt  # damping of one physics step
         # What the native step writes: the drive into the robots' rows (force) or the control bodies'
         # (kinematic; they follow the robots and resources), every body's spin capped (JBox2D's cap).
-        self._driven_row = 0 if sim.drive.model is Drive.force else n_robots + n_res
-        self._spin_cap = (
+        driven_row = 0 if sim.drive.model is Drive.force else n_robots + n_res
+        spin_cap = (
             math.inf
             if sim.physics.max_rotation is None
             else sim.physics.max_rotation * sim.physics.physics_hz
@@ -245,14 +247,15 @@ class WorldBatch:
         # damps, then solves: so the force drive's change goes in as the force that makes it, as JBox2D
         # adds it after its own position update (exact with one physics step per control step, the
         # original's).
-        scale = self._decay / self._physics_dt
-        self._force_scale, self._torque_scale = sim.arena.robot_mass * scale, sim.arena.robot_inertia * scale
+        scale = decay / physics_dt
+        force_scale, torque_scale = sim.arena.robot_mass * scale, sim.arena.robot_inertia * scale
         self._robots, self._resources = self._state[:, :n_robots], self._state[:, n_robots:]
         # The live worlds, in order, in front (the bookkeeping rewrites them), and the steps they took.
         self._live = np.arange(n_worlds)
         self._n_live, self._live_view, self._live_steps = n_worlds, self._live, 0
-        # Each kernel's arguments but the live worlds (and the update-order row): fixed objects (arrays
-        # written in place), gathered once, since a step's Python runs with cold caches.
+        # Each kernel's arguments but the live worlds (and the update-order row), gathered once, since a
+        # step's Python runs with cold caches: a settings record (numbers and flags from the configs) and
+        # an arrays record (arrays written in place), NamedTuples that numba unpacks at compile time.
         kinematic = sim.drive.model is Drive.kinematic
         arena, physics, drive, pickup = sim.arena, sim.physics, sim.drive, sim.pickup
         turns = self._physics.rotations[:, :n_robots]
@@ -265,7 +268,7 @@ class WorldBatch:
             kinematic=kinematic,
             max_speed=arena.max_speed,
             axle=arena.axle_length,
-            period=self._control_dt,
+            period=control_dt,
             mass=arena.robot_mass,
             inertia=arena.robot_inertia,
             full=arena.drive_force / 2,
@@ -275,20 +278,20 @@ class WorldBatch:
             damping=drive.forward_damping,
             cap=drive.forward_damping_cap,
             spin_cut=drive.spin_cut,
-            force_scale=self._force_scale,
-            torque_scale=self._torque_scale,
-            switching=self._switching,
-            decay=self._decay,
+            force_scale=force_scale,
+            torque_scale=torque_scale,
+            switching=switching,
+            decay=decay,
             static_speed=physics.static_speed,
             static_spin=physics.static_spin,
-            bounce_e=self._bounce_e,
+            bounce_e=bounce_e,
             before_solve=physics.friction_before_solve,
-            scale=self._decay / self._physics_dt,
+            scale=scale,
             as_velocity=physics.kick_before_solve,
             split_friction=physics.bounce_before_friction,
             passes=physics.solver_iterations if physics.friction_per_iteration else 0,
             between=physics.friction_between_contacts,
-            spin_cap=self._spin_cap,
+            spin_cap=spin_cap,
         )
         self._drive_arrays = DriveArrays(
             self._robots, turns, self._resources, self._commands, self.attached, self._done,
@@ -304,30 +307,61 @@ class WorldBatch:
             joint_limits=self._joint_limits,
         )  # fmt: skip
         kick = physics.kick_before_solve
-        self._advance_args = (
-            self._velocity, self._spin, self._driven_row, not kinematic and not kick, self._spin_cap,
-            physics.substeps, self._physics_dt,
-            *((self._changed, self._kinetic) if self._switching else (None, None)),
+        self._advance = dict(
+            driven=driven_row,
+            force=not kinematic and not kick,
+            spin_cap=spin_cap,
+            substeps=physics.substeps,
+            dt=physics_dt,
             # (never switching with kick_before_solve)
-            *((self._also_force, physics.kick_keeps_positions) if kick else ()),
-        )  # fmt: skip
-        # sim.physics.friction_between_contacts: the ground joints' limits the drive kernel sets
-        between = physics.friction_between_contacts
-        self._advance_kwargs = {"joint_limits": self._joint_limits} if between else {}
+            changed=self._changed if switching else None,
+            kinetic=self._kinetic if switching else None,
+            also_force=self._also_force if kick else None,
+            keep_positions=kick and physics.kick_keeps_positions,
+            # sim.physics.friction_between_contacts: the ground joints' limits the drive kernel sets
+            joint_limits=self._joint_limits if physics.friction_between_contacts else None,
+        )  # native.advance's keywords
         self._kept_poses = self._contacts if sim.sensors.stale_contacts else None
-        self._tally_args = (
-            self._resources, self._half_sides, arena.target_depth, task.max_steps, self.attached, self.status,
+        sensors = sim.sensors
+        self._sense = SenseSettings(
+            radius=arena.robot_radius,
+            arena=arena.arena_size,
+            target_depth=arena.target_depth,
+            triangle=sensors.sensor_field is FieldShape.triangle,
+            ray_resources=sensors.resource_sensing is Sensing.original,
+            original_robots=sensors.robot_sensing is Sensing.original,
+            original_walls=sensors.wall_sensing is Sensing.original,
+            stale=sensors.stale_contacts,
+            bottom_offset=sensors.bottom_offset,
+            bottom_gamma=sensors.bottom_response is BottomResponse.gamma,
+            bottom_radius=sensors.bottom_radius,
+            bottom_height=sensors.bottom_height,
+        )
+        # what is in a field is decided at the poses before the last step (stale_contacts), else now
+        contacts = self._contacts if sensors.stale_contacts else self._state
+        self._sense_arrays = SenseArrays(
+            self._robots, self._resources, contacts[:, :n_robots], contacts[:, n_robots:], self._half_sides,
+            self._cones, self._n_sensors, self._done, self._obs,
+        )  # fmt: skip
+        self._tally = TallySettings(target_depth=arena.target_depth, max_steps=task.max_steps)
+        self._tally_arrays = TallyArrays(
+            self._physics.non_finite, self._resources, self._half_sides, self.attached, self.status,
             self.collected_by, self.holders, self.sticky, self._taken, self.steps, self._done, self._active,
             self._available, self._releases, self._live,
         )  # fmt: skip
-        offset = (
-            arena.robot_radius + pickup.pickup_depth / 2 if pickup.pickup_in_front else 0.0
-        )  # the field's
-        self._pickup_args = (
+        self._pickup = PickupSettings(
+            depth=pickup.pickup_depth,
+            width=pickup.pickup_width,
+            # the field's centre: ahead of the robot's rim, or on its centre
+            offset=arena.robot_radius + pickup.pickup_depth / 2 if pickup.pickup_in_front else 0.0,
+            skin=pickup.pickup_skin,
+            alignment=pickup.pickup_alignment,
+            use_sticky=pickup.sticky_side,
+            reach=pickup.anchor_reach,
+        )
+        self._pickup_arrays = PickupArrays(
             self._robots, self._resources, turns, squares, self._half_sides, self._slots, self.attached,
-            self._available, self._active, self.holders, self.sticky, self._taken, arena.robot_radius,
-            pickup.pickup_depth, pickup.pickup_width, offset, pickup.pickup_skin, pickup.pickup_alignment,
-            pickup.sticky_side, pickup.anchor_reach, self._pickup,
+            self._available, self._active, self.holders, self.sticky, self._taken, self._picked,
         )  # fmt: skip
 
     # ----------------------------------------------------------------- views of the state
@@ -350,19 +384,25 @@ class WorldBatch:
         """The worlds' pymunk spaces in bulk: every body's record after the last step (benchmarks)."""
         return self._physics
 
+    @property
+    def drive_output(self) -> tuple[np.ndarray, np.ndarray]:
+        """What the last step's drive gave the physics: velocity (W, rows, 2) and spin (W, rows), the
+        control bodies' velocities (kinematic drive) or the robots' forces and torques (force drive)
+        (views: do not write)."""
+        return self._velocity, self._spin
+
+    def advance_physics(self, velocity: np.ndarray, spin: np.ndarray) -> float:
+        """The physics part of a step alone, for every world: ``velocity`` and ``spin`` (as ``drive_output``
+        gives them) written into the bodies, the physics steps taken, the bodies read back; no sensing,
+        drive law or bookkeeping (benchmarks/sim.py's bare rate). Returns the seconds of physics steps."""
+        self._velocity[:], self._spin[:] = velocity, spin
+        return self._physics.advance(np.arange(self.n_worlds), self._velocity, self._spin, **self._advance)
+
     # ----------------------------------------------------------------- the control loop
     def observe(self) -> np.ndarray:
         """Sensor readings of every robot: float32 (W, R, max_inputs); a finished world's rows are stale."""
         t = time.perf_counter()
-        robots, resources = self.robots, self.resources
-        if self.sim.sensors.stale_contacts:  # what is in a field is decided at the poses before the last step
-            contacts = (self._contacts[:, : self.n_robots], self._contacts[:, self.n_robots :])
-        else:
-            contacts = (robots, resources)
-        sense(
-            robots, resources, *contacts, self._half_sides, self._cones, self._n_sensors,
-            *self._sense_options, ~self._done, self._obs,
-        )  # fmt: skip
+        sense(self._sense, self._sense_arrays)
         self.timings["sensing"] += time.perf_counter() - t
         return self._obs.copy()
 
@@ -392,16 +432,16 @@ class WorldBatch:
                     self._order_draws[w] = self._order_rngs[w].random((_ORDER_BLOCK, self.n_robots))
         self._live_steps += 1
         drive_step(self._drive, self._drive_arrays, k)
-        physics = self._physics.advance(live, *self._advance_args, **self._advance_kwargs)
+        physics = self._physics.advance(live, self._velocity, self._spin, **self._advance)
         failed = self._physics.state(live, self._state, self._kept_poses)
         bad = live[self._physics.non_finite[live]] if failed else ()  # before _tally rewrites the list
-        released, self._n_live = _tally(live, self._physics.non_finite, *self._tally_args)
+        released, self._n_live = _tally(self._tally, self._tally_arrays, live)
         for w in bad:
             self.failures[w] = f"non-finite physics state at control step {int(self.steps[w])}"
         if released:
             for w, r, m in self._releases[:released]:
                 self.worlds[w].release(int(r), int(m))
-        if self.sim.pickup.guidance and pickups(*self._pickup_args):
+        if self.sim.pickup.guidance and pickups(self._pickup, self._pickup_arrays):
             self._join_pickups()
         self.timings["physics"] += physics
         self.timings["control"] += time.perf_counter() - t0 - physics
@@ -433,8 +473,8 @@ class WorldBatch:
         n = self.n_robots
         return Snapshot(
             step=int(self.steps[w]),
-            robots=self._state[w, :n, :3].copy(),
-            resources=self._state[w, n:, :3].copy(),
+            robots=self._state[w, :n, :POSE_WIDTH].copy(),
+            resources=self._state[w, n:, :POSE_WIDTH].copy(),
             sides=self.sides.copy(),
             status=self.status[w].copy(),
             attached=self.attached[w].copy(),
@@ -445,8 +485,8 @@ class WorldBatch:
     def _join_pickups(self) -> None:
         """The joints of the pickups the step's pickup test found."""
         moved = set()
-        for w, r in zip(*np.nonzero(self._pickup[..., 0] >= 0), strict=True):
-            self._join(int(w), int(r), *(int(v) for v in self._pickup[w, r]))
+        for w, r in zip(*np.nonzero(self._picked[..., 0] >= 0), strict=True):
+            self._join(int(w), int(r), *(int(v) for v in self._picked[w, r]))
             moved.add(int(w))
         for w in moved:
             self._reread(w)
@@ -489,31 +529,45 @@ def _take_commands(commands, out):
     return True
 
 
+class TallySettings(NamedTuple):
+    """What ``_tally`` reads of a batch's configs."""
+
+    target_depth: float
+    max_steps: int
+
+
+class TallyArrays(NamedTuple):
+    """The arrays ``_tally`` reads and writes, each a batch's own, written in place."""
+
+    non_finite: np.ndarray  # (W,) bool: the step left a value that is not finite (the world fails)
+    resources: np.ndarray  # (W, M, >=3)
+    half_sides: np.ndarray  # (M,)
+    attached: np.ndarray  # (W, R), in/out
+    status: np.ndarray  # (W, M), in/out
+    collected_by: np.ndarray  # (W, M), in/out
+    holders: np.ndarray  # (W, M), in/out
+    sticky: np.ndarray  # (W, M), in/out
+    taken: np.ndarray  # (W, M, slots), in/out
+    steps: np.ndarray  # (W,), in/out
+    done: np.ndarray  # (W,), in/out
+    active: np.ndarray  # out (W,): still running when the pickup test comes
+    available: np.ndarray  # out (W, M): may be picked up (not collected)
+    releases: np.ndarray  # out (W * R, 3): world, robot, resource of each joint to remove, in order
+    still: np.ndarray  # out (W,): the worlds still running, in order, in front
+
+
 @njit(cache=True)
-def _tally(
-    live,  # (L,) the worlds stepped
-    non_finite,  # (W,) bool: the step left a value that is not finite (the world fails)
-    resources,  # (W, M, >=3)
-    half_sides,  # (M,)
-    target_depth,
-    max_steps,
-    attached,  # (W, R), in/out
-    status,  # (W, M), in/out
-    collected_by,  # (W, M), in/out
-    holders,  # (W, M), in/out
-    sticky,  # (W, M), in/out
-    taken,  # (W, M, slots), in/out
-    steps,  # (W,), in/out
-    done,  # (W,), in/out
-    active,  # out (W,): still running when the pickup test comes
-    available,  # out (W, M): may be picked up (not collected)
-    releases,  # out (W * R, 3): world, robot, resource of each joint to remove, in order
-    still,  # out (W,): the worlds still running, in order, in front
-):
-    """The step's bookkeeping after the physics: steps, failures, collected when wholly inside the
-    target area and uncollected once any part leaves (4.1.1; the wall bounds the area's other sides,
-    only its inner edge can be crossed), the holders of a collected resource released, then done.
-    Returns how many joints to remove and how many worlds still run."""
+def _tally(settings, arrays, live):
+    """The step's bookkeeping after the physics of the worlds ``live``: steps, failures, collected when
+    wholly inside the target area and uncollected once any part leaves (4.1.1; the wall bounds the area's
+    other sides, only its inner edge can be crossed), the holders of a collected resource released, then
+    done. ``settings`` is a TallySettings, ``arrays`` a TallyArrays. Returns how many joints to remove and
+    how many worlds still run."""
+    target_depth, a = settings.target_depth, arrays
+    non_finite, resources, half_sides, attached = a.non_finite, a.resources, a.half_sides, a.attached
+    status, collected_by, holders, sticky, taken = a.status, a.collected_by, a.holders, a.sticky, a.taken
+    steps = a.steps
+    done, active, available, releases, still = a.done, a.active, a.available, a.releases, a.still
     for w in live:
         steps[w] += 1
         if non_finite[w]:
@@ -525,12 +579,12 @@ def _tally(
             continue
         collected = 0
         for m in range(status.shape[1]):
-            y = resources[w, m, 1]
+            y = resources[w, m, Y]
             # |cos| + |sin| >= 1: a centre more than a half side beyond the edge is not inside, whatever
             # the angle (the margin covers the rounding of the exact test), and needs no trigonometry.
             inside = y + half_sides[m] * 0.999999 <= target_depth
             if inside:
-                angle = resources[w, m, 2]
+                angle = resources[w, m, ANGLE]
                 reach = half_sides[m] * (abs(math.cos(angle)) + abs(math.sin(angle)))
                 inside = y + reach <= target_depth
             if status[w, m] == COLLECTED and not inside:
@@ -551,7 +605,7 @@ def _tally(
             available[w, m] = status[w, m] != COLLECTED
             collected += status[w, m] == COLLECTED
         # The pickup test still runs for a world that finishes now (``active``).
-        done[w] = steps[w] >= max_steps or collected == status.shape[1]
+        done[w] = steps[w] >= settings.max_steps or collected == status.shape[1]
     running = 0
     for w in range(done.shape[0]):
         if not done[w]:
