@@ -26,9 +26,10 @@ def python_advance(batch: WorldBatch, capped: list[int]):
 
     def advance(
         worlds, drive, spin, driven, force, spin_cap, substeps, dt, changed=None, kinetic=None,
-        also_force=None, keep_positions=False,
+        also_force=None, keep_positions=False, joint_limits=None,
     ):  # fmt: skip
-        assert also_force is None and not keep_positions  # (no preset kicks before the solve)
+        # (no preset kicks before the solve or moves friction between the contacts)
+        assert also_force is None and not keep_positions and joint_limits is None
         limits = batch.worlds[0].friction_limits
         for w in worlds:
             world = batch.worlds[w]
