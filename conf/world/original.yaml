@@ -75,6 +75,7 @@ sim:
     robot_sensing: original
     wall_sensing: original
     stale_contacts: true
+    jbox2d_rotation: true  # walls read in float32 through JBox2D's sine table (measured: UltrasonicWalls)
     bottom_offset: 0.1425
     bottom_response: gamma
     bottom_radius: 0.05

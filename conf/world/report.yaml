@@ -47,6 +47,7 @@ sim:
     robot_sensing: exact
     wall_sensing: exact
     stale_contacts: false
+    jbox2d_rotation: false  # float64 (only the original's wall rule uses it)
     bottom_offset: 0.1425
     bottom_response: gamma
     bottom_radius: 0.05

@@ -391,6 +391,15 @@ class SensorsConfig:
     #: field before the turn. Not in the facts sheet (JBox2D's World.step: contacts are updated before the
     #: solver moves the bodies); a world's first observation uses the current poses.
     stale_contacts: bool = False
+    #: How the original's wall rule (``wall_sensing`` = ``original``; no effect otherwise) does its sums.
+    #: False (the report's reading, the report preset): in float64 from the robot's float64 pose. True (the
+    #: original as it ran): as AgentSensor does them in JBox2D's objects, in float32, with every rotation
+    #: (the body's, the sensor's on the body, the wall's) rounded through JBox2D's sine table (the fork's
+    #: SINCOS_LUT_ENABLED: no interpolation, 1.1e-4 rad steps; ``sim.sensors.jbox2d_sincos``). A field whose
+    #: axis runs within 1e-3 rad of a wall reads differently: a heading within 5.5e-5 rad of an axis is
+    #: taken as on it, a negative angle's rotation lands 2.5e-5 rad off its positive twin, and the line
+    #: arithmetic amplifies that near parallel (benchmarks/original/README.md, "Rotations").
+    jbox2d_rotation: bool = False
     #: Bottom sensor: how far ahead of the robot's centre it looks at the floor, m. Today 0 (the centre); the
     #: original (both presets) 0.95 r = 0.1425 m. Facts sheet (c), "Bottom sensor".
     bottom_offset: float = ranged(0.0, **NON_NEGATIVE)

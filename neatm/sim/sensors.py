@@ -36,6 +36,9 @@ _WALL_EPS = 1e-6
 #: Metres added to a cheap test that stands in front of an exact one, so that it never rejects what the
 #: exact test would accept: far above the rounding of coordinates below 1e3 m.
 _SLACK = 1e-9
+#: With sim.sensors.jbox2d_rotation, how near a wall must come to a (triangle) field to be in it, m: JBox2D's
+#: sensor contact begins within the two shapes' skins, 0.01 m each (Settings.polygonRadius).
+JBOX2D_SKIN = 0.02
 _RESPONSE_CODE = {Response.linear: 0.0, Response.span: 1.0, Response.gamma: 2.0}
 
 
@@ -46,12 +49,38 @@ _LUT_STEP = np.float32(1.1e-4)
 _LUT = np.sin((np.arange(57120, dtype=np.float32) * _LUT_STEP).astype(np.float64)).astype(np.float32)
 
 
+_TWO_PI32, _HALF_PI32 = np.float32(6.2831855), np.float32(1.5707964)
+
+
+@njit(cache=True, inline="always")
+def _f(value):
+    """A float32 value: applied after every single operation of the original's float arithmetic (an
+    operation done in float64 and rounded once gives the float32 result exactly)."""
+    return np.float32(value)
+
+
+@njit(cache=True, inline="always")
+def _lut_sin(x):
+    """jbox2d_sincos's table lookup for one float32 angle, the entry computed on the fly."""
+    x = _f(np.fmod(x, _TWO_PI32))
+    if x < 0.0:
+        x = _f(x + _TWO_PI32)
+    i = int(math.floor(_f(_f(x / _LUT_STEP) + np.float32(0.5)))) % 57120
+    return _f(math.sin(np.float64(_f(np.float32(i) * _LUT_STEP))))  # float64's sin, not numba's sinf
+
+
+@njit(cache=True, inline="always")
+def _lut_rot(angle):
+    """(cos, sin) of a float32 angle as JBox2D's Rot.set computes them (see jbox2d_sincos)."""
+    return _lut_sin(_f(_HALF_PI32 - angle)), _lut_sin(angle)
+
+
 def jbox2d_sincos(angle) -> tuple[np.ndarray, np.ndarray]:
     """(cos, sin) of ``angle`` (float32) as the original's JBox2D computes every rotation (Rot.set, so
     each body's transform): MathUtils.sin rounds the angle, taken modulo the float 2 pi and made
     non-negative, to the nearest table entry (no interpolation; the table's 57120 steps overrun 2 pi, so
-    a negative angle lands about 2.5e-5 rad off its positive twin), and cos(x) is sin(pi/2 - x). A
-    building block for the ultrasonic-along-walls figures (issue 19); no sensor uses it yet."""
+    a negative angle lands about 2.5e-5 rad off its positive twin), and cos(x) is sin(pi/2 - x). The
+    kernels' own lookup (``sim.sensors.jbox2d_rotation``) is _lut_rot, tested against this."""
 
     def lut_sin(x):
         x = np.fmod(x, np.float32(6.2831855))
@@ -259,6 +288,115 @@ def _wall_original(ax, ay, dx, dy, tan_half, k, size):
 
 
 @njit(cache=True, inline="always")
+def _hypot32(x, y):
+    """(float) Math.hypot of two floats: in float64 (numba's float32 hypot is hypotf)."""
+    return _f(math.hypot(np.float64(x), np.float64(y)))
+
+
+@njit(cache=True, inline="always")
+def _wall_jbox2d(x, y, h, cos_b, sin_b, rel_c, rel_s, g, radius, k, size):
+    """_wall_original's line arithmetic as the original runs it (sim.sensors.jbox2d_rotation): in float32
+    throughout, from the robot's pose held in float32 and every rotation through JBox2D's table (the
+    body's, the sensor's on the body, the wall's), the sensor's transform composed with the body's and the
+    wall's ends brought into the sensor's frame as JBox2D's Transform does, the walls being edges about
+    their sides' midpoints. ``cos_b``, ``sin_b``: the bearing's (float64 of the float32 bearing);
+    ``rel_c``, ``rel_s``: the table's rotation of bearing + orientation; ``g``: tan(fov / 2) in float32."""
+    x, y, h, r = _f(x), _f(y), _f(h), _f(radius)
+    qc, qs = _lut_rot(h)
+    px, py = _f(cos_b * r), _f(sin_b * r)  # the apex on the body
+    sc, ss = _f(_f(qc * rel_c) - _f(qs * rel_s)), _f(_f(qs * rel_c) + _f(qc * rel_s))
+    ax, ay = _f(_f(_f(qc * px) - _f(qs * py)) + x), _f(_f(_f(qs * px) + _f(qc * py)) + y)
+    wc, ws = _lut_rot(np.float32(0.0))
+    half = _f(0.5 * size)
+    wx = _f(0.5 * size * (_WALL_NORMALS[k, 3] + _WALL_NORMALS[k, 5]))  # the side's midpoint
+    wy = _f(0.5 * size * (_WALL_NORMALS[k, 4] + _WALL_NORMALS[k, 6]))
+    # the wall's transform in the sensor's frame
+    oc, os_ = _f(_f(sc * wc) + _f(ss * ws)), _f(_f(sc * ws) - _f(ss * wc))
+    ux, uy = _f(wx - ax), _f(wy - ay)
+    ox, oy = _f(_f(sc * ux) + _f(ss * uy)), _f(_f(-ss * ux) + _f(sc * uy))
+    # the edge's ends about its midpoint: along x for the south / north walls, y for west / east
+    if k < 2:
+        ex, ey = np.float32(0.0), half
+    else:
+        ex, ey = half, np.float32(0.0)
+    x1, y1 = _f(_f(_f(oc * -ex) - _f(os_ * -ey)) + ox), _f(_f(_f(os_ * -ex) + _f(oc * -ey)) + oy)
+    x2, y2 = _f(_f(_f(oc * ex) - _f(os_ * ey)) + ox), _f(_f(_f(os_ * ex) + _f(oc * ey)) + oy)
+    ddy, ddx = _f(y2 - y1), _f(x2 - x1)
+    if abs(ddy) < _WALL_EPS:  # along the axis
+        if x2 < x1:
+            x1, y1 = x2, y2
+        return _hypot32(max(_f(y1 / g), x1), y1)
+    if y2 < y1:
+        x1, y1, x2, y2 = x2, y2, x1, y1
+    if abs(ddx) < _WALL_EPS:  # square to it
+        lo, hi = max(_f(x1 * -g), y1), min(_f(x2 * g), y2)
+        if lo > 0.0:
+            return _hypot32(x1, lo)
+        if hi < 0.0:
+            return _hypot32(x2, hi)
+        return x1
+    m = _f(ddy / ddx)
+    c = _f(y1 - _f(m * x1))
+    # the wall's points at lateral -g and +g (its ends where nearer), then the "perpendicular foot" from
+    # the sensor's world position (as _wall_original)
+    lx = _f(_f(-g - c) / m)
+    ly = _f(_f(m * lx) + c)
+    rx = _f(_f(g - c) / m)
+    ry = _f(_f(m * rx) + c)
+    if y1 > ly:
+        lx, ly = x1, y1
+    if y2 < ry:
+        rx, ry = x2, y2
+    perpendicular = _f(np.float32(-1.0) / m)
+    c_ = _f(ay + _f(_f(np.float32(1.0) / m) * ax))
+    numerator, denominator = _f(m - perpendicular), _f(c_ - c)
+    foot = _f(numerator / denominator) if denominator != 0.0 else math.copysign(np.inf, numerator)
+    if foot > rx:
+        return _hypot32(rx, ry)
+    if foot < lx:
+        return _hypot32(lx, ly)
+    return _hypot32(foot, _f(_f(m * foot) + c))
+
+
+@njit(cache=True, inline="always")
+def _point_segment(px, py, ax, ay, bx, by):
+    """Distance from point p to segment ab."""
+    ex, ey = bx - ax, by - ay
+    t = min(max(((px - ax) * ex + (py - ay) * ey) / max(ex * ex + ey * ey, _EPS), 0.0), 1.0)
+    return math.hypot(px - ax - t * ex, py - ay - t * ey)
+
+
+@njit(cache=True, inline="always")
+def _triangle_gap(ax, ay, e1x, e1y, e2x, e2y, rng, k, size):
+    """Distance between wall k's segment and the triangle with apex a and far corners a + rng e1, a + rng
+    e2, given that they do not meet: the least of each corner's distance to the segment and each of the
+    segment's ends' distances to the triangle's sides."""
+    p1x, p1y = _WALL_NORMALS[k, 3] * size, _WALL_NORMALS[k, 4] * size
+    p2x, p2y = _WALL_NORMALS[k, 5] * size, _WALL_NORMALS[k, 6] * size
+    bx, by, cx, cy = ax + rng * e1x, ay + rng * e1y, ax + rng * e2x, ay + rng * e2y
+    gap = min(
+        _point_segment(ax, ay, p1x, p1y, p2x, p2y), _point_segment(bx, by, p1x, p1y, p2x, p2y),
+        _point_segment(cx, cy, p1x, p1y, p2x, p2y),
+    )  # fmt: skip
+    for px, py in ((p1x, p1y), (p2x, p2y)):
+        gap = min(
+            gap, _point_segment(px, py, ax, ay, bx, by), _point_segment(px, py, bx, by, cx, cy),
+            _point_segment(px, py, cx, cy, ax, ay),
+        )  # fmt: skip
+    return gap
+
+
+@njit(cache=True, inline="always")
+def _span32(d, rng, blind):
+    """The span response as the original's UltrasonicSensor computes it: in float32, then 1.0 minus it
+    in double."""
+    d, blind = _f(d), _f(blind)
+    if d <= blind:
+        return 1.0
+    return 1.0 - np.float64(_f(_f(d - blind) / _f(_f(rng) - blind)))
+
+
+@njit(cache=True, inline="always")
 def _wall(ax, ay, dx, dy, cos_half, e1x, e1y, e2x, e2y, rng, far, wide, k, size, best):
     """Nearest point in the field of the arena's outside beyond wall k, a half-plane {p : n . p >= c}."""
     nx, ny, c = _WALL_NORMALS[k, 0], _WALL_NORMALS[k, 1], _WALL_NORMALS[k, 2] * size
@@ -376,8 +514,10 @@ def field_outline(bearing, orientation, reach, fov, sim: SimConfig) -> list[tupl
 
 
 #: Columns of a cone table row: rim direction, axis, the two edge rays (unit vectors in the robot's frame),
-#: cos(half field of view), range, blind distance, response code, tan(half field of view).
-CONE_COLUMNS = 13
+#: cos(half field of view), range, blind distance, response code, tan(half field of view); then, for
+#: sim.sensors.jbox2d_rotation, the original's own: cos and sin of the float32 bearing, JBox2D's table
+#: rotation of bearing + orientation (float32), tan(half field of view) in float32.
+CONE_COLUMNS = 18
 
 
 def cone_table(sensors) -> np.ndarray:
@@ -393,8 +533,18 @@ def cone_table(sensors) -> np.ndarray:
             math.cos(bearing), math.sin(bearing), math.cos(axis), math.sin(axis),
             math.cos(axis + half), math.sin(axis + half), math.cos(axis - half), math.sin(axis - half),
             math.cos(half), reach, blind, _RESPONSE_CODE[response], math.tan(half),
+            *_jbox2d_columns(bearing, orientation, fov),
         )  # fmt: skip
     return table
+
+
+def _jbox2d_columns(bearing, orientation, fov) -> tuple[float, ...]:
+    """The original's sensor on its body in float32 (AgentSensor.createTransform): the bearing's cosine
+    and sine, the table's rotation of bearing + orientation, and its fovGradient."""
+    b, o, f = np.float32(bearing), np.float32(orientation), np.float32(fov)
+    c, s = jbox2d_sincos(np.float32(b + o))
+    gradient = np.float32(math.tan(float(np.float32(f / np.float32(2.0)))))
+    return math.cos(float(b)), math.sin(float(b)), float(c), float(s), float(gradient)
 
 
 def sense_options(sim: SimConfig) -> tuple:
@@ -404,7 +554,7 @@ def sense_options(sim: SimConfig) -> tuple:
         a.robot_radius, a.arena_size, a.target_depth, s.sensor_field is FieldShape.triangle,
         s.resource_sensing is Sensing.original, s.robot_sensing is Sensing.original,
         s.wall_sensing is Sensing.original, s.stale_contacts, s.bottom_offset,
-        s.bottom_response is BottomResponse.gamma, s.bottom_radius, s.bottom_height,
+        s.bottom_response is BottomResponse.gamma, s.bottom_radius, s.bottom_height, s.jbox2d_rotation,
     )  # fmt: skip
 
 
@@ -457,9 +607,12 @@ def _field_shape(cones, w, s, triangle):
 
 
 @njit(cache=True, inline="always")
-def _wall_reading(w, s, k, cones, now_f, old_f, triangle, original_walls, stale, size, bound):
+def _wall_reading(
+    w, s, k, cones, now_f, old_f, triangle, original_walls, stale, size, bound, jbox2d, pose, radius
+):
     """Wall k's reading in field s of world w (sense's columns), or inf: with the original's rule or stale
-    contacts when the wall is in the field at the contact poses, measured now; else below ``bound``."""
+    contacts when the wall is in the field at the contact poses, measured now (``jbox2d``: the original's
+    rule from the robot's current ``pose`` in float32, see _wall_jbox2d); else below ``bound``."""
     cos_half, rng, tan_half, far, wide = _field_shape(cones, w, s, triangle)
     ax, ay, dx, dy = old_f[0, s], old_f[1, s], old_f[2, s], old_f[3, s]
     e1x, e1y, e2x, e2y = old_f[4, s], old_f[5, s], old_f[6, s], old_f[7, s]
@@ -472,6 +625,15 @@ def _wall_reading(w, s, k, cones, now_f, old_f, triangle, original_walls, stale,
     # original's fixtures are; then each is measured now. A wall whose line is beyond the range from the
     # apex is not (the field lies within the range).
     nx, ny, offset = _WALL_NORMALS[k, 0], _WALL_NORMALS[k, 1], _WALL_NORMALS[k, 2]
+    if original_walls and jbox2d and triangle:
+        # JBox2D's contact: the triangle and the wall (each with its 1 cm skin) within 2 cm
+        if not _wall_in_field(ax, ay, dx, dy, e1y, -e1x, -e2y, e2x, rng, far, k, size):
+            if _triangle_gap(ax, ay, e1x, e1y, e2x, e2y, rng, k, size) >= JBOX2D_SKIN:
+                return np.inf
+        return _wall_jbox2d(
+            pose[0], pose[1], pose[2], cones[w, s, 13], cones[w, s, 14], cones[w, s, 15], cones[w, s, 16],
+            cones[w, s, 17], radius, k, size,
+        )  # fmt: skip
     if abs(offset * size - nx * ax - ny * ay) > rng * (1.0 + 1e-9):
         return np.inf
     if _beyond_reach(ax, ay, dx, dy, e1x, e1y, e2x, e2y, cos_half, rng, k, size):
@@ -515,6 +677,7 @@ def sense(
     bottom_gamma,  # the bottom sensor reads the Gamma curve, else a step
     bottom_radius,
     bottom_height,
+    jbox2d,  # walls read by the original's rule in float32 with JBox2D's rotations (original_walls only)
     active,  # (W,) bool
     out,  # (W, R, >= 1 + S) float32
 ):
@@ -527,6 +690,7 @@ def sense(
     n_worlds, n_robots = robots.shape[0], robots.shape[1]
     n_res, n_objects = squares.shape[1], robots.shape[1] + squares.shape[1]
     prune = not (ray_resources or original_robots or original_walls or stale)
+    skin = JBOX2D_SKIN if jbox2d and original_walls and triangle else 0.0
     # This robot's neighbours at the contact poses (other robots, then resources as index n_robots + m),
     # sorted by a lower bound on their distance from any point of its rim: a field stops at the first one
     # beyond its bound. Their centres and sizes are copied next to it.
@@ -616,7 +780,7 @@ def sense(
                 # The apex is within the radius of the centre: a wall this far beyond a field's reach or
                 # bound is skipped by the field's tests (_SLACK covers rounding), here for every field.
                 gap = _WALL_NORMALS[k, 2] * arena - (_WALL_NORMALS[k, 0] * ox + _WALL_NORMALS[k, 1] * oy)
-                gap = (abs(gap) if original_walls or stale else gap) - radius
+                gap = (abs(gap) if original_walls or stale else gap) - radius - skin
                 if gap > reach * (1.0 + 1e-9) + _SLACK:
                     continue
                 for s in range(n_fields):
@@ -626,8 +790,9 @@ def sense(
                     elif gap - _SLACK >= bound[s]:
                         continue
                     d = _wall_reading(
-                        w, s, k, cones, now_f, old_f, triangle, original_walls, stale, arena, bound[s]
-                    )
+                        w, s, k, cones, now_f, old_f, triangle, original_walls, stale, arena, bound[s],
+                        jbox2d, (x, y, h), radius,
+                    )  # fmt: skip
                     if d < nearest[s]:
                         nearest[s] = d
                         if prune:
@@ -679,6 +844,11 @@ def sense(
                         bound[s] = d
             for s in range(n_fields):
                 rng, blind, code = cones[w, s, 9], cones[w, s, 10], cones[w, s, 11]
-                out[w, r, 1 + s] = _response(code, nearest[s], rng, blind) if nearest[s] < np.inf else 0.0
+                if nearest[s] == np.inf:
+                    out[w, r, 1 + s] = 0.0
+                elif jbox2d and code == 1.0:
+                    out[w, r, 1 + s] = _span32(nearest[s], rng, blind)
+                else:
+                    out[w, r, 1 + s] = _response(code, nearest[s], rng, blind)
             for s in range(1 + n_fields, out.shape[2]):
                 out[w, r, s] = 0.0
