@@ -5,7 +5,8 @@
 
 Each row ``| label | mean [min, max] | fixed |`` becomes ``{"shuffled": {"mean", "min", "max"}, "fixed"}``
 (a one-number cell has min = max = mean); pickup-probe lines are kept as parsed counts and steps.
-A file named *behaviours* is Behaviours.java's output: one record per measurement and seed.
+A file named *behaviours* is Behaviours.java's output: one record per measurement and seed; one named
+*ultrasonic* is UltrasonicWalls.java's: each case's pose and the three readings.
 """
 
 import json
@@ -66,9 +67,34 @@ def parse_behaviours(lines) -> dict:
     return out
 
 
+def parse_ultrasonic(lines) -> dict:
+    """UltrasonicWalls.java's lines: ``SET x y angle c s`` then (reading, distance, object) per sensor ->
+    {SET: [[x, y, angle, reading 0, reading +90, reading -90], ...]} (the inputs as the floats printed,
+    the readings as the doubles the original returned)."""
+    out: dict = {"columns": ["x", "y", "angle", "us 0", "us +90", "us -90"]}
+    for line in lines:
+        words = line.split()
+        if not words or words[0] not in ("along", "control"):
+            continue
+        if "moved" in words:
+            raise ValueError(f"a case whose robot moved: {line!r}")
+        row = [float(w) for w in words[1:4]] + [float(words[i]) for i in (6, 9, 12)]
+        out.setdefault(words[0], []).append(row)
+    return out
+
+
 if __name__ == "__main__":
     with open(sys.argv[1]) as f:
-        table = parse_behaviours(f) if "behaviours" in sys.argv[1] else parse(f)
+        if "behaviours" in sys.argv[1]:
+            table = parse_behaviours(f)
+        elif "ultrasonic" in sys.argv[1]:
+            table = parse_ultrasonic(f)
+        else:
+            table = parse(f)
     table = {"command": sys.argv[2], "source": sys.argv[1], **table}
-    json.dump(table, sys.stdout, indent=1)
-    print()
+    if "ultrasonic" in sys.argv[1]:  # one case a line
+        text = json.dumps(table, separators=(",", ":"))
+        print(text.replace("],[", "],\n[").replace(":[[", ":[\n[").replace(",\"", ",\n\""))
+    else:
+        json.dump(table, sys.stdout, indent=1)
+        print()

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from .config import PARTS, SimConfig, TaskConfig, task_for
-from .morphology import KHEPERA, Morphology, Sensor, SensorType
+from .morphology import KHEPERA, KHEPERA_ORIGINAL, Morphology, Sensor, SensorType
 from .pickup import BOTTOM, LEFT, RIGHT, TOP
 from .presets import world_config
 from .world import COLLECTED, WorldBatch
@@ -435,6 +435,43 @@ def ahead(distance: float, angle: float = 0.0, turn: float = 0.0) -> list[float]
     return [APEX[0] + distance * math.cos(angle), APEX[1] + distance * math.sin(angle), turn]
 
 
+ORIGINAL_ULTRASONIC = Path(__file__).with_name("data") / "original_ultrasonic.json"
+
+
+@lru_cache(maxsize=1)
+def original_ultrasonic() -> dict:
+    """The running original's ultrasonic readings of the walls (benchmarks/original/harness/
+    UltrasonicWalls.java): {"command", "columns", "along": [[x, y, angle, us 0, us +90, us -90], ...],
+    "control": [...]}; "along": fields near parallel to a wall, "control": random poses."""
+    return json.loads(ORIGINAL_ULTRASONIC.read_text())
+
+
+def ultrasonic_wall_readings(sim: SimConfig, poses) -> np.ndarray:
+    """neatm's readings, float32 (N, 3), of the original Khepera's three ultrasonic sensors (0, +90, -90
+    degrees) for a robot alone in the arena at each pose (x, y, heading), one world each, at the start (its
+    one resource far outside the arena): UltrasonicWalls.java's cases."""
+    poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+    task = TaskConfig(n_small=1, n_medium=0, n_large=0, n_robots=1, max_steps=10)
+    outside = np.array([[-50.0, -50.0, 0.0]])
+    starts = [(outside, pose[None, :]) for pose in poses]
+    batch = WorldBatch([KHEPERA_ORIGINAL] * len(poses), list(range(len(poses))), task, sim, starts=starts)
+    columns = [1 + i for i, s in enumerate(KHEPERA_ORIGINAL.sensors) if s.type is SensorType.ULTRASONIC]
+    return batch.observe()[:, 0, columns]
+
+
+def ultrasonic_mismatches(sim: SimConfig | None = None) -> dict[str, tuple[int, int, int]]:
+    """Per case set of original_ultrasonic: (readings, readings that differ from the original's rounded to
+    float32, readings more than 1e-4 off), for world=original unless ``sim`` is given."""
+    sim = sim if sim is not None else world_config("original")
+    data, out = original_ultrasonic(), {}
+    for name in ("along", "control"):
+        rows = np.array(data[name])
+        mine = ultrasonic_wall_readings(sim, rows[:, :3]).astype(np.float64)
+        theirs = rows[:, 3:].astype(np.float32).astype(np.float64)
+        out[name] = (mine.size, int((mine != theirs).sum()), int((np.abs(mine - theirs) > 1e-4).sum()))
+    return out
+
+
 def sensor_figures() -> list[tuple[str, str, str, str]]:
     """Rows of (figure, facts sheet (c), world=original, world=report); metres: NaN = not seen."""
     me, south = [10.0, 10.0, 0.0], -math.pi / 2
@@ -535,6 +572,13 @@ def main() -> None:
     print("| --- | --- | --- | --- |")
     for row in sensor_figures():
         print("| " + " | ".join(row) + " |")
+    print()
+    print(f"Ultrasonic readings of the walls ({original_ultrasonic()['command']})")
+    print()
+    print("| cases | readings | differ (float32) | more than 1e-4 off |")
+    print("| --- | --- | --- | --- |")
+    for name, (n, differ, off) in ultrasonic_mismatches(world_config("original", **overrides)).items():
+        print(f"| {name} | {n} | {differ} | {off} |")
 
 
 if __name__ == "__main__":

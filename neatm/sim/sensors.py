@@ -690,7 +690,8 @@ def sense(
     n_worlds, n_robots = robots.shape[0], robots.shape[1]
     n_res, n_objects = squares.shape[1], robots.shape[1] + squares.shape[1]
     prune = not (ray_resources or original_robots or original_walls or stale)
-    skin = JBOX2D_SKIN if jbox2d and original_walls and triangle else 0.0
+    jbox2d = jbox2d and original_walls  # the switch is the wall rule's (and so the ultrasonic curve's)
+    skin = JBOX2D_SKIN if jbox2d and triangle else 0.0
     # This robot's neighbours at the contact poses (other robots, then resources as index n_robots + m),
     # sorted by a lower bound on their distance from any point of its rim: a field stops at the first one
     # beyond its bound. Their centres and sizes are copied next to it.
