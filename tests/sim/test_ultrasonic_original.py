@@ -11,7 +11,7 @@ original's rounded to float32 (the observation's type), exactly.
 from __future__ import annotations
 
 import json
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 import pytest
@@ -23,7 +23,7 @@ from neatm.sim.sensors import _lut_rot, jbox2d_sincos
 OFF = {"sensors": {"jbox2d_rotation": False}}
 
 
-@lru_cache(maxsize=None)
+@cache
 def _readings(name: str, world: str = "original", jbox2d: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """(neatm's, the original's rounded to float32) readings of one case set, float64 (N, 3)."""
     rows = np.array(original_ultrasonic()[name])
