@@ -12,9 +12,10 @@ point on the far edge; no sampled rays. ``sim.sensors.resource_sensing``, ``robo
 Column 0 is the bottom sensor (``sim.sensors.bottom_offset``, ``bottom_response``).
 
 With ``sim.sensors.stale_contacts`` what is in a field is decided at the poses before the last step and
-measured at the current ones, as JBox2D's sensor contacts were. Not reproduced (small): JBox2D counts a
-fixture as in a field when it comes within the shapes' skins (0.01 m per polygon), so its fields are up
-to 2 cm wider; it computes in float32.
+measured at the current ones, as JBox2D's sensor contacts were. ``sim.sensors.jbox2d_rotation`` reads the
+walls as the original does in float32 through JBox2D's sine table, a wall counting as in a triangle when
+within the shapes' 2 cm of skins (measured: benchmarks/original/harness/UltrasonicWalls.java). Not
+reproduced (small): the same skins and float32 sums for robots and resources.
 """
 
 from __future__ import annotations
