@@ -93,6 +93,10 @@ def jbox2d_sincos(angle) -> tuple[np.ndarray, np.ndarray]:
     return lut_sin(np.float32(1.5707964) - a), lut_sin(a)
 
 
+#: A wall's rotation (its body's angle 0) through the table: (1, 0).
+_WALL_ROT = tuple(np.float32(v) for v in jbox2d_sincos(0.0))
+
+
 @njit(cache=True)
 def gamma_curve(d):
     """The original's IR reading at distance ``d`` metres: 0 at contact, 1.0 at 3 mm, ~0 beyond 15 mm."""
@@ -295,19 +299,19 @@ def _hypot32(x, y):
 
 
 @njit(cache=True, inline="always")
-def _wall_jbox2d(x, y, h, cos_b, sin_b, rel_c, rel_s, g, radius, k, size):
+def _wall_jbox2d(x, y, qc, qs, cos_b, sin_b, rel_c, rel_s, g, radius, k, size):
     """_wall_original's line arithmetic as the original runs it (sim.sensors.jbox2d_rotation): in float32
     throughout, from the robot's pose held in float32 and every rotation through JBox2D's table (the
     body's, the sensor's on the body, the wall's), the sensor's transform composed with the body's and the
     wall's ends brought into the sensor's frame as JBox2D's Transform does, the walls being edges about
-    their sides' midpoints. ``cos_b``, ``sin_b``: the bearing's (float64 of the float32 bearing);
+    their sides' midpoints. ``qc``, ``qs``: the body's rotation (_lut_rot of its float32 heading);
+    ``cos_b``, ``sin_b``: the bearing's (float64 of the float32 bearing);
     ``rel_c``, ``rel_s``: the table's rotation of bearing + orientation; ``g``: tan(fov / 2) in float32."""
-    x, y, h, r = _f(x), _f(y), _f(h), _f(radius)
-    qc, qs = _lut_rot(h)
+    x, y, r = _f(x), _f(y), _f(radius)
     px, py = _f(cos_b * r), _f(sin_b * r)  # the apex on the body
     sc, ss = _f(_f(qc * rel_c) - _f(qs * rel_s)), _f(_f(qs * rel_c) + _f(qc * rel_s))
     ax, ay = _f(_f(_f(qc * px) - _f(qs * py)) + x), _f(_f(_f(qs * px) + _f(qc * py)) + y)
-    wc, ws = _lut_rot(np.float32(0.0))
+    wc, ws = _WALL_ROT
     half = _f(0.5 * size)
     wx = _f(0.5 * size * (_WALL_NORMALS[k, 3] + _WALL_NORMALS[k, 5]))  # the side's midpoint
     wy = _f(0.5 * size * (_WALL_NORMALS[k, 4] + _WALL_NORMALS[k, 6]))
@@ -375,6 +379,10 @@ def _triangle_gap(ax, ay, e1x, e1y, e2x, e2y, rng, k, size):
     p1x, p1y = _WALL_NORMALS[k, 3] * size, _WALL_NORMALS[k, 4] * size
     p2x, p2y = _WALL_NORMALS[k, 5] * size, _WALL_NORMALS[k, 6] * size
     bx, by, cx, cy = ax + rng * e1x, ay + rng * e1y, ax + rng * e2x, ay + rng * e2y
+    nx, ny, c = _WALL_NORMALS[k, 0], _WALL_NORMALS[k, 1], _WALL_NORMALS[k, 2] * size
+    line = min(abs(c - nx * ax - ny * ay), abs(c - nx * bx - ny * by), abs(c - nx * cx - ny * cy))
+    if line >= JBOX2D_SKIN:  # no corner near the wall's line (the triangle wholly on one side)
+        return line
     gap = min(
         _point_segment(ax, ay, p1x, p1y, p2x, p2y), _point_segment(bx, by, p1x, p1y, p2x, p2y),
         _point_segment(cx, cy, p1x, p1y, p2x, p2y),
@@ -469,16 +477,16 @@ def _wall_in_field(ax, ay, dx, dy, n1x, n1y, n2x, n2y, rng, far, k, size):
 
 
 @njit(cache=True, inline="always")
-def _beyond_reach(ax, ay, dx, dy, e1x, e1y, e2x, e2y, cos_half, rng, k, size):
+def _beyond_reach(ax, ay, dx, dy, e1x, e1y, e2x, e2y, cos_half, rng, k, size, margin=_SLACK):
     """Whether wall k's line lies beyond the field's farthest point towards it (so that the wall is not in
     the field), by more than _SLACK: the sector of the field's range and angle holds the field (a cone or
     the triangle in it) and reaches rng x (1 if the wall's normal is within the angle, else the larger of
-    the normal's components along the edge rays) from the apex."""
+    the normal's components along the edge rays) from the apex; ``margin``: by more than that."""
     nx, ny = _WALL_NORMALS[k, 0], _WALL_NORMALS[k, 1]
     gap = _WALL_NORMALS[k, 2] * size - (nx * ax + ny * ay)
     if nx * dx + ny * dy >= cos_half:
-        return gap > rng + _SLACK
-    return gap > max(rng * max(nx * e1x + ny * e1y, nx * e2x + ny * e2y), 0.0) + _SLACK
+        return gap > rng + margin
+    return gap > max(rng * max(nx * e1x + ny * e1y, nx * e2x + ny * e2y), 0.0) + margin
 
 
 #: The four walls: outward normal (x, y), offset / arena size, and the wall's two ends / arena size.
@@ -628,12 +636,16 @@ def _wall_reading(
     nx, ny, offset = _WALL_NORMALS[k, 0], _WALL_NORMALS[k, 1], _WALL_NORMALS[k, 2]
     if original_walls and jbox2d and triangle:
         # JBox2D's contact: the triangle and the wall (each with its 1 cm skin) within 2 cm
+        if abs(offset * size - nx * ax - ny * ay) > rng * (1.0 + 1e-9) + JBOX2D_SKIN:
+            return np.inf
+        if _beyond_reach(ax, ay, dx, dy, e1x, e1y, e2x, e2y, cos_half, rng, k, size, JBOX2D_SKIN):
+            return np.inf
         if not _wall_in_field(ax, ay, dx, dy, e1y, -e1x, -e2y, e2x, rng, far, k, size):
             if _triangle_gap(ax, ay, e1x, e1y, e2x, e2y, rng, k, size) >= JBOX2D_SKIN:
                 return np.inf
         return _wall_jbox2d(
-            pose[0], pose[1], pose[2], cones[w, s, 13], cones[w, s, 14], cones[w, s, 15], cones[w, s, 16],
-            cones[w, s, 17], radius, k, size,
+            pose[0], pose[1], pose[2], pose[3], cones[w, s, 13], cones[w, s, 14], cones[w, s, 15],
+            cones[w, s, 16], cones[w, s, 17], radius, k, size,
         )  # fmt: skip
     if abs(offset * size - nx * ax - ny * ay) > rng * (1.0 + 1e-9):
         return np.inf
@@ -728,6 +740,7 @@ def sense(
         for r in range(n_robots):
             x, y, h = now_r[r, 0], now_r[r, 1], now_r[r, 2]
             ch, sh = math.cos(h), math.sin(h)
+            qc, qs = _lut_rot(_f(h)) if jbox2d else (np.float32(ch), np.float32(sh))  # JBox2D's body rotation
             if stale:
                 ox, oy = old_r[r, 0], old_r[r, 1]
                 och, osh = math.cos(old_r[r, 2]), math.sin(old_r[r, 2])
@@ -793,7 +806,7 @@ def sense(
                         continue
                     d = _wall_reading(
                         w, s, k, cones, now_f, old_f, triangle, original_walls, stale, arena, bound[s],
-                        jbox2d, (x, y, h), radius,
+                        jbox2d, (x, y, qc, qs), radius,
                     )  # fmt: skip
                     if d < nearest[s]:
                         nearest[s] = d
