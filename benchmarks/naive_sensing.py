@@ -1,7 +1,8 @@
 """Naive sensing for the benchmarks' baselines and the kernel's tests: every field read robot by robot.
 
 Geometry by pymunk queries on the world's own shapes, curves by scipy, nothing shared with the compiled
-kernel (``neatm/sim/sensors.py``) but the original's wall arithmetic (which is its own definition): a
+kernel (``neatm/sim/sensors.py``) but the original's wall arithmetic (which is its own definition, in
+float64 or, with ``sim.sensors.jbox2d_rotation``, in float32 with JBox2D's table, and the float32 curve): a
 baseline built on it does the same work as the batched code, and ``tests/sim/test_sensor_reference.py``
 checks that the readings agree under every SimConfig sensor switch.
 """
@@ -17,7 +18,7 @@ from scipy.stats import gamma
 
 from neatm.sim import Morphology, SensorType, SimConfig
 from neatm.sim.config import BottomResponse, FieldShape, Response, Sensing
-from neatm.sim.sensors import _wall_original
+from neatm.sim.sensors import JBOX2D_SKIN, _jbox2d_columns, _lut_rot, _span32, _wall_jbox2d, _wall_original
 
 _FAR = 1e3  # "infinite" lines for segment queries, metres
 
@@ -126,12 +127,14 @@ def _outside(size: float) -> list[pymunk.Poly]:
 
 
 def field_reading(
-    space, apex, axis: float, half: float, reach: float, own, sim: SimConfig, before=None
+    space, apex, axis: float, half: float, reach: float, own, sim: SimConfig, before=None, jbox2d=None
 ) -> float:
     """The distance a field reports (inf: nothing), by pymunk queries, under ``sim``'s sensor switches.
 
     ``before``: (space, apex, axis, twin) of the world before the last step, which then decides what is in
-    the field (``stale_contacts``); ``twin`` maps its shapes to this world's.
+    the field (``stale_contacts``); ``twin`` maps its shapes to this world's. ``jbox2d``: (x, y, heading,
+    the sensor's _jbox2d_columns) of the robot now, for the walls under ``jbox2d_rotation``: a side is in
+    the field when within JBOX2D_SKIN of the triangle (a query polygon rounded by that radius).
     """
     ax, ay = apex
     member_space, (bx, by), member_axis, twin = before or (space, apex, axis, {})
@@ -159,11 +162,22 @@ def field_reading(
     sides_decide = original_walls or before is not None
     if sides_decide:  # the walls in a field are the arena's sides (thin segments), as the original's are
         sides = _sides(sim.arena.arena_size)
-        for info in sides.shape_query(query):
-            if not member(info.shape):  # in the cone's kite only
+        wall_query = query
+        if jbox2d is not None:
+            wall_query = pymunk.Poly(None, outline, radius=JBOX2D_SKIN)
+            wall_query.filter = own
+            wall_query.update(pymunk.Transform.identity())
+        for info in sides.shape_query(wall_query):
+            if jbox2d is None and not member(info.shape):  # in the cone's kite only
                 continue
             k = _SIDE_INDEX[info.shape]
-            if original_walls:
+            if jbox2d is not None:
+                x, y, heading, columns = jbox2d
+                qc, qs = _lut_rot(np.float32(heading))
+                d = float(
+                    _wall_jbox2d(x, y, qc, qs, *columns, sim.arena.robot_radius, k, sim.arena.arena_size)
+                )
+            elif original_walls:
                 d = _wall_original(
                     ax, ay, math.cos(axis), math.sin(axis), math.tan(half), k, sim.arena.arena_size
                 )
@@ -238,6 +252,10 @@ def pymunk_observe(space, poses, morphology: Morphology, sim: SimConfig, before=
     """
     obs = np.zeros((len(poses), morphology.n_inputs), dtype=np.float32)
     rim = sim.arena.robot_radius
+    float32 = (
+        sim.sensors.jbox2d_rotation and sim.sensors.wall_sensing is Sensing.original
+        and sim.sensors.sensor_field is FieldShape.triangle
+    )  # fmt: skip
     for shape in space.shapes:  # a body placed by hand (a weld's snap) has stale shape caches until a step
         shape.cache_bb()
     for r in range(len(poses)):
@@ -258,6 +276,15 @@ def pymunk_observe(space, poses, morphology: Morphology, sim: SimConfig, before=
                 b = old[2] + sensor.bearing
                 old_apex = (old[0] + rim * math.cos(b), old[1] + rim * math.sin(b))
                 member = (before[0], old_apex, b + sensor.orientation, before[2])
-            nearest = field_reading(space, apex, a + sensor.orientation, half, reach, own, sim, member)
-            obs[r, s] = response(kind, nearest, reach, blind)
+            jbox2d = None
+            if float32:
+                fov = sim.sensors.ir_fov if ir else sim.sensors.ultrasonic_fov
+                jbox2d = (x, y, heading, _jbox2d_columns(sensor.bearing, sensor.orientation, fov))
+            nearest = field_reading(
+                space, apex, a + sensor.orientation, half, reach, own, sim, member, jbox2d
+            )
+            if float32 and kind is Response.span and nearest < math.inf:
+                obs[r, s] = _span32(nearest, reach, blind)
+            else:
+                obs[r, s] = response(kind, nearest, reach, blind)
     return obs
