@@ -99,8 +99,11 @@ def test_a_checkpoint_of_the_flat_sim_shape_loads_and_resumes(tmp_path):
     checkpoint = load_resume_checkpoint(str(OLD), None)
     config = resumed_config(checkpoint, train_config("+experiment=exp1", "tracking=off", "evaluator=serial"))
     # the flat fields land in their parts, the renamed ones under their new names: world=original as it was
-    # at 8565512, before issue 19 measured the pickup skin (0.02 -> 0.005) and added weld_bounce (off then)
-    as_it_was = world_config("original", pickup={"pickup_skin": 0.02, "weld_bounce": False})
+    # at 8565512, before issue 19 measured the pickup skin (0.02 -> 0.005) and added weld_bounce and
+    # sensors.jbox2d_rotation (off then)
+    as_it_was = world_config(
+        "original", pickup={"pickup_skin": 0.02, "weld_bounce": False}, sensors={"jbox2d_rotation": False}
+    )
     assert config.sim == as_it_was
     assert (config.sim.drive.model, config.sim.placement.rule, config.sim.physics.physics_hz) == (
         "force",
