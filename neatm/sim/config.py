@@ -395,10 +395,13 @@ class SensorsConfig:
     #: False (the report's reading, the report preset): in float64 from the robot's float64 pose. True (the
     #: original as it ran): as AgentSensor does them in JBox2D's objects, in float32, with every rotation
     #: (the body's, the sensor's on the body, the wall's) rounded through JBox2D's sine table (the fork's
-    #: SINCOS_LUT_ENABLED: no interpolation, 1.1e-4 rad steps; ``sim.sensors.jbox2d_sincos``). A field whose
-    #: axis runs within 1e-3 rad of a wall reads differently: a heading within 5.5e-5 rad of an axis is
-    #: taken as on it, a negative angle's rotation lands 2.5e-5 rad off its positive twin, and the line
-    #: arithmetic amplifies that near parallel (benchmarks/original/README.md, "Rotations").
+    #: SINCOS_LUT_ENABLED: no interpolation, 1.1e-4 rad steps; ``sim.sensors.jbox2d_sincos``), a wall in a
+    #: triangle when within the shapes' 2 cm of skins, and the ``span`` curve in float32 (for every object).
+    #: A field whose axis runs within 1e-3 rad of a wall reads differently: a heading within 5.5e-5 rad of
+    #: an axis is taken as on it, a negative angle's rotation lands 2.5e-5 rad off its positive twin, and
+    #: the line arithmetic amplifies that near parallel; measured, all 6000 readings of UltrasonicWalls
+    #: match float32-exactly (benchmarks/original/README.md, "Rotations"). Robots and resources are still
+    #: measured in float64.
     jbox2d_rotation: bool = False
     #: Bottom sensor: how far ahead of the robot's centre it looks at the floor, m. Today 0 (the centre); the
     #: original (both presets) 0.95 r = 0.1425 m. Facts sheet (c), "Bottom sensor".
