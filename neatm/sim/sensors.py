@@ -63,7 +63,8 @@ def _f(value):
 @njit(cache=True, inline="always")
 def _lut_sin(x):
     """jbox2d_sincos's table lookup for one float32 angle, the entry computed on the fly."""
-    x = _f(np.fmod(x, _TWO_PI32))
+    if not -_TWO_PI32 < x < _TWO_PI32:  # (the remainder of a smaller angle is itself)
+        x = _f(np.fmod(x, _TWO_PI32))
     if x < 0.0:
         x = _f(x + _TWO_PI32)
     i = int(math.floor(_f(_f(x / _LUT_STEP) + np.float32(0.5)))) % 57120
@@ -299,15 +300,15 @@ def _hypot32(x, y):
 
 
 @njit(cache=True, inline="always")
-def _wall_jbox2d(x, y, qc, qs, cos_b, sin_b, rel_c, rel_s, g, radius, k, size):
+def _wall_jbox2d(x, y, h, cos_b, sin_b, rel_c, rel_s, g, radius, k, size):
     """_wall_original's line arithmetic as the original runs it (sim.sensors.jbox2d_rotation): in float32
     throughout, from the robot's pose held in float32 and every rotation through JBox2D's table (the
     body's, the sensor's on the body, the wall's), the sensor's transform composed with the body's and the
     wall's ends brought into the sensor's frame as JBox2D's Transform does, the walls being edges about
-    their sides' midpoints. ``qc``, ``qs``: the body's rotation (_lut_rot of its float32 heading);
-    ``cos_b``, ``sin_b``: the bearing's (float64 of the float32 bearing);
+    their sides' midpoints. ``cos_b``, ``sin_b``: the bearing's (float64 of the float32 bearing);
     ``rel_c``, ``rel_s``: the table's rotation of bearing + orientation; ``g``: tan(fov / 2) in float32."""
     x, y, r = _f(x), _f(y), _f(radius)
+    qc, qs = _lut_rot(_f(h))  # the body's rotation (taken here: only a wall in a field needs it)
     px, py = _f(cos_b * r), _f(sin_b * r)  # the apex on the body
     sc, ss = _f(_f(qc * rel_c) - _f(qs * rel_s)), _f(_f(qs * rel_c) + _f(qc * rel_s))
     ax, ay = _f(_f(_f(qc * px) - _f(qs * py)) + x), _f(_f(_f(qs * px) + _f(qc * py)) + y)
@@ -644,8 +645,8 @@ def _wall_reading(
             if _triangle_gap(ax, ay, e1x, e1y, e2x, e2y, rng, k, size) >= JBOX2D_SKIN:
                 return np.inf
         return _wall_jbox2d(
-            pose[0], pose[1], pose[2], pose[3], cones[w, s, 13], cones[w, s, 14], cones[w, s, 15],
-            cones[w, s, 16], cones[w, s, 17], radius, k, size,
+            pose[0], pose[1], pose[2], cones[w, s, 13], cones[w, s, 14], cones[w, s, 15], cones[w, s, 16],
+            cones[w, s, 17], radius, k, size,
         )  # fmt: skip
     if abs(offset * size - nx * ax - ny * ay) > rng * (1.0 + 1e-9):
         return np.inf
@@ -740,7 +741,6 @@ def sense(
         for r in range(n_robots):
             x, y, h = now_r[r, 0], now_r[r, 1], now_r[r, 2]
             ch, sh = math.cos(h), math.sin(h)
-            qc, qs = _lut_rot(_f(h)) if jbox2d else (np.float32(ch), np.float32(sh))  # JBox2D's body rotation
             if stale:
                 ox, oy = old_r[r, 0], old_r[r, 1]
                 och, osh = math.cos(old_r[r, 2]), math.sin(old_r[r, 2])
@@ -806,7 +806,7 @@ def sense(
                         continue
                     d = _wall_reading(
                         w, s, k, cones, now_f, old_f, triangle, original_walls, stale, arena, bound[s],
-                        jbox2d, (x, y, qc, qs), radius,
+                        jbox2d, (x, y, h), radius,
                     )  # fmt: skip
                     if d < nearest[s]:
                         nearest[s] = d
