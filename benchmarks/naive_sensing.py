@@ -18,7 +18,7 @@ from scipy.stats import gamma
 
 from neatm.sim import Morphology, SensorType, SimConfig
 from neatm.sim.config import BottomResponse, FieldShape, Response, Sensing
-from neatm.sim.sensors import JBOX2D_SKIN, _jbox2d_columns, _span32, _wall_jbox2d, _wall_original
+from neatm.sim.sensors import JBOX2D_SKIN, _jbox2d_columns, _lut_rot, _span32, _wall_jbox2d, _wall_original
 
 _FAR = 1e3  # "infinite" lines for segment queries, metres
 
@@ -173,9 +173,9 @@ def field_reading(
             k = _SIDE_INDEX[info.shape]
             if jbox2d is not None:
                 x, y, heading, columns = jbox2d
-                d = float(
-                    _wall_jbox2d(x, y, heading, *columns, sim.arena.robot_radius, k, sim.arena.arena_size)
-                )
+                qc, qs = _lut_rot(np.float32(heading))
+                size = sim.arena.arena_size
+                d = float(_wall_jbox2d(x, y, qc, qs, *columns, sim.arena.robot_radius, k, size))
             elif original_walls:
                 d = _wall_original(
                     ax, ay, math.cos(axis), math.sin(axis), math.tan(half), k, sim.arena.arena_size

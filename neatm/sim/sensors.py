@@ -300,15 +300,15 @@ def _hypot32(x, y):
 
 
 @njit(cache=True, inline="always")
-def _wall_jbox2d(x, y, h, cos_b, sin_b, rel_c, rel_s, g, radius, k, size):
+def _wall_jbox2d(x, y, qc, qs, cos_b, sin_b, rel_c, rel_s, g, radius, k, size):
     """_wall_original's line arithmetic as the original runs it (sim.sensors.jbox2d_rotation): in float32
     throughout, from the robot's pose held in float32 and every rotation through JBox2D's table (the
     body's, the sensor's on the body, the wall's), the sensor's transform composed with the body's and the
     wall's ends brought into the sensor's frame as JBox2D's Transform does, the walls being edges about
-    their sides' midpoints. ``cos_b``, ``sin_b``: the bearing's (float64 of the float32 bearing);
+    their sides' midpoints. ``qc``, ``qs``: the body's rotation (_lut_rot of its float32 heading);
+    ``cos_b``, ``sin_b``: the bearing's (float64 of the float32 bearing);
     ``rel_c``, ``rel_s``: the table's rotation of bearing + orientation; ``g``: tan(fov / 2) in float32."""
     x, y, r = _f(x), _f(y), _f(radius)
-    qc, qs = _lut_rot(_f(h))  # the body's rotation (taken here: only a wall in a field needs it)
     px, py = _f(cos_b * r), _f(sin_b * r)  # the apex on the body
     sc, ss = _f(_f(qc * rel_c) - _f(qs * rel_s)), _f(_f(qs * rel_c) + _f(qc * rel_s))
     ax, ay = _f(_f(_f(qc * px) - _f(qs * py)) + x), _f(_f(_f(qs * px) + _f(qc * py)) + y)
@@ -645,8 +645,8 @@ def _wall_reading(
             if _triangle_gap(ax, ay, e1x, e1y, e2x, e2y, rng, k, size) >= JBOX2D_SKIN:
                 return np.inf
         return _wall_jbox2d(
-            pose[0], pose[1], pose[2], cones[w, s, 13], cones[w, s, 14], cones[w, s, 15], cones[w, s, 16],
-            cones[w, s, 17], radius, k, size,
+            pose[0], pose[1], pose[2], pose[3], cones[w, s, 13], cones[w, s, 14], cones[w, s, 15],
+            cones[w, s, 16], cones[w, s, 17], radius, k, size,
         )  # fmt: skip
     if abs(offset * size - nx * ax - ny * ay) > rng * (1.0 + 1e-9):
         return np.inf
@@ -791,6 +791,7 @@ def sense(
                 normals[2, s], normals[3, s] = -old_f[7, s], old_f[6, s]
                 limit[s] = cones[w, s, 9] * (1.0 + 1e-12)
                 bound[s], nearest[s] = limit[s], np.inf
+            turned, qc, qs = False, np.float32(1.0), np.float32(0.0)
             for k in range(4):
                 # The apex is within the radius of the centre: a wall this far beyond a field's reach or
                 # bound is skipped by the field's tests (_SLACK covers rounding), here for every field.
@@ -798,6 +799,9 @@ def sense(
                 gap = (abs(gap) if original_walls or stale else gap) - radius - skin
                 if gap > reach * (1.0 + 1e-9) + _SLACK:
                     continue
+                if jbox2d and not turned:  # JBox2D's rotation of the body, once a wall is within reach
+                    qc, qs = _lut_rot(_f(h))
+                    turned = True
                 for s in range(n_fields):
                     if original_walls or stale:
                         if gap > cones[w, s, 9] * (1.0 + 1e-9) + _SLACK:
@@ -806,7 +810,7 @@ def sense(
                         continue
                     d = _wall_reading(
                         w, s, k, cones, now_f, old_f, triangle, original_walls, stale, arena, bound[s],
-                        jbox2d, (x, y, h), radius,
+                        jbox2d, (x, y, qc, qs), radius,
                     )  # fmt: skip
                     if d < nearest[s]:
                         nearest[s] = d
