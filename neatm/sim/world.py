@@ -336,6 +336,7 @@ class WorldBatch:
             bottom_gamma=sensors.bottom_response is BottomResponse.gamma,
             bottom_radius=sensors.bottom_radius,
             bottom_height=sensors.bottom_height,
+            jbox2d=sensors.jbox2d_rotation,
         )
         # what is in a field is decided at the poses before the last step (stale_contacts), else now
         contacts = self._contacts if sensors.stale_contacts else self._state
