@@ -22,6 +22,8 @@ from .state import ANGLE, COS, SIN, X, Y
 #: square to each, facing into it.
 LEFT, RIGHT, TOP, BOTTOM = 0, 1, 2, 3
 SIDE_ANGLES = np.array([0.0, math.pi, -math.pi / 2, math.pi / 2])
+#: Columns of a robot's row of ``pickups``' output: the resource it attaches to (-1 none), the side, the slot.
+PICK_RESOURCE, PICK_SIDE, PICK_SLOT = range(3)
 
 
 @njit(cache=True, inline="always")
@@ -77,7 +79,7 @@ class PickupArrays(NamedTuple):
     holders: np.ndarray  # (W, M) int, in/out: robots holding each resource
     sticky: np.ndarray  # (W, M) int, in/out: the sticky side, -1 none
     taken: np.ndarray  # (W, M, max slots) bool, in/out: slots taken on the sticky side
-    out: np.ndarray  # (W, R, 3) int: resource to attach (or -1), side, slot (-1 the side's middle)
+    out: np.ndarray  # (W, R, 3) int: PICK_RESOURCE (or -1), PICK_SIDE, PICK_SLOT (-1 the side's middle)
 
 
 @njit(cache=True)
@@ -98,7 +100,7 @@ def pickups(settings, arrays):
         bound[m] = (half_sides[m] * 1.4143 + field_bound) ** 2
     for w in range(robots.shape[0]):
         for r in range(robots.shape[1]):
-            out[w, r, 0] = -1
+            out[w, r, PICK_RESOURCE] = -1
             if not active[w] or attached[w, r] >= 0:
                 continue
             x, y, h = robots[w, r, X], robots[w, r, Y], robots[w, r, ANGLE]
@@ -153,6 +155,6 @@ def pickups(settings, arrays):
                 sticky[w, m] = side
                 taken[w, m, slot] = True
             holders[w, m] += 1
-            out[w, r, 0], out[w, r, 1], out[w, r, 2] = m, side, slot
+            out[w, r, PICK_RESOURCE], out[w, r, PICK_SIDE], out[w, r, PICK_SLOT] = m, side, slot
             picked += 1
     return picked

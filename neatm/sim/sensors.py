@@ -530,6 +530,9 @@ def field_outline(bearing, orientation, reach, fov, sim: SimConfig) -> list[tupl
 #: last, for sim.sensors.jbox2d_rotation, the original's own: cos and sin of the float32 bearing, JBox2D's
 #: table rotation of bearing + orientation (float32) and tan(half field of view) in float32 (its gradient).
 DIRECTIONS = 8
+#: The DIRECTIONS columns, and in the same order the rows of a field in the world (_field): its apex (in
+#: the table, the rim direction it lies on), axis, and the two edge rays.
+APEX_X, APEX_Y, AXIS_X, AXIS_Y, EDGE1_X, EDGE1_Y, EDGE2_X, EDGE2_Y = range(DIRECTIONS)
 COS_HALF, RANGE, BLIND, RESPONSE, TAN_HALF = range(DIRECTIONS, DIRECTIONS + 5)
 COS_B, SIN_B, REL_C, REL_S, GRADIENT = range(TAN_HALF + 1, TAN_HALF + 6)
 CONE_COLUMNS = GRADIENT + 1
@@ -568,10 +571,11 @@ def _field(x, y, ch, sh, row, radius):
     """A field's apex, axis and edge directions in the world, for a robot at (x, y) whose heading has
     cosine ch and sine sh; ``row`` holds the DIRECTIONS columns of the sensor's cone_table row (a tuple)."""
     return (
-        x + radius * (ch * row[0] - sh * row[1]), y + radius * (sh * row[0] + ch * row[1]),
-        ch * row[2] - sh * row[3], sh * row[2] + ch * row[3],
-        ch * row[4] - sh * row[5], sh * row[4] + ch * row[5],
-        ch * row[6] - sh * row[7], sh * row[6] + ch * row[7],
+        x + radius * (ch * row[APEX_X] - sh * row[APEX_Y]),
+        y + radius * (sh * row[APEX_X] + ch * row[APEX_Y]),
+        ch * row[AXIS_X] - sh * row[AXIS_Y], sh * row[AXIS_X] + ch * row[AXIS_Y],
+        ch * row[EDGE1_X] - sh * row[EDGE1_Y], sh * row[EDGE1_X] + ch * row[EDGE1_Y],
+        ch * row[EDGE2_X] - sh * row[EDGE2_Y], sh * row[EDGE2_X] + ch * row[EDGE2_Y],
     )  # fmt: skip
 
 
@@ -596,8 +600,8 @@ def _exact(f, shape, k, robots, squares, cos_res, sin_res, half_sides, radius, b
 def _column(fields, s):
     """Field s of sense's columns as _field's tuple."""
     return (
-        fields[0, s], fields[1, s], fields[2, s], fields[3, s],
-        fields[4, s], fields[5, s], fields[6, s], fields[7, s],
+        fields[APEX_X, s], fields[APEX_Y, s], fields[AXIS_X, s], fields[AXIS_Y, s],
+        fields[EDGE1_X, s], fields[EDGE1_Y, s], fields[EDGE2_X, s], fields[EDGE2_Y, s],
     )  # fmt: skip
 
 
@@ -619,8 +623,8 @@ def _wall_reading(
     contacts when the wall is in the field at the contact poses, measured now (``jbox2d``: the original's
     rule from the robot's current ``pose`` in float32, see wall_jbox2d); else below ``bound``."""
     cos_half, rng, tan_half, far, wide = _field_shape(cones, w, s, triangle)
-    ax, ay, dx, dy = old_f[0, s], old_f[1, s], old_f[2, s], old_f[3, s]
-    e1x, e1y, e2x, e2y = old_f[4, s], old_f[5, s], old_f[6, s], old_f[7, s]
+    ax, ay, dx, dy = old_f[APEX_X, s], old_f[APEX_Y, s], old_f[AXIS_X, s], old_f[AXIS_Y, s]
+    e1x, e1y, e2x, e2y = old_f[EDGE1_X, s], old_f[EDGE1_Y, s], old_f[EDGE2_X, s], old_f[EDGE2_Y, s]
     if not (original_walls or stale):
         if _beyond_reach(ax, ay, dx, dy, e1x, e1y, e2x, e2y, cos_half, rng, k, size):
             return np.inf  # no point of the field is beyond the wall
@@ -649,11 +653,11 @@ def _wall_reading(
         return np.inf
     if not _wall_in_field(ax, ay, dx, dy, e1y, -e1x, -e2y, e2x, rng, far, k, size):
         return np.inf
-    nax, nay, ndx, ndy = now_f[0, s], now_f[1, s], now_f[2, s], now_f[3, s]
+    nax, nay, ndx, ndy = now_f[APEX_X, s], now_f[APEX_Y, s], now_f[AXIS_X, s], now_f[AXIS_Y, s]
     if original_walls:
         return wall_original(nax, nay, ndx, ndy, tan_half, k, size)
     limit = rng * (1.0 + 1e-12)
-    ne1x, ne1y, ne2x, ne2y = now_f[4, s], now_f[5, s], now_f[6, s], now_f[7, s]
+    ne1x, ne1y, ne2x, ne2y = now_f[EDGE1_X, s], now_f[EDGE1_Y, s], now_f[EDGE2_X, s], now_f[EDGE2_Y, s]
     d = _wall(nax, nay, ndx, ndy, cos_half, ne1x, ne1y, ne2x, ne2y, rng, far, wide, k, size, limit)
     return d if d < limit else np.inf
 
@@ -789,8 +793,8 @@ def sense(settings, arrays):
                 n_near += 1
             for s in range(n_fields):
                 row = (
-                    cones[w, s, 0], cones[w, s, 1], cones[w, s, 2], cones[w, s, 3],
-                    cones[w, s, 4], cones[w, s, 5], cones[w, s, 6], cones[w, s, 7],
+                    cones[w, s, APEX_X], cones[w, s, APEX_Y], cones[w, s, AXIS_X], cones[w, s, AXIS_Y],
+                    cones[w, s, EDGE1_X], cones[w, s, EDGE1_Y], cones[w, s, EDGE2_X], cones[w, s, EDGE2_Y],
                 )  # fmt: skip
                 f = _field(x, y, ch, sh, row, radius)
                 for j in range(8):
@@ -799,8 +803,8 @@ def sense(settings, arrays):
                     f = _field(ox, oy, och, osh, row, radius)
                     for j in range(8):
                         old_f[j, s] = f[j]
-                normals[0, s], normals[1, s] = old_f[5, s], -old_f[4, s]
-                normals[2, s], normals[3, s] = -old_f[7, s], old_f[6, s]
+                normals[0, s], normals[1, s] = old_f[EDGE1_Y, s], -old_f[EDGE1_X, s]
+                normals[2, s], normals[3, s] = -old_f[EDGE2_Y, s], old_f[EDGE2_X, s]
                 limit[s] = cones[w, s, RANGE] * (1.0 + 1e-12)
                 bound[s], nearest[s] = limit[s], np.inf
             turned, qc, qs = False, np.float32(1.0), np.float32(0.0)
@@ -832,10 +836,10 @@ def sense(settings, arrays):
                 lower, cx, cy, size = near_bound[i], near_x[i], near_y[i], near_size[i]
                 found = False
                 for s in range(n_fields):  # every field's first tests at once, without branches
-                    vx, vy, b = cx - old_f[0, s], cy - old_f[1, s], bound[s]
+                    vx, vy, b = cx - old_f[APEX_X, s], cy - old_f[APEX_Y, s], bound[s]
                     hit[s] = not (
                         (lower >= b)
-                        | (vx * old_f[2, s] + vy * old_f[3, s] - size >= b)
+                        | (vx * old_f[AXIS_X, s] + vy * old_f[AXIS_Y, s] - size >= b)
                         | (vx * normals[0, s] + vy * normals[1, s] < -size)
                         | (vx * normals[2, s] + vy * normals[3, s] < -size)
                     )
@@ -854,13 +858,13 @@ def sense(settings, arrays):
                     )  # fmt: skip
                     if d >= bound[s]:
                         continue
-                    nax, nay, ndx, ndy = now_f[0, s], now_f[1, s], now_f[2, s], now_f[3, s]
+                    nax, nay, ndx, ndy, ne1x, ne1y, ne2x, ne2y = _column(now_f, s)
                     if k < n_robots and original_robots:
                         d = _circle_original(nax, nay, ndx, ndy, tan_half, now_r[k, X], now_r[k, Y], radius)
                     elif k >= n_robots and ray_resources:
                         m = k - n_robots
                         d = _rays_square(
-                            nax, nay, ndx, ndy, cos_half, now_f[4, s], now_f[5, s], now_f[6, s], now_f[7, s],
+                            nax, nay, ndx, ndy, cos_half, ne1x, ne1y, ne2x, ne2y,
                             rng, now_s[m, X], now_s[m, Y], cos_res[m], sin_res[m], half_sides[m],
                         )  # fmt: skip
                     elif stale:

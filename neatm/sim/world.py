@@ -25,7 +25,7 @@ from .episode import EpisodeResult
 from .morphology import Morphology
 from .native import NativeWorlds
 from .physics import World, place
-from .pickup import SIDE_ANGLES, PickupArrays, PickupSettings, anchor, pickups
+from .pickup import PICK_RESOURCE, SIDE_ANGLES, PickupArrays, PickupSettings, anchor, pickups
 from .sensors import CONE_COLUMNS, SenseArrays, SenseSettings, cone_table, sense, sensor_model
 from .state import ANGLE, POSE_WIDTH, STATE_WIDTH, Y
 
@@ -486,7 +486,7 @@ class WorldBatch:
     def _join_pickups(self) -> None:
         """The joints of the pickups the step's pickup test found."""
         moved = set()
-        for w, r in zip(*np.nonzero(self._picked[..., 0] >= 0), strict=True):
+        for w, r in zip(*np.nonzero(self._picked[..., PICK_RESOURCE] >= 0), strict=True):
             self._join(int(w), int(r), *(int(v) for v in self._picked[w, r]))
             moved.add(int(w))
         for w in moved:
