@@ -360,6 +360,20 @@ def _between_contacts(vx, vy, om, mass_inertia, limits, dt, static_speed, static
     return fx, fy, aw
 
 
+@njit(cache=True, inline="always")
+def _friction_change(
+    vx, vy, om, w, k, ground_inertia, limits, dt, static_speed, static_spin, passes, between, joint_limits
+):  # fmt: skip
+    """Body k's ground-friction change in world w: split around the contacts (``between``, which writes
+    ``joint_limits[w, k]``, see _between_contacts) or whole (_body_friction)."""
+    if between:
+        return _between_contacts(
+            vx, vy, om, ground_inertia[k], limits[k], dt, static_speed, static_spin, passes,
+            joint_limits[w, k],
+        )  # fmt: skip
+    return _body_friction(vx, vy, om, ground_inertia[k], limits[k], dt, static_speed, static_spin, passes)
+
+
 @njit(cache=True)
 def _friction_forces(
     robots, resources, change, spin_change, done, decay, period, static_speed, static_spin, limits,
@@ -381,15 +395,10 @@ def _friction_forces(
             vx = (robots[w, r, VX] + change[w, r, 0]) * decay
             vy = (robots[w, r, VY] + change[w, r, 1]) * decay
             om = (robots[w, r, SPIN] + spin_change[w, r]) * decay
-            if between:
-                dvx, dvy, dom = _between_contacts(
-                    vx, vy, om, ground_inertia[r], limits[r], period, static_speed, static_spin, passes,
-                    joint_limits[w, r],
-                )  # fmt: skip
-            else:
-                dvx, dvy, dom = _body_friction(
-                    vx, vy, om, ground_inertia[r], limits[r], period, static_speed, static_spin, passes
-                )
+            dvx, dvy, dom = _friction_change(
+                vx, vy, om, w, r, ground_inertia, limits, period, static_speed, static_spin, passes, between,
+                joint_limits,
+            )  # fmt: skip
             change[w, r, 0] += dvx / decay
             change[w, r, 1] += dvy / decay
             spin_change[w, r] += dom / decay
@@ -401,15 +410,10 @@ def _friction_forces(
             k = n_robots + m
             vx, vy = resources[w, m, VX] * decay, resources[w, m, VY] * decay
             om = resources[w, m, SPIN] * decay
-            if between:
-                dvx, dvy, dom = _between_contacts(
-                    vx, vy, om, ground_inertia[k], limits[k], period, static_speed, static_spin, passes,
-                    joint_limits[w, k],
-                )  # fmt: skip
-            else:
-                dvx, dvy, dom = _body_friction(
-                    vx, vy, om, ground_inertia[k], limits[k], period, static_speed, static_spin, passes
-                )
+            dvx, dvy, dom = _friction_change(
+                vx, vy, om, w, k, ground_inertia, limits, period, static_speed, static_spin, passes, between,
+                joint_limits,
+            )  # fmt: skip
             f = ground_inertia[k, 0] * scale / decay
             velocity[w, k, 0], velocity[w, k, 1] = dvx * f, dvy * f
             spin[w, k] = dom * ground_inertia[k, 1] * scale / decay
