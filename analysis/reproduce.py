@@ -264,8 +264,9 @@ def progress(runs: list[RunRecord]) -> str:
         return ""
     return (
         f"**In progress:** {len(going)} of these {len(runs)} runs are still running or stopped to be resumed "
-        f"({', '.join(sorted({r.status for r in going}))}); their figures are their best so far, and they "
-        "have no held-out score until they end.\n"
+        f"({', '.join(sorted({r.status for r in going}))}); their figures are their best so far, and their "
+        "held-out score, where they have one, is the best genome's at the last generation scored on the "
+        "held-out layouts (`evaluator.heldout_every`), not yet their final champion's.\n"
     )
 
 
