@@ -88,8 +88,8 @@ class DriveArrays(NamedTuple):
     ground_inertia: np.ndarray  # (N, 2) their masses and moments of inertia
     also_force: np.ndarray  # (W, R + M, 3) out (as_velocity): each row's force and torque against damping
     friction: np.ndarray  # (W, R + M, 3) work (split_friction; else any shape): the friction forces
-    joint_limits: np.ndarray  # (W, R + M, 2) out (friction_between_contacts; else any shape): the ground
-    # joints' force and torque limits for the next step
+    joint_limits: np.ndarray  # (W, R + M) out (friction_between_contacts; else any shape): the ground
+    # pivots' force limits for the next step
 
 
 @njit(cache=True)
@@ -342,12 +342,12 @@ def _body_friction(vx, vy, om, mass_inertia, limits, dt, static_speed, static_sp
 
 
 @njit(cache=True, inline="always")
-def _between_contacts(vx, vy, om, mass_inertia, limits, dt, static_speed, static_spin, passes, out):
+def _between_contacts(vx, vy, om, mass_inertia, limits, dt, static_speed, static_spin, passes):
     """sim.physics.friction_between_contacts: a body's ground friction split as JBox2D interleaves it with
-    the contacts. Returns the change the first pass makes to the velocity and all passes to the spin;
-    ``out`` (2,) gets the force limit of the ground pivot that Chipmunk solves after the contacts for
-    the other passes, their kinetic share or, where the passes alone (no contact) would bring the body to
-    rest (static again), what stops it from the velocity the first pass leaves, and 0 for the gear."""
+    the contacts. Returns the change the first pass makes to the velocity and all passes to the spin, and
+    the force limit of the ground pivot that Chipmunk solves after the contacts for the other passes:
+    their kinetic share or, where the passes alone (no contact) would bring the body to rest (static
+    again), what stops it from the velocity the first pass leaves. (No gear: the spin is all here.)"""
     m, inertia = mass_inertia[0], mass_inertia[1]
     ss, sw = static_speed, static_spin
     fx, fy, _ = _friction_passes(vx, vy, om, m, inertia, limits, dt, ss, sw, passes, 1)
@@ -356,8 +356,7 @@ def _between_contacts(vx, vy, om, mass_inertia, limits, dt, static_speed, static
     if (vx + ax) ** 2 + (vy + ay) ** 2 < 1e-24:
         x, y = vx + fx, vy + fy
         limit = max(limit, m * math.sqrt(x * x + y * y) / dt)
-    out[0], out[1] = limit, 0.0
-    return fx, fy, aw
+    return fx, fy, aw, limit
 
 
 @njit(cache=True, inline="always")
@@ -367,10 +366,10 @@ def _friction_change(
     """Body k's ground-friction change in world w: split around the contacts (``between``, which writes
     ``joint_limits[w, k]``, see _between_contacts) or whole (_body_friction)."""
     if between:
-        return _between_contacts(
-            vx, vy, om, ground_inertia[k], limits[k], dt, static_speed, static_spin, passes,
-            joint_limits[w, k],
-        )  # fmt: skip
+        dvx, dvy, dom, joint_limits[w, k] = _between_contacts(
+            vx, vy, om, ground_inertia[k], limits[k], dt, static_speed, static_spin, passes
+        )
+        return dvx, dvy, dom
     return _body_friction(vx, vy, om, ground_inertia[k], limits[k], dt, static_speed, static_spin, passes)
 
 
@@ -385,7 +384,7 @@ def _friction_forces(
     (sim.physics.bounce_before_friction), each row's friction force and torque are also written into
     ``friction`` (W, R + M, 3); with ``passes`` > 0 the friction is the joint's own passes
     (sim.physics.friction_per_iteration); with ``between`` (sim.physics.friction_between_contacts) only
-    the first pass of the linear part acts here and ``joint_limits`` (W, R + M, 2) gets each body's
+    the first pass of the linear part acts here and ``joint_limits`` (W, R + M) gets each body's
     ground joints' limits for the rest (``_between_contacts``)."""
     n_robots = robots.shape[1]
     for w in range(robots.shape[0]):

@@ -80,7 +80,7 @@ _NO_POSES = np.zeros((0, 0, 3))
 _NO_DRIVE, _NO_SPIN = np.zeros((0, 0, 2)), np.zeros((0, 0))
 #: No force beside the velocities (``advance``).
 _NO_FORCE = np.zeros((0, 0, 3))
-_NO_LIMITS = np.zeros((0, 0, 2))
+_NO_LIMITS = np.zeros((0, 0))
 #: Byte offsets in Chipmunk's ``struct cpBody`` (chipmunk_structs.h: two function pointers, m, m_inv, i,
 #: i_inv, cog, then p, v, f, a, w, t and the transform a, b, c, d, tx, ty); checked below.
 _P, _V, _F, _ANGLE, _SPIN, _TORQUE, _TRANSFORM = 64, 80, 96, 112, 120, 128, 136
@@ -272,7 +272,7 @@ class NativeWorlds:
         _advance(
             self.bodies, self.spaces, worlds, self.records, self.rotations, _NO_DRIVE, _NO_SPIN,
             0, 0, np.inf, False, 0, 0.0, False, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears,
-            self.friction_limits, self._clock, False, _NO_FORCE, False, _NO_LIMITS,
+            self.friction_limits, self._clock, False, _NO_FORCE, False, False, _NO_LIMITS,
         )  # fmt: skip
 
     def advance(
@@ -305,8 +305,8 @@ class NativeWorlds:
         With ``also_force`` (W, rows, 3), velocities (not ``force``) and each driven row also gets that
         force and torque (sim.physics.kick_before_solve); with ``keep_positions`` each body so written is
         first moved back by what the change of its velocity adds to the step's position update
-        (sim.physics.kick_keeps_positions). With ``joint_limits`` (W, ground-tied bodies, 2) each
-        ground-tied body's joints first get those force and torque limits
+        (sim.physics.kick_keeps_positions). With ``joint_limits`` (W, ground-tied bodies) each
+        ground-tied body's pivot first gets that force limit
         (sim.physics.friction_between_contacts).
         Returns the seconds spent in the physics steps themselves.
         """
@@ -318,7 +318,7 @@ class NativeWorlds:
             drive.shape[1], spin_cap, force, substeps, dt, switching, changed, kinetic, self.pivots,
             self.gears, self.friction_limits, self._clock, also_force is not None,
             _NO_FORCE if also_force is None else also_force, keep_positions,
-            _NO_LIMITS if joint_limits is None else joint_limits,
+            joint_limits is not None, _NO_LIMITS if joint_limits is None else joint_limits,
         )  # fmt: skip
 
     def replay(self, worlds: np.ndarray, substeps: int, dt: float) -> None:
@@ -365,15 +365,14 @@ def _replay(spaces, iterator, worlds, counts, data, substeps, dt):
 def _advance(
     bodies, spaces, worlds, records, rotations, drive, spin, driven, n_driven, spin_cap, force, substeps, dt,
     switching, changed, kinetic, pivots, gears, limits, clock, with_force, also_force, keep_positions,
-    joint_limits,
+    with_limits, joint_limits,
 ):  # fmt: skip
     physics = 0.0
     rows = bodies.shape[1]
     for w in worlds:
-        if joint_limits.shape[0] > 0:
+        if with_limits:  # (the gears are not in the space then: the drive kernel does the spin)
             for k in range(joint_limits.shape[1]):
-                _store(pivots[w, k], _MAX_FORCE, joint_limits[w, k, 0])
-                _store(gears[w, k], _MAX_FORCE, joint_limits[w, k, 1])
+                _store(pivots[w, k], _MAX_FORCE, joint_limits[w, k])
         if switching:
             for k in range(changed.shape[1]):
                 if changed[w, k]:

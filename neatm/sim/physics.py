@@ -259,13 +259,13 @@ class World:
 
         # Walls are thick segments outside the arena, so their inner faces lie exactly on its edges.
         s, t = sim.arena.arena_size, _WALL_THICKNESS / 2
+        skin = sim.physics.polygon_skin  # the inner faces move in by the skin
         for a, b in (
             ((-t, -t), (s + t, -t)),
             ((-t, s + t), (s + t, s + t)),
             ((-t, -t), (-t, s + t)),
             ((s + t, -t), (s + t, s + t)),
         ):
-            skin = sim.physics.polygon_skin  # the inner faces move in by the skin
             material(pymunk.Segment(space.static_body, a, b, t + skin), WALL, sim.physics.wall_friction)
 
         # Every body starts static: its static limits hold until it moves (NativeWorlds.advance).

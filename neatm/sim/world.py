@@ -192,7 +192,7 @@ class WorldBatch:
         split = sim.physics.bounce_before_friction
         self._friction_force = np.zeros((n_worlds, driven, 3) if split else (0, 0, 3))
         between = sim.physics.friction_between_contacts
-        self._joint_limits = np.zeros((n_worlds, driven, 2) if between else (0, 0, 2))
+        self._joint_limits = np.zeros((n_worlds, driven) if between else (0, 0))
         self._new_velocity = np.zeros((n_worlds, n_robots, 2))
         self._new_spin = np.zeros((n_worlds, n_robots))
         # Update order: how often each robot acts before the next physics step, and whether it acted
