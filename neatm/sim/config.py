@@ -233,6 +233,20 @@ class PhysicsConfig:
     #: kicked to 0.707 m/s into a medium box leaves it separating at exactly 0.707 m/s, box 0.226, robot
     #: -0.481, though both bodies' friction acted). neatm, world=report: False (unused).
     bounce_before_friction: bool = False
+    #: With ``kick_keeps_positions``: where contact overlap is corrected. False: by Chipmunk, which pushes
+    #: out a share of the overlap it found *before* its solve (``collision_bias``), as a bias velocity
+    #: added to the next move, on top of the solved velocities. True: as Box2D's position solver does it
+    #: (b2ContactSolver.solvePositionConstraints, JBox2D's Settings: 3 iterations, baumgarte 0.2,
+    #: linearSlop 0.005, maxLinearCorrection 0.2, read from the original's fork): after each pymunk step the
+    #: contacts touching where the bodies now are (where Box2D's step began; circles for robots, boxes with
+    #: ``polygon_skin`` for resources, the walls as edges with the same skin) are corrected where the
+    #: bodies' velocities (and bias) will move them, per contact point by clamp(0.2 (separation + 0.005),
+    #: -0.2, 0), positions and angles only, never velocities (``sim.positions``); pair with
+    #: ``collision_bias`` 1.0, so that Chipmunk's own correction does not act as well. The original: its
+    #: bodies move with exactly the solved velocities (PushTrace: a robot bouncing off a box opens the gap by
+    #: its velocity x dt to 0.1 mm) and a resting overlap deeper than the slop is pushed out by 20 % a step.
+    #: neatm, world=report: False (unused).
+    box2d_positions: bool = False
     #: Box2D's polygon skin, m: resources' boxes and the walls collide as their shapes grown by this much
     #: (rounded corners; the cores, which the sensors and the pickup test read, are unchanged). Box2D
     #: gives every polygon and edge a radius of 2 x linearSlop (0.01 m, ``Settings.polygonRadius``), and
@@ -301,6 +315,7 @@ class PhysicsConfig:
             ("friction_between_contacts", "friction_per_iteration"),
             ("bounce_before_friction", "kick_before_solve"),
             ("kick_keeps_positions", "kick_before_solve"),
+            ("box2d_positions", "kick_keeps_positions"),
         ):
             if getattr(self, name) and not getattr(self, needs):
                 raise ValueError(f"physics.{name} needs physics.{needs}")

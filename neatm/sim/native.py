@@ -40,6 +40,7 @@ from numba.extending import intrinsic
 from pymunk._chipmunk import ffi
 
 from .physics import _STATE_FIELDS, _STRIDE, _VEL, STATE_COLUMNS, World
+from .positions import NO_POSITIONS, PositionArrays, correct
 from .state import ANGLE, POSE_WIDTH, SPIN, VX, VY, X, Y
 
 # Chipmunk's functions, by name, from the library pymunk loaded (the same code and data), made visible to
@@ -84,6 +85,9 @@ _NO_LIMITS = np.zeros((0, 0))
 #: Byte offsets in Chipmunk's ``struct cpBody`` (chipmunk_structs.h: two function pointers, m, m_inv, i,
 #: i_inv, cog, then p, v, f, a, w, t and the transform a, b, c, d, tx, ty); checked below.
 _P, _V, _F, _ANGLE, _SPIN, _TORQUE, _TRANSFORM = 64, 80, 96, 112, 120, 128, 136
+#: ... the centre of gravity (body frame), and after the transform and the user data the bias velocity and
+#: spin, which Chipmunk adds to the next position update (sim.physics.box2d_positions reads them).
+_COG, _V_BIAS, _W_BIAS = 48, 192, 208
 #: ... and in ``struct cpConstraint`` (its class, space, a, b, next_a, next_b, then maxForce); checked below.
 _MAX_FORCE = 48
 #: Where a body's angle, position, velocity and spin lie in its record (pymunk.batch's packing).
@@ -192,12 +196,39 @@ def _check_layouts() -> None:
             raise ImportError("Chipmunk's cos and sin differ from numba's; neatm.sim.native needs updating")
     if _load_position(_address(body._body)) != (*body.position, body.angle):
         raise ImportError("this pymunk lays out its cpBody differently; neatm.sim.native needs updating")
+    _check_bias()
     joint = pymunk.PivotJoint(body, pymunk.Body(1.0, 1.0), (0, 0))
     joint.max_force = 11.5
     if _probe_joint(_address(joint._constraint), 12.25) != 11.5 or joint.max_force != 12.25:
         raise ImportError(
             "this pymunk lays out its cpConstraint differently; neatm.sim.native needs updating"
         )
+
+
+@njit(cache=True)
+def _load_bias(body):
+    """A body's bias velocity and spin, and its centre of gravity (the import-time check)."""
+    return _load(body, _V_BIAS), _load(body, _V_BIAS + 8), _load(body, _W_BIAS), _load(body, _COG), _load(
+        body, _COG + 8
+    )
+
+
+def _check_bias() -> None:
+    """Chipmunk's position update is p + (v + v_bias) dt (cpBodyUpdatePosition): a body pushed out of a
+    wall by the contact bias moves by exactly what its velocity and the bias read here say."""
+    space = pymunk.Space()
+    space.add(pymunk.Segment(space.static_body, (-5, 0), (5, 0), 0.5))
+    body = pymunk.Body(1.0, 1.0)
+    body.position, body.angle = (0.25, 0.625), 0.3
+    shape = pymunk.Poly.create_box(body, (0.5, 0.5))
+    space.add(body, shape)
+    space.step(0.1)
+    bx, by, bw, cx, cy = _load_bias(_address(body._body))
+    (px, py), a, (vx, vy), w = body.position, body.angle, body.velocity, body.angular_velocity
+    space.step(0.1)
+    expected = (px + (vx + bx) * 0.1, py + (vy + by) * 0.1, a + (w + bw) * 0.1)
+    if by <= 0.0 or (cx, cy) != (0.0, 0.0) or (*body.position, body.angle) != expected:
+        raise ImportError("this pymunk lays out its cpBody differently; neatm.sim.native needs updating")
 
 
 def _address(cdata) -> int:
@@ -272,7 +303,8 @@ class NativeWorlds:
         _advance(
             self.bodies, self.spaces, worlds, self.records, self.rotations, _NO_DRIVE, _NO_SPIN,
             0, 0, np.inf, False, 0, 0.0, False, _NO_SWITCH, _NO_SWITCH, self.pivots, self.gears,
-            self.friction_limits, self._clock, False, _NO_FORCE, False, False, _NO_LIMITS,
+            self.friction_limits, self._clock, False, _NO_FORCE, False, False, _NO_LIMITS, False,
+            NO_POSITIONS,
         )  # fmt: skip
 
     def advance(
@@ -290,6 +322,7 @@ class NativeWorlds:
         also_force: np.ndarray | None = None,
         keep_positions: bool = False,
         joint_limits: np.ndarray | None = None,
+        positions: PositionArrays | None = None,
     ) -> float:
         """One control step of ``worlds``: switch the ground friction, write the drive, take ``substeps``
         physics steps, read back.
@@ -307,7 +340,9 @@ class NativeWorlds:
         first moved back by what the change of its velocity adds to the step's position update
         (sim.physics.kick_keeps_positions). With ``joint_limits`` (W, ground-tied bodies) each
         ground-tied body's pivot first gets that force limit
-        (sim.physics.friction_between_contacts).
+        (sim.physics.friction_between_contacts). With ``positions`` (``positions.PositionArrays``), after
+        the physics steps each robot's and resource's position and angle get Box2D's position correction
+        (``positions.correct``; sim.physics.box2d_positions).
         Returns the seconds spent in the physics steps themselves.
         """
         switching = changed is not None
@@ -319,6 +354,7 @@ class NativeWorlds:
             self.gears, self.friction_limits, self._clock, also_force is not None,
             _NO_FORCE if also_force is None else also_force, keep_positions,
             joint_limits is not None, _NO_LIMITS if joint_limits is None else joint_limits,
+            positions is not None, NO_POSITIONS if positions is None else positions,
         )  # fmt: skip
 
     def replay(self, worlds: np.ndarray, substeps: int, dt: float) -> None:
@@ -365,7 +401,7 @@ def _replay(spaces, iterator, worlds, counts, data, substeps, dt):
 def _advance(
     bodies, spaces, worlds, records, rotations, drive, spin, driven, n_driven, spin_cap, force, substeps, dt,
     switching, changed, kinetic, pivots, gears, limits, clock, with_force, also_force, keep_positions,
-    with_limits, joint_limits,
+    with_limits, joint_limits, with_positions, positions,
 ):  # fmt: skip
     physics = 0.0
     rows = bodies.shape[1]
@@ -410,11 +446,46 @@ def _advance(
             for _ in range(substeps):
                 _space_step(spaces[w], dt)
             physics += _now(clock) - start
+        if with_positions:
+            _box2d_positions(bodies[w], positions, dt)
         for b in range(rows):
             _read_body(bodies[w, b], records[w, b])
             rotations[w, b, 0] = _load(bodies[w, b], _TRANSFORM)
             rotations[w, b, 1] = _load(bodies[w, b], _TRANSFORM + 8)
     return physics
+
+
+@njit(cache=True)
+def _box2d_positions(bodies, positions, dt):
+    """sim.physics.box2d_positions: Box2D's position correction of one world's robots and resources, added
+    to their positions (cpBody p, a and the transform, as cpBodySetTransform makes it with the centre of
+    gravity at the body's origin, checked at import)."""
+    pos, vel = positions.pose, positions.velocity
+    for b in range(pos.shape[0]):
+        body = bodies[b]
+        pos[b, 0], pos[b, 1], pos[b, 2] = _load(body, _P), _load(body, _P + 8), _load(body, _ANGLE)
+        vel[b, 0] = _load(body, _V) + _load(body, _V_BIAS)
+        vel[b, 1] = _load(body, _V + 8) + _load(body, _V_BIAS + 8)
+        vel[b, 2] = _load(body, _SPIN) + _load(body, _W_BIAS)
+    p = positions
+    delta = p.delta
+    correct(pos, vel, dt, p.inv_mass, p.inv_inertia, p.n_robots, p.radius, p.halves, p.skin, p.arena, p.ci,
+            p.cf, delta)  # fmt: skip
+    for b in range(pos.shape[0]):
+        if delta[b, 0] == 0.0 and delta[b, 1] == 0.0 and delta[b, 2] == 0.0:
+            continue
+        body = bodies[b]
+        x, y, angle = pos[b, 0] + delta[b, 0], pos[b, 1] + delta[b, 1], pos[b, 2] + delta[b, 2]
+        _store(body, _P, x)
+        _store(body, _P + 8, y)
+        _store(body, _ANGLE, angle)
+        c, s = math.cos(angle), math.sin(angle)
+        _store(body, _TRANSFORM, c)
+        _store(body, _TRANSFORM + 8, s)
+        _store(body, _TRANSFORM + 16, -s)
+        _store(body, _TRANSFORM + 24, c)
+        _store(body, _TRANSFORM + 32, x)
+        _store(body, _TRANSFORM + 40, y)
 
 
 @njit(cache=True)

@@ -26,6 +26,7 @@ from .morphology import Morphology
 from .native import NativeWorlds
 from .physics import World, place
 from .pickup import PICK_RESOURCE, SIDE_ANGLES, PickupArrays, PickupSettings, anchor, pickups
+from .positions import PositionArrays, position_arrays
 from .sensors import CONE_COLUMNS, SenseArrays, SenseSettings, cone_table, sense, sensor_model
 from .state import ANGLE, POSE_WIDTH, STATE_WIDTH, Y
 
@@ -320,6 +321,8 @@ class WorldBatch:
             keep_positions=kick and physics.kick_keeps_positions,
             # sim.physics.friction_between_contacts: the ground joints' limits the drive kernel sets
             joint_limits=self._joint_limits if physics.friction_between_contacts else None,
+            # sim.physics.box2d_positions: Box2D's position correction after each step
+            positions=self._positions(sim) if physics.box2d_positions else None,
         )  # native.advance's keywords
         self._kept_poses = self._contacts if sim.sensors.stale_contacts else None
         sensors = sim.sensors
@@ -391,6 +394,15 @@ class WorldBatch:
         control bodies' velocities (kinematic drive) or the robots' forces and torques (force drive)
         (views: do not write)."""
         return self._velocity, self._spin
+
+    def _positions(self, sim: SimConfig) -> PositionArrays:
+        """The geometry and masses of sim.physics.box2d_positions' correction (``native.advance``)."""
+        world = self.worlds[0]
+        bodies = world.robots + world.resources
+        return position_arrays(
+            self.n_robots, sim.arena.robot_radius, self._half_sides, sim.physics.polygon_skin,
+            sim.arena.arena_size, [b.mass for b in bodies], [b.moment for b in bodies],
+        )  # fmt: skip
 
     def advance_physics(self, velocity: np.ndarray, spin: np.ndarray) -> float:
         """The physics part of a step alone, for every world: ``velocity`` and ``spin`` (as ``drive_output``
