@@ -446,12 +446,12 @@ def _advance(
             for _ in range(substeps):
                 _space_step(spaces[w], dt)
             physics += _now(clock) - start
-        if with_positions:
-            _box2d_positions(bodies[w], positions, dt)
         for b in range(rows):
             _read_body(bodies[w, b], records[w, b])
             rotations[w, b, 0] = _load(bodies[w, b], _TRANSFORM)
             rotations[w, b, 1] = _load(bodies[w, b], _TRANSFORM + 8)
+        if with_positions and substeps > 0:  # (after the reads: see _box2d_positions)
+            _box2d_positions(bodies[w], positions, dt)
     return physics
 
 
@@ -459,7 +459,10 @@ def _advance(
 def _box2d_positions(bodies, positions, dt):
     """sim.physics.box2d_positions: Box2D's position correction of one world's robots and resources, added
     to their positions (cpBody p, a and the transform, as cpBodySetTransform makes it with the centre of
-    gravity at the body's origin, checked at import)."""
+    gravity at the body's origin, checked at import) after the records were read: pymunk's positions lag
+    Box2D's by a step, so the records hold where Box2D's step began, which is where its contacts, and so
+    the original's sensors and pickup sensor, see the bodies; the correction belongs to the end of Box2D's
+    step, which pymunk's next move reaches."""
     pos, vel = positions.pose, positions.velocity
     for b in range(pos.shape[0]):
         body = bodies[b]
