@@ -547,3 +547,95 @@ def test_contact_switches_keep_carriers_and_walls_as_the_original():
     off, moved = zip(*(wall_squaring(sim, seed=k) for k in range(3)), strict=True)
     assert max(off) < 0.01 and np.mean(moved) < 0.3
     assert all(carrier_delivery(sim, "east", seed=k) > 0 for k in range(2))
+
+
+# sim.physics.box2d_positions: Box2D's position solver after each pymunk step, with Chipmunk's own
+# correction off (collision_bias 1.0) on top of the contact switches
+POSITIONS = {"physics": {**CONTACTS["physics"], "collision_bias": 1.0, "box2d_positions": True}}
+
+
+def test_box2d_positions_correct_as_box2d_s_position_solver():
+    from neatm.sim.positions import correct, work_arrays
+
+    # a robot (circle r 0.15) 3 cm into a wall's 1 cm skin, at rest: three passes of 20 % of the overlap
+    # beyond the 5 mm slop, 5.0 + 4.0 + 3.2 mm, all to the robot (the wall is static, the point its centre)
+    pose, still = np.array([[0.15 + 0.01 - 0.03, 10.0, 0.3]]), np.zeros((1, 3))
+    ci, cf = work_arrays(1)
+    out = np.zeros((1, 3))
+    none = np.zeros(0)
+    assert correct(pose, still, 0.1, np.ones(1), np.ones(1), 1, 0.15, none, 0.01, 20.0, ci, cf, out) == 1
+    assert out[0] == pytest.approx([0.005 + 0.004 + 0.0032, 0.0, 0.0], abs=1e-12)
+    # within the slop nothing moves; moving out of the wall by the step's velocity, nothing either
+    pose[0, 0] = 0.15 + 0.01 - 0.004
+    correct(pose, still, 0.1, np.ones(1), np.ones(1), 1, 0.15, np.zeros(0), 0.01, 20.0, ci, cf, out)
+    assert not out.any()
+    pose[0, 0] = 0.15 + 0.01 - 0.03
+    correct(pose, np.array([[0.5, 0.0, 0.0]]), 0.1, np.ones(1), np.ones(1), 1, 0.15, np.zeros(0), 0.01, 20.0,
+            ci, cf, out)  # fmt: skip
+    assert not out.any()
+    # two robots 2 cm into each other, masses 1 and 3: split by inverse mass, along the line of centres
+    pose = np.array([[10.0, 10.0, 0.0], [10.28, 10.0, 0.0]])
+    ci, cf = work_arrays(2)
+    out = np.zeros((2, 3))
+    correct(pose, np.zeros((2, 3)), 0.1, np.array([1.0, 1 / 3]), np.ones(2), 2, 0.15, np.zeros(0), 0.01, 20.0,
+            ci, cf, out)  # fmt: skip
+    assert out[0, 0] < 0 < out[1, 0] and out[0, 0] == pytest.approx(-3 * out[1, 0]) and not out[:, 1:].any()
+    # two boxes face to face, 3 cm into each other's skins: a two-point contact, pushed apart evenly (Box2D
+    # solves the points one after the other, so each box turns a little: 2.3e-4 rad)
+    pose = np.array([[10.0, 10.0, 0.0], [10.59, 10.0, 0.0]])
+    out = np.zeros((2, 3))
+    assert correct(pose, np.zeros((2, 3)), 0.1, np.ones(2), np.ones(2), 0, 0.15, np.array([0.3, 0.3]), 0.01,
+                   20.0, ci, cf, out) == 1  # fmt: skip
+    assert ci[0, 3] == 2 and out[0, 0] == pytest.approx(-out[1, 0]) and out[1, 0] > 0.002
+    assert abs(out[:, 2]).max() < 1e-3
+
+
+def test_box2d_positions_need_the_positions_that_move_with_the_last_solve():
+    with pytest.raises(ValueError, match="box2d_positions needs physics.kick_keeps_positions"):
+        world_config("original", physics={"box2d_positions": True})
+
+
+def test_box2d_positions_replay_the_original_s_push_gaps():
+    # PushTrace, MASON seed 1, replayed with its update order: where the robot is against the box (the
+    # centres' distance) after each step agrees with the original's to 0.1 mm over 29 steps (measured
+    # 0.05 mm; the records after step k + 1 hold where Box2D's step k ended). Without the pass (collision
+    # bias 1.0: no correction) resting overlaps are never pushed out, 0.7 mm off by step 14 and 21 cm by
+    # step 28; Chipmunk's own correction (the contact switches' 0.107) is 3.6 cm off by step 14
+    trace = ORIGINAL_PUSHTRACE["shuffled_seed_1"]
+    theirs = np.array([r["gap"] for r in trace])[:-1]
+
+    def gaps(physics):
+        sim = world_config("original", pickup={"guidance": False}, **physics)
+        side = sim.arena.resource_sides()[1]
+        robot = [10.0, 12.0 - side / 2 - 0.152, math.pi / 2]
+        batch = scene([robot], [[10.0, 12.0, 0.0]], sizes=(1,), sim=sim)
+        batch._order_rngs[0] = _Draws([r["robot_before_physics"] for r in trace])
+        out = []
+        for _ in trace:
+            drive(batch, (1.0, 1.0), 1)
+            out.append(batch.resources[0, 0, 1] - batch.robots[0, 0, 1])
+        return np.array(out[1:])
+
+    assert np.abs(gaps(POSITIONS) - theirs).max() < 1e-4
+    assert np.abs(gaps(CONTACTS) - theirs)[:15].max() > 0.02
+    unbiased = {"physics": {**CONTACTS["physics"], "collision_bias": 1.0}}
+    assert np.abs(gaps(unbiased) - theirs).max() > 0.1
+
+
+def test_box2d_positions_keep_resting_contacts_sound():
+    # three robots nose to tail driving north into the wall for 20 s: with no correction (bias 1.0) they
+    # sink into one another (measured: 33 cm on average over the last 10 s); Box2D's pass keeps them within
+    # a few centimetres (measured 2.3 cm on average, 4.9 at worst; Chipmunk's 0.107 bias: 6.1, 7.3)
+    def mean_gap(physics):
+        sim = world_config("original", pickup={"guidance": False}, drive={"shuffled_order": False}, **physics)
+        batch = scene([[10.0, 19.0 - 0.4 * i, math.pi / 2] for i in range(3)], [FAR], sim=sim)
+        out = []
+        for step in range(200):
+            drive(batch, (1.0, 1.0), 1)
+            y = batch.robots[0, :, 1]
+            if step >= 100:
+                out.append(min(20.0 - y[0] - 0.15, y[0] - y[1] - 0.3, y[1] - y[2] - 0.3))
+        return float(np.mean(out))
+
+    assert mean_gap(POSITIONS) > -0.04
+    assert mean_gap({"physics": {**CONTACTS["physics"], "collision_bias": 1.0}}) < -0.2
