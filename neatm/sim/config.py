@@ -247,6 +247,15 @@ class PhysicsConfig:
     #: its velocity x dt to 0.1 mm) and a resting overlap deeper than the slop is pushed out by 20 % a step.
     #: neatm, world=report: False (unused).
     box2d_positions: bool = False
+    #: With ``box2d_positions`` and ``friction_between_contacts``: which bodies the ground pivot may stop.
+    #: False: any body whose friction passes alone (no contact) would bring it to rest within the step gets
+    #: a pivot limit that stops it. True: only a body touching nothing where the step begins (the contacts
+    #: of the position pass): JBox2D re-tests its friction's static state in each velocity iteration on
+    #: the velocity the contacts leave, so a box a robot keeps pushing does not come to rest in the step
+    #: (MASON seed 3, step 6 of a medium push: box / robot 0.4051 / -0.3739 in the original and in a 1-D
+    #: replay of JBox2D's iterations; the pivot that stops the box left it 0.3507 / -0.4283, 0.2 N s of
+    #: momentum short). neatm, world=report: False (unused).
+    rest_only_untouched: bool = False
     #: Box2D's polygon skin, m: resources' boxes and the walls collide as their shapes grown by this much
     #: (rounded corners; the cores, which the sensors and the pickup test read, are unchanged). Box2D
     #: gives every polygon and edge a radius of 2 x linearSlop (0.01 m, ``Settings.polygonRadius``), and
@@ -316,6 +325,8 @@ class PhysicsConfig:
             ("bounce_before_friction", "kick_before_solve"),
             ("kick_keeps_positions", "kick_before_solve"),
             ("box2d_positions", "kick_keeps_positions"),
+            ("rest_only_untouched", "box2d_positions"),
+            ("rest_only_untouched", "friction_between_contacts"),
         ):
             if getattr(self, name) and not getattr(self, needs):
                 raise ValueError(f"physics.{name} needs physics.{needs}")

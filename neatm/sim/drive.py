@@ -58,6 +58,7 @@ class DriveSettings(NamedTuple):
     split_friction: bool  # sim.physics.bounce_before_friction: the friction stays a force (``friction``)
     passes: int  # sim.physics.friction_per_iteration: the friction joint's passes (0: one whole-step test)
     between: bool  # sim.physics.friction_between_contacts: the passes after the first as ground joints
+    untouched: bool  # sim.physics.rest_only_untouched: the stop-at-rest limit only for untouched bodies
     spin_cap: float  # the cap on each body's spin, rad/s (sim.physics.max_rotation)
 
 
@@ -90,6 +91,8 @@ class DriveArrays(NamedTuple):
     friction: np.ndarray  # (W, R + M, 3) work (split_friction; else any shape): the friction forces
     joint_limits: np.ndarray  # (W, R + M) out (friction_between_contacts; else any shape): the ground
     # pivots' force limits for the next step
+    touching: np.ndarray  # (W, R + M) bool (rest_only_untouched; else any shape): each body in a contact
+    # where the next step begins (native.advance's position pass writes it)
 
 
 @njit(cache=True)
@@ -342,18 +345,19 @@ def _body_friction(vx, vy, om, mass_inertia, limits, dt, static_speed, static_sp
 
 
 @njit(cache=True, inline="always")
-def _between_contacts(vx, vy, om, mass_inertia, limits, dt, static_speed, static_spin, passes):
+def _between_contacts(vx, vy, om, mass_inertia, limits, dt, static_speed, static_spin, passes, rest=True):
     """sim.physics.friction_between_contacts: a body's ground friction split as JBox2D interleaves it with
     the contacts. Returns the change the first pass makes to the velocity and all passes to the spin, and
     the force limit of the ground pivot that Chipmunk solves after the contacts for the other passes:
     their kinetic share or, where the passes alone (no contact) would bring the body to rest (static
-    again), what stops it from the velocity the first pass leaves. (No gear: the spin is all here.)"""
+    again), what stops it from the velocity the first pass leaves (only with ``rest``: see
+    sim.physics.rest_only_untouched). (No gear: the spin is all here.)"""
     m, inertia = mass_inertia[0], mass_inertia[1]
     ss, sw = static_speed, static_spin
     fx, fy, _ = _friction_passes(vx, vy, om, m, inertia, limits, dt, ss, sw, passes, 1)
     ax, ay, aw = _friction_passes(vx, vy, om, m, inertia, limits, dt, ss, sw, passes, passes)
     limit = limits[1, 0] * (passes - 1) / passes
-    if (vx + ax) ** 2 + (vy + ay) ** 2 < 1e-24:
+    if rest and (vx + ax) ** 2 + (vy + ay) ** 2 < 1e-24:
         x, y = vx + fx, vy + fy
         limit = max(limit, m * math.sqrt(x * x + y * y) / dt)
     return fx, fy, aw, limit
@@ -361,13 +365,14 @@ def _between_contacts(vx, vy, om, mass_inertia, limits, dt, static_speed, static
 
 @njit(cache=True, inline="always")
 def _friction_change(
-    vx, vy, om, w, k, ground_inertia, limits, dt, static_speed, static_spin, passes, between, joint_limits
+    vx, vy, om, w, k, ground_inertia, limits, dt, static_speed, static_spin, passes, between, joint_limits,
+    rest=True,
 ):  # fmt: skip
     """Body k's ground-friction change in world w: split around the contacts (``between``, which writes
     ``joint_limits[w, k]``, see _between_contacts) or whole (_body_friction)."""
     if between:
         dvx, dvy, dom, joint_limits[w, k] = _between_contacts(
-            vx, vy, om, ground_inertia[k], limits[k], dt, static_speed, static_spin, passes
+            vx, vy, om, ground_inertia[k], limits[k], dt, static_speed, static_spin, passes, rest
         )
         return dvx, dvy, dom
     return _body_friction(vx, vy, om, ground_inertia[k], limits[k], dt, static_speed, static_spin, passes)
@@ -376,7 +381,8 @@ def _friction_change(
 @njit(cache=True)
 def _friction_forces(
     robots, resources, change, spin_change, done, decay, period, static_speed, static_spin, limits,
-    ground_inertia, scale, velocity, spin, split, friction, passes, between, joint_limits,
+    ground_inertia, scale, velocity, spin, split, friction, passes, between, joint_limits, untouched,
+    touching,
 ):  # fmt: skip
     """sim.physics.friction_before_solve: each robot's drive change gains its ground friction's, found on the
     velocity the drive and the damping leave it; each resource's friction goes into its force row of
@@ -396,7 +402,7 @@ def _friction_forces(
             om = (robots[w, r, SPIN] + spin_change[w, r]) * decay
             dvx, dvy, dom = _friction_change(
                 vx, vy, om, w, r, ground_inertia, limits, period, static_speed, static_spin, passes, between,
-                joint_limits,
+                joint_limits, not (untouched and touching[w, r]),
             )  # fmt: skip
             change[w, r, 0] += dvx / decay
             change[w, r, 1] += dvy / decay
@@ -411,7 +417,7 @@ def _friction_forces(
             om = resources[w, m, SPIN] * decay
             dvx, dvy, dom = _friction_change(
                 vx, vy, om, w, k, ground_inertia, limits, period, static_speed, static_spin, passes, between,
-                joint_limits,
+                joint_limits, not (untouched and touching[w, k]),
             )  # fmt: skip
             f = ground_inertia[k, 0] * scale / decay
             velocity[w, k, 0], velocity[w, k, 1] = dvx * f, dvy * f
@@ -495,7 +501,7 @@ def drive_step(settings, arrays, k):
             _friction_forces(
                 robots, a.resources, new_velocity, new_spin, done, c.decay, c.period, c.static_speed,
                 c.static_spin, a.limits, a.ground_inertia, c.scale, velocity, spin, c.split_friction,
-                a.friction, c.passes, c.between, a.joint_limits,
+                a.friction, c.passes, c.between, a.joint_limits, c.untouched, a.touching,
             )  # fmt: skip
         for w in range(n_worlds):
             for r in range(n_robots):

@@ -40,7 +40,7 @@ from numba.extending import intrinsic
 from pymunk._chipmunk import ffi
 
 from .physics import _STATE_FIELDS, _STRIDE, _VEL, STATE_COLUMNS, World
-from .positions import NO_POSITIONS, PositionArrays, correct
+from .positions import NO_POSITIONS, PositionArrays, correct, mark_touching
 from .state import ANGLE, POSE_WIDTH, SPIN, VX, VY, X, Y
 
 # Chipmunk's functions, by name, from the library pymunk loaded (the same code and data), made visible to
@@ -451,12 +451,12 @@ def _advance(
             rotations[w, b, 0] = _load(bodies[w, b], _TRANSFORM)
             rotations[w, b, 1] = _load(bodies[w, b], _TRANSFORM + 8)
         if with_positions and substeps > 0:  # (after the reads: see _box2d_positions)
-            _box2d_positions(bodies[w], positions, dt)
+            _box2d_positions(bodies[w], positions, dt, w)
     return physics
 
 
 @njit(cache=True)
-def _box2d_positions(bodies, positions, dt):
+def _box2d_positions(bodies, positions, dt, w):
     """sim.physics.box2d_positions: Box2D's position correction of one world's robots and resources, added
     to their positions (cpBody p, a and the transform, as cpBodySetTransform makes it with the centre of
     gravity at the body's origin, checked at import) after the records were read: pymunk's positions lag
@@ -489,6 +489,9 @@ def _box2d_positions(bodies, positions, dt):
         _store(body, _TRANSFORM + 24, c)
         _store(body, _TRANSFORM + 32, x)
         _store(body, _TRANSFORM + 40, y)
+    if p.mark:  # sim.physics.rest_only_untouched
+        mark_touching(pos, vel, delta, dt, p.n_robots, p.radius, p.halves, p.skin, p.arena, p.ci, p.cf,
+                      p.touching[w])  # fmt: skip
 
 
 @njit(cache=True)

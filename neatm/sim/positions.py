@@ -336,6 +336,20 @@ def solve(pose, inv_mass, inv_inertia, ci, cf, count, iterations):
 
 
 @njit(cache=True)
+def mark_touching(pose, velocity, delta, dt, n_robots, radius, halves, skin, arena, ci, cf, touching):
+    """Which bodies are in a contact where the corrected step ends (``pose`` + ``velocity`` dt + ``delta``,
+    where Box2D's next step begins): ``touching`` (N,) bool. ``pose`` is overwritten."""
+    for b in range(pose.shape[0]):
+        touching[b] = False
+        for col in range(3):
+            pose[b, col] += velocity[b, col] * dt + delta[b, col]
+    for k in range(contacts(pose, n_robots, radius, halves, skin, arena, ci, cf)):
+        if ci[k, C_A] >= 0:
+            touching[ci[k, C_A]] = True
+        touching[ci[k, C_B]] = True
+
+
+@njit(cache=True)
 def correct(pose, velocity, dt, inv_mass, inv_inertia, n_robots, radius, halves, skin, arena, ci, cf, out):
     """Box2D's position correction of one world: its contacts where the bodies are (``pose`` (N, 3)),
     solved where ``velocity`` (N, 3) takes them in ``dt``; ``out`` (N, 3) gets each body's correction
@@ -368,21 +382,27 @@ class PositionArrays(NamedTuple):
     ci: np.ndarray  # work: contacts (``work_arrays``)
     cf: np.ndarray
     delta: np.ndarray  # work (N, 3): the corrections
+    mark: bool  # sim.physics.rest_only_untouched: mark the bodies in contact where the next step begins
+    touching: np.ndarray  # out (W, N) bool (with ``mark``; else any shape)
 
 
-def position_arrays(n_robots: int, radius: float, halves, skin: float, arena: float, masses, moments):
-    """A batch's PositionArrays (``masses`` and ``moments`` of the robots, then the resources)."""
+def position_arrays(
+    n_robots: int, radius: float, halves, skin: float, arena: float, masses, moments, touching: np.ndarray
+):
+    """A batch's PositionArrays (``masses`` and ``moments`` of the robots, then the resources; ``touching``
+    (W, N) to mark, or (0, 0))."""
     n = len(masses)
     ci, cf = work_arrays(n)
     return PositionArrays(
         n_robots, float(radius), np.asarray(halves, dtype=float), float(skin), float(arena),
         1.0 / np.asarray(masses, dtype=float), 1.0 / np.asarray(moments, dtype=float),
-        np.zeros((n, 3)), np.zeros((n, 3)), ci, cf, np.zeros((n, 3)),
+        np.zeros((n, 3)), np.zeros((n, 3)), ci, cf, np.zeros((n, 3)), touching.size > 0, touching,
     )  # fmt: skip
 
 
 #: No position pass (``native.advance`` without it): the same types, empty.
 NO_POSITIONS = PositionArrays(
     0, 0.0, np.zeros(0), 0.0, 0.0, np.zeros(0), np.zeros(0), np.zeros((0, 3)), np.zeros((0, 3)),
-    np.zeros((0, 4), dtype=np.int64), np.zeros((0, 10)), np.zeros((0, 3)),
+    np.zeros((0, 4), dtype=np.int64), np.zeros((0, 10)), np.zeros((0, 3)), False,
+    np.zeros((0, 0), dtype=bool),
 )  # fmt: skip

@@ -194,6 +194,8 @@ class WorldBatch:
         self._friction_force = np.zeros((n_worlds, driven, 3) if split else (0, 0, 3))
         between = sim.physics.friction_between_contacts
         self._joint_limits = np.zeros((n_worlds, driven) if between else (0, 0))
+        untouched = sim.physics.rest_only_untouched
+        self._touching = np.zeros((n_worlds, driven) if untouched else (0, 0), dtype=bool)
         self._new_velocity = np.zeros((n_worlds, n_robots, 2))
         self._new_spin = np.zeros((n_worlds, n_robots))
         # Update order: how often each robot acts before the next physics step, and whether it acted
@@ -292,6 +294,7 @@ class WorldBatch:
             split_friction=physics.bounce_before_friction,
             passes=physics.solver_iterations if physics.friction_per_iteration else 0,
             between=physics.friction_between_contacts,
+            untouched=physics.rest_only_untouched,
             spin_cap=spin_cap,
         )
         self._drive_arrays = DriveArrays(
@@ -306,6 +309,7 @@ class WorldBatch:
             also_force=self._also_force,
             friction=self._friction_force,
             joint_limits=self._joint_limits,
+            touching=self._touching,
         )  # fmt: skip
         kick = physics.kick_before_solve
         self._advance = dict(
@@ -401,7 +405,7 @@ class WorldBatch:
         bodies = world.robots + world.resources
         return position_arrays(
             self.n_robots, sim.arena.robot_radius, self._half_sides, sim.physics.polygon_skin,
-            sim.arena.arena_size, [b.mass for b in bodies], [b.moment for b in bodies],
+            sim.arena.arena_size, [b.mass for b in bodies], [b.moment for b in bodies], self._touching,
         )  # fmt: skip
 
     def advance_physics(self, velocity: np.ndarray, spin: np.ndarray) -> float:
