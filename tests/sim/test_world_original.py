@@ -593,6 +593,8 @@ def test_box2d_positions_correct_as_box2d_s_position_solver():
 def test_box2d_positions_need_the_positions_that_move_with_the_last_solve():
     with pytest.raises(ValueError, match="box2d_positions needs physics.kick_keeps_positions"):
         world_config("original", physics={"box2d_positions": True})
+    with pytest.raises(ValueError, match="rest_only_untouched needs physics.box2d_positions"):
+        world_config("original", physics={**CONTACTS["physics"], "rest_only_untouched": True})
 
 
 def test_box2d_positions_replay_the_original_s_push_gaps():
@@ -639,3 +641,25 @@ def test_box2d_positions_keep_resting_contacts_sound():
 
     assert mean_gap(POSITIONS) > -0.04
     assert mean_gap({"physics": {**CONTACTS["physics"], "collision_bias": 1.0}}) < -0.2
+
+
+def test_rest_only_untouched_keeps_a_pushed_box_kinetic_as_jbox2d_s_passes_do():
+    # MASON seed 3 of benchmarks/original/pushmason.txt (origharness.PushMason 1 100): the pusher's update
+    # order and the box's velocity after steps 0-6. In step 6 the robot, kicked into the moving box, leaves
+    # it at 0.4051 m/s (a 1-D replay of JBox2D's iterations: the same); the ground pivot that stops a body
+    # whose passes alone would bring it to rest left it at 0.3507 (0.2 N s of friction too much)
+    order, theirs = "1100011", [0.2261, 0.1257, 0.0, 0.0, 0.2675, 0.1668, 0.4051]
+
+    def box(physics):
+        sim = world_config("original", pickup={"guidance": False}, **physics)
+        batch = scene([[10.0, 12.0 - 0.3 - 0.152, math.pi / 2]], [[10.0, 12.0, 0.0]], sizes=(1,), sim=sim)
+        batch._order_rngs[0] = _Draws([c == "1" for c in order])
+        out = []
+        for _ in order:
+            drive(batch, (1.0, 1.0), 1)
+            out.append(float(batch.resources[0, 0, 4]))
+        return np.array(out)
+
+    untouched = box({"physics": {**POSITIONS["physics"], "rest_only_untouched": True}})
+    assert np.allclose(untouched, theirs, atol=0.002)
+    assert abs(box(POSITIONS)[6] - theirs[6]) > 0.04
