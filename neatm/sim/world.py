@@ -325,9 +325,9 @@ class WorldBatch:
             keep_positions=kick and physics.kick_keeps_positions,
             # sim.physics.friction_between_contacts: the ground joints' limits the drive kernel sets
             joint_limits=self._joint_limits if physics.friction_between_contacts else None,
-            # sim.physics.box2d_positions: Box2D's position correction after each step
-            positions=self._positions(sim) if physics.box2d_positions else None,
         )  # native.advance's keywords
+        if physics.box2d_positions:  # Box2D's position correction after each step
+            self._advance["positions"] = self._positions(sim)
         self._kept_poses = self._contacts if sim.sensors.stale_contacts else None
         sensors = sim.sensors
         self._sense = SenseSettings(
