@@ -241,7 +241,8 @@ class PhysicsConfig:
     #: contacts touching where the bodies now are (where Box2D's step began; circles for robots, boxes with
     #: ``polygon_skin`` for resources, the walls as edges with the same skin) are corrected where the
     #: bodies' velocities (and bias) will move them, per contact point by clamp(0.2 (separation + 0.005),
-    #: -0.2, 0), positions and angles only, never velocities (``sim.positions``); pair with
+    #: -0.2, 0), positions and angles only, never velocities (``sim.positions``; after a control step's
+    #: last physics step only: the original takes one per control step); pair with
     #: ``collision_bias`` 1.0, so that Chipmunk's own correction does not act as well. The original: its
     #: bodies move with exactly the solved velocities (PushTrace: a robot bouncing off a box opens the gap by
     #: its velocity x dt to 0.1 mm) and a resting overlap deeper than the slop is pushed out by 20 % a step.
