@@ -257,6 +257,15 @@ class PhysicsConfig:
     #: replay of JBox2D's iterations; the pivot that stops the box left it 0.3507 / -0.4283, 0.2 N s of
     #: momentum short). neatm, world=report: False (unused).
     rest_only_untouched: bool = False
+    #: With ``friction_per_iteration``: a welded robot's spin friction. False: on the robot's own spin
+    #: after the drive (the wheels' couple on the robot alone: 3.6 rad/s in a step at commands (1, 0),
+    #: which its kinetic 0.41 N m removes whole, so a carrier hardly turns). True: as JBox2D's passes meet
+    #: it, on the spin the weld shares with the resource: in each pass the torque that would stop the robot
+    #: alone, within its limit, turns the pair (about 11 times the robot's inertia with a small box), so
+    #: most of the couple's turn survives (measured in the original: an east carrier on the forward branch
+    #: turns to -0.15 / -0.29 / -0.55 rad at steps 25 / 50 / 100; neatm without it -0.08 / -0.15 / -0.30,
+    #: CarrierTrace). neatm, world=report: False (unused).
+    weld_spin_friction: bool = False
     #: Box2D's polygon skin, m: resources' boxes and the walls collide as their shapes grown by this much
     #: (rounded corners; the cores, which the sensors and the pickup test read, are unchanged). Box2D
     #: gives every polygon and edge a radius of 2 x linearSlop (0.01 m, ``Settings.polygonRadius``), and
@@ -328,6 +337,7 @@ class PhysicsConfig:
             ("box2d_positions", "kick_keeps_positions"),
             ("rest_only_untouched", "box2d_positions"),
             ("rest_only_untouched", "friction_between_contacts"),
+            ("weld_spin_friction", "friction_per_iteration"),
         ):
             if getattr(self, name) and not getattr(self, needs):
                 raise ValueError(f"physics.{name} needs physics.{needs}")

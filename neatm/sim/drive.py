@@ -59,6 +59,7 @@ class DriveSettings(NamedTuple):
     passes: int  # sim.physics.friction_per_iteration: the friction joint's passes (0: one whole-step test)
     between: bool  # sim.physics.friction_between_contacts: the passes after the first as ground joints
     untouched: bool  # sim.physics.rest_only_untouched: the stop-at-rest limit only for untouched bodies
+    pair_spin: bool  # sim.physics.weld_spin_friction: a welded robot's spin friction on the pair's spin
     spin_cap: float  # the cap on each body's spin, rad/s (sim.physics.max_rotation)
 
 
@@ -378,11 +379,39 @@ def _friction_change(
     return _body_friction(vx, vy, om, ground_inertia[k], limits[k], dt, static_speed, static_spin, passes)
 
 
+@njit(cache=True, inline="always")
+def _pair_spin_friction(
+    robot, resource, spin_change, decay, robot_inertia, resource_inertia, limits, dt, vx, vy, static_speed,
+    static_spin, passes,
+):  # fmt: skip
+    """sim.physics.weld_spin_friction: a welded robot's spin friction as JBox2D's passes meet it, on the
+    spin the weld shares between the robot and its resource (the pair's moment of inertia about its
+    centre of mass): in each of ``passes`` passes of dt / passes the joint's torque is what would stop the
+    robot alone within the pass (its own inertia), within its limit, and it turns the pair. Returns the
+    change to the robot's own spin that makes this once pymunk's gear shares it (after the drive's)."""
+    mr, ir = robot_inertia[0], robot_inertia[1]
+    mb, ib = resource_inertia[0], resource_inertia[1]
+    dx, dy = robot[0] - resource[0], robot[1] - resource[1]
+    pair = ir + ib + mr * mb / (mr + mb) * (dx * dx + dy * dy)
+    start = (robot[SPIN] + spin_change * ir / pair) * decay  # the pair's spin after the drive's impulse
+    h = dt / passes
+    x = start
+    static = vx * vx + vy * vy < static_speed * static_speed and abs(x) < static_spin
+    for _ in range(passes):
+        t = ir * x / h
+        if static and abs(t) > limits[0, 1]:
+            static = False
+        if not static:
+            t = min(max(t, -limits[1, 1]), limits[1, 1])
+        x -= t * h / pair
+    return (x - start) * pair / ir
+
+
 @njit(cache=True)
 def _friction_forces(
     robots, resources, change, spin_change, done, decay, period, static_speed, static_spin, limits,
     ground_inertia, scale, velocity, spin, split, friction, passes, between, joint_limits, untouched,
-    touching,
+    touching, pair_spin, attached,
 ):  # fmt: skip
     """sim.physics.friction_before_solve: each robot's drive change gains its ground friction's, found on the
     velocity the drive and the damping leave it; each resource's friction goes into its force row of
@@ -404,6 +433,12 @@ def _friction_forces(
                 vx, vy, om, w, r, ground_inertia, limits, period, static_speed, static_spin, passes, between,
                 joint_limits, not (untouched and touching[w, r]),
             )  # fmt: skip
+            if pair_spin and attached[w, r] >= 0:
+                dom = _pair_spin_friction(
+                    robots[w, r], resources[w, attached[w, r]], spin_change[w, r], decay, ground_inertia[r],
+                    ground_inertia[n_robots + attached[w, r]], limits[r], period, vx + dvx, vy + dvy,
+                    static_speed, static_spin, passes,
+                )  # fmt: skip
             change[w, r, 0] += dvx / decay
             change[w, r, 1] += dvy / decay
             spin_change[w, r] += dom / decay
@@ -501,7 +536,8 @@ def drive_step(settings, arrays, k):
             _friction_forces(
                 robots, a.resources, new_velocity, new_spin, done, c.decay, c.period, c.static_speed,
                 c.static_spin, a.limits, a.ground_inertia, c.scale, velocity, spin, c.split_friction,
-                a.friction, c.passes, c.between, a.joint_limits, c.untouched, a.touching,
+                a.friction, c.passes, c.between, a.joint_limits, c.untouched, a.touching, c.pair_spin,
+                a.attached,
             )  # fmt: skip
         for w in range(n_worlds):
             for r in range(n_robots):

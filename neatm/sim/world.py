@@ -295,6 +295,7 @@ class WorldBatch:
             passes=physics.solver_iterations if physics.friction_per_iteration else 0,
             between=physics.friction_between_contacts,
             untouched=physics.rest_only_untouched,
+            pair_spin=physics.weld_spin_friction,
             spin_cap=spin_cap,
         )
         self._drive_arrays = DriveArrays(

@@ -663,3 +663,13 @@ def test_rest_only_untouched_keeps_a_pushed_box_kinetic_as_jbox2d_s_passes_do():
     untouched = box({"physics": {**POSITIONS["physics"], "rest_only_untouched": True}})
     assert np.allclose(untouched, theirs, atol=0.002)
     assert abs(box(POSITIONS)[6] - theirs[6]) > 0.04
+
+
+def test_weld_spin_friction_lets_a_carrier_turn():
+    # the welded pair's spin friction as JBox2D's passes meet it (sim.physics.weld_spin_friction): an east
+    # carrier turns clockwise toward the target area and delivers at step 212-220 (10 seeds; the original
+    # 391 median, CarrierTrace: it turns about half as fast as this); without it the robot's own spin
+    # friction removes the wheels' couple whole and it takes 1000-1700 steps
+    sim = world_config("original", physics={**POSITIONS["physics"], "weld_spin_friction": True})
+    assert 0 < carrier_delivery(sim, "east", seed=0, steps=400)
+    assert carrier_delivery(world_config("original", **POSITIONS), "east", seed=0, steps=400) == 0
