@@ -264,7 +264,9 @@ class PhysicsConfig:
     #: alone, within its limit, turns the pair (about 11 times the robot's inertia with a small box), so
     #: most of the couple's turn survives (measured in the original: an east carrier on the forward branch
     #: turns to -0.15 / -0.29 / -0.55 rad at steps 25 / 50 / 100; neatm without it -0.08 / -0.15 / -0.30,
-    #: CarrierTrace). neatm, world=report: False (unused).
+    #: CarrierTrace); with it -0.30 / -0.58 / -1.01, twice as fast, and carriers deliver early (median steps
+    #: 216 / 256 east / west against 391 / 397; 14 of 41 calibration figures missed: benchmarks/original/
+    #: README.md). neatm, world=report: False (unused).
     weld_spin_friction: bool = False
     #: Box2D's polygon skin, m: resources' boxes and the walls collide as their shapes grown by this much
     #: (rounded corners; the cores, which the sensors and the pickup test read, are unchanged). Box2D
