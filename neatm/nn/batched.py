@@ -231,13 +231,14 @@ class _Buffers:
         self.out_shape = (net.n_genomes, agents, net.n_outputs)
         # The compiled CPU path (see BatchedNetwork.activate_into) works in two arrays that hold these
         # buffers too, so that both paths share them (and the carried state).
-        self.compiled = on_cpu and net.dtype == torch.float32 and compiled.matches_torch(width)
+        summation = compiled.summation(width) if on_cpu and net.dtype == torch.float32 else None
+        self.compiled = summation is not None
         # Below torch's grain size its result does not depend on its thread count: no check per call.
         self.unchecked = self.compiled and n_nodes * width < compiled.TORCH_GRAIN_SIZE
         if self.compiled:
             self.floats, self.ints = compiled.pack(
                 n_nodes, agents, width, n_columns, net._csr_arrays, net.passes, net.n_genomes, n_out,
-                net.stateful, compiled.sigmoid_block(),
+                net.stateful, compiled.sigmoid_block(), summation == compiled.FUSED,
             )  # fmt: skip
             bias, self.c, both, self.columns = map(
                 torch.from_numpy, compiled.unpack(self.floats, self.ints)[:4]

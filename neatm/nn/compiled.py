@@ -8,16 +8,18 @@ What torch 2.13 does on the CPU in float32 on one thread (an MKL build), found b
 element (``tests/nn/test_compiled.py`` keeps checking it):
 
 - ``torch.addmm(C, csr, B)`` goes to MKL's ``mkl_sparse_s_mm``. Each element is ``C + s``, where ``s``
-  accumulates the row's products from zero in storage order by fused multiply-adds. That holds for
-  every width of B tried (1-700) but 4, 8, ..., 24, where MKL switches to another kernel (no FMA, the
-  products summed pairwise); :func:`matches_torch` finds such widths, and torch does the work there.
+  accumulates the row's products from zero in storage order. On Intel's AVX-512 CPUs it does so by fused
+  multiply-adds for every width of B tried (1-700) but 4, 8, ..., 24, where MKL switches to another
+  kernel (no FMA, the products summed pairwise); on AMD EPYC MKL takes a kernel without FMA, a rounded
+  product then a rounded sum, at every width. The kernel does either (``fused``): :func:`summation`
+  finds which one a width takes on this machine, and torch does the work for widths that take neither.
 - ``sigmoid`` is ``1 / (1 + exp(-x))`` run by TensorIterator over the flattened tensor: blocks of two
   vectors (2 x 16 lanes with AVX512) take SLEEF's ``expf_u10`` (Cody-Waite reduction by ln 2, a degree-5
   polynomial by FMAs, scaling by two powers of two), the last ``n % 32`` elements the scalar loop with
   the C library's ``expf``. The two exps differ by up to 2 ulps on about 0.2 % of inputs, so the kernel
   keeps the same split, by each element's position in the tensor torch would have used.
 
-:func:`matches_torch` checks both on this machine for a given width before the compiled path is used.
+:func:`summation` checks both operations on this machine for a given width before the compiled path is used.
 """
 
 from __future__ import annotations
@@ -118,11 +120,17 @@ def _squash_into(x, dst, n, block):
 # then costs a mispredicted exit.
 
 
+@njit(inline="always")
+def _multiply_add(w, x, acc, fused):
+    """acc + w * x as MKL's sparse kernel adds one product: rounded once (FMA) or twice."""
+    return _fma(w, x, acc) if fused else acc + w * x
+
+
 @njit(cache=True, error_model="numpy")
-def affine(base, indptr, indices, values, source, dst, rows, squash, block, acc):
-    """Rows ``:rows`` of ``base + csr @ source`` into ``dst`` (torch.addmm), then sigmoid if ``squash``
-    (torch's sigmoid over a (rows, agents) tensor). ``acc``: scratch of at least ``rows`` rows. All
-    arrays C-contiguous."""
+def affine(base, indptr, indices, values, source, dst, rows, squash, block, acc, fused):
+    """Rows ``:rows`` of ``base + csr @ source`` into ``dst`` (torch.addmm, its products added by FMA
+    if ``fused``), then sigmoid if ``squash`` (torch's sigmoid over a (rows, agents) tensor). ``acc``:
+    scratch of at least ``rows`` rows. All arrays C-contiguous."""
     agents = base.shape[1]
     n = rows * agents
     sums = acc.reshape(-1)
@@ -132,7 +140,7 @@ def affine(base, indptr, indices, values, source, dst, rows, squash, block, acc)
         for p in range(indptr[r], indptr[r + 1]):
             w, k = values[p], indices[p]
             for a in range(agents):
-                acc[r, a] = _fma(w, source[k, a], acc[r, a])
+                acc[r, a] = _multiply_add(w, source[k, a], acc[r, a], fused)
     flat_base, flat_dst = base.reshape(-1), dst.reshape(-1)
     for i in range(n):
         sums[i] = flat_base[i] + sums[i]
@@ -172,20 +180,20 @@ def scatter_outputs(outputs, out):
 
 # The header of a network's integer array (see pack): sizes and settings, then the two CSR index arrays.
 _NODES, _WIDTH, _COLUMNS, _IN_LINKS, _REC_LINKS, _PASSES, _GENOMES, _N_OUT, _STATEFUL = range(9)
-_BLOCK, _AGENTS = 9, 10
-_HEADER = 11
+_BLOCK, _AGENTS, _FUSED = 9, 10, 11
+_HEADER = 12
 
 
 def pack(
     n_nodes: int, agents: int, width: int, n_columns: int, csr: tuple[np.ndarray, ...], passes: int,
-    n_genomes: int, n_out: int, stateful: bool, block: int,
+    n_genomes: int, n_out: int, stateful: bool, block: int, fused: bool,
 ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
     """Everything the kernel reads or writes but the inputs, outputs and state index, in two arrays
     (floats: the buffers and link weights; ints: sizes, settings and link indices), so that a call
     passes four arrays: between two control steps each argument's type check costs a few cache misses.
     ``agents``: the callers' agent count; ``width``: the buffers' (``agents`` and zero columns, see
     neatm.nn.batched). ``csr``: (indptr, indices, values) of the input links, then of the links between
-    active nodes."""
+    active nodes. ``fused``: the width's ``summation`` is FUSED."""
     in_ptr, in_idx, in_val, rec_ptr, rec_idx, rec_val = csr
     header = [
         n_nodes,
@@ -199,6 +207,7 @@ def pack(
         stateful,
         block,
         agents,
+        fused,
     ]
     ints = np.concatenate([np.array(header), in_ptr, in_idx, rec_ptr, rec_idx]).astype(np.int64)
     scratch = np.zeros((5 * n_nodes + n_columns) * width, dtype=np.float32)
@@ -249,6 +258,7 @@ def forward(inputs, out, floats, ints, state):
     """
     bias, c, post, columns, acc, (in_ptr, in_idx, in_val), (rec_ptr, rec_idx, rec_val) = unpack(floats, ints)
     passes, n_out, stateful, block = ints[_PASSES], ints[_N_OUT], ints[_STATEFUL] != 0, ints[_BLOCK]
+    fused = ints[_FUSED] != 0
     n_nodes, agents, n_genomes = c.shape[0], ints[_AGENTS], ints[_GENOMES]
     if not (
         out.shape[0] == n_genomes and out.shape[1] == agents and n_genomes * out.shape[2] == n_out
@@ -257,7 +267,7 @@ def forward(inputs, out, floats, ints, state):
     ):  # fmt: skip
         return REFUSED
     gather_columns(inputs, columns)
-    affine(bias, in_ptr, in_idx, in_val, columns, c, n_nodes, False, block, acc)
+    affine(bias, in_ptr, in_idx, in_val, columns, c, n_nodes, False, block, acc, fused)
     if not stateful and passes == 1:
         squash(c, post[0], n_out, block)
         scatter_outputs(post[0], out)
@@ -270,12 +280,12 @@ def forward(inputs, out, floats, ints, state):
     if not stateful:
         cycles -= 1  # the last pass below computes the outputs only
     for _ in range(cycles):
-        affine(c, rec_ptr, rec_idx, rec_val, post[cur], post[1 - cur], n_nodes, True, block, acc)
+        affine(c, rec_ptr, rec_idx, rec_val, post[cur], post[1 - cur], n_nodes, True, block, acc, fused)
         cur = 1 - cur
     if stateful:
         scatter_outputs(post[cur], out)
         return cur
-    affine(c, rec_ptr, rec_idx, rec_val, post[cur], post[1 - cur], n_out, True, block, acc)
+    affine(c, rec_ptr, rec_idx, rec_val, post[cur], post[1 - cur], n_out, True, block, acc, fused)
     scatter_outputs(post[1 - cur], out)
     return -1
 
@@ -291,14 +301,19 @@ def sigmoid_block() -> int | None:
     return {"AVX512": 32, "AVX2": 16}.get(torch.backends.cpu.get_cpu_capability())
 
 
+#: ``summation``'s answers: MKL's sparse kernel adds each product by FMA, or rounds it first.
+FUSED, PLAIN = "fused", "plain"
+
+
 @functools.cache
-def matches_torch(agents: int) -> bool:
-    """Whether the compiled kernels give torch's float32 sparse addmm and sigmoid bit for bit, on one
-    thread, for dense operands ``agents`` wide (checked once per width and process on random operands
-    and the sigmoid's edge values)."""
+def summation(agents: int) -> str | None:
+    """How torch's float32 sparse addmm adds its products on this machine, on one thread, for dense
+    operands ``agents`` wide: FUSED or PLAIN where the compiled kernels give its result and its sigmoid's
+    bit for bit, else None (checked once per width and process on random operands and the sigmoid's
+    edge values)."""
     block = sigmoid_block()
     if block is None:
-        return False
+        return None
     rng = np.random.default_rng(agents)
     rows, cols = 48, 40
     dense = (rng.random((rows, cols)) < 0.3) * rng.normal(0, 4, (rows, cols))
@@ -317,13 +332,23 @@ def matches_torch(agents: int) -> bool:
     try:
         expected = torch.addmm(torch.from_numpy(base), csr, torch.from_numpy(source)).numpy()
         got = np.empty_like(base)
-        affine(base, csr.crow_indices().numpy(), csr.col_indices().numpy(), csr.values().numpy(), source,
-               got, rows, False, block, acc)  # fmt: skip
-        same = np.array_equal(got.view(np.int32), expected.view(np.int32))
+        found = None
+        for mode in (FUSED, PLAIN):
+            affine(base, csr.crow_indices().numpy(), csr.col_indices().numpy(), csr.values().numpy(),
+                   source, got, rows, False, block, acc, mode == FUSED)  # fmt: skip
+            if np.array_equal(got.view(np.int32), expected.view(np.int32)):
+                found = mode
+                break
         for n_rows in (1, 3, rows):
             expected = torch.sigmoid(torch.from_numpy(x[:n_rows])).numpy()
             squash(x, got, n_rows, block)
-            same &= np.array_equal(got[:n_rows].view(np.int32), expected.view(np.int32))
+            if not np.array_equal(got[:n_rows].view(np.int32), expected.view(np.int32)):
+                found = None
     finally:
         torch.set_num_threads(threads)
-    return bool(same)
+    return found
+
+
+def matches_torch(agents: int) -> bool:
+    """Whether the compiled kernels give torch's result for operands ``agents`` wide (``summation``)."""
+    return summation(agents) is not None

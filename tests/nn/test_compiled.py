@@ -15,12 +15,13 @@ from neatm.nn import compile_genomes, compiled
 from .test_batched import batch_inputs, population
 
 pytestmark = pytest.mark.skipif(compiled.sigmoid_block() is None, reason="no FMA vector kernel in torch")
-#: The compiled path reproduces MKL's FMA sparse kernel, which MKL picks on Intel's AVX-512 CPUs; on others
-#: (AMD EPYC, where this suite also runs) MKL sums every width otherwise, the kernel refuses them all and
-#: torch runs every call (``test_compiled_activate_into_is_activate_bit_for_bit`` checks that fallback).
-needs_mkl_fma = pytest.mark.skipif(
+#: The compiled path reproduces MKL's two sparse kernels: the FMA one MKL picks on Intel's AVX-512 CPUs,
+#: and the one without FMA it picks on AMD EPYC (both CPUs this suite runs on). On a CPU where MKL takes
+#: a third, the kernel refuses every width and torch runs every call
+#: (``test_compiled_activate_into_is_activate_bit_for_bit`` checks that fallback).
+needs_compiled_path = pytest.mark.skipif(
     not compiled.matches_torch(100),
-    reason="MKL's sparse kernel on this CPU is not the one the compiled path reproduces",
+    reason="MKL's sparse kernel on this CPU is neither of the ones the compiled path reproduces",
 )
 
 
@@ -44,7 +45,7 @@ def random_csr(rng: np.random.Generator, rows: int, cols: int, density: float, s
         return torch.from_numpy(dense.astype(np.float32)).to_sparse_csr()
 
 
-@needs_mkl_fma
+@needs_compiled_path
 @settings(max_examples=200, deadline=None)
 @given(
     seed=st.integers(0, 2**32 - 1),
@@ -63,13 +64,15 @@ def test_affine_is_torch_sparse_addmm(seed, rows, cols, agents, density, scale):
     expected = torch.addmm(torch.from_numpy(base), csr, torch.from_numpy(source)).numpy()
     got = np.empty_like(base)
     args = (csr.crow_indices().numpy(), csr.col_indices().numpy(), csr.values().numpy(), source, got)
-    compiled.affine(base, *args, rows, False, compiled.sigmoid_block(), np.empty_like(base))
+    fused = compiled.summation(agents) == compiled.FUSED
+    compiled.affine(base, *args, rows, False, compiled.sigmoid_block(), np.empty_like(base), fused)
     assert np.array_equal(bits(got), bits(expected))
 
 
-@needs_mkl_fma
+@needs_compiled_path
 def test_widths_where_mkl_sums_otherwise_are_found():
-    """The widths found here (torch 2.13's MKL, AVX512) take another kernel in MKL; all others match."""
+    """The widths found here (torch 2.13's MKL, AVX512 on Intel) take another kernel in MKL; all others
+    match (on AMD EPYC, every width)."""
     found = [a for a in range(1, 65) if not compiled.matches_torch(a)]
     assert set(found) <= {4, 8, 12, 16, 20, 24}
     assert compiled.matches_torch(100)  # the evaluator's unit: 5 runs x 20 robots
@@ -152,7 +155,7 @@ def test_activate_and_the_compiled_path_share_the_carried_state():
         assert np.array_equal(bits(out), bits(expected))
 
 
-@needs_mkl_fma
+@needs_compiled_path
 def test_torch_threads_matter_only_for_tensors_torch_splits():
     """Above torch's grain size a sigmoid is split between threads; the compiled path then waits for one
     thread, and activate_into still gives activate's result."""
@@ -167,7 +170,7 @@ def test_torch_threads_matter_only_for_tensors_torch_splits():
     assert np.array_equal(bits(out), bits(compile_genomes(genomes).activate(x)))
 
 
-@needs_mkl_fma
+@needs_compiled_path
 def test_calls_the_kernel_refuses_are_checked_and_explained():
     """After a first call the kernel checks the shapes itself (numba does not check bounds)."""
     genomes = population(8, [3, 5], 2, 20)
