@@ -3,11 +3,17 @@
 Three measurements, all printed with their ratios (the machine may be shared: only ratios taken side by
 side in one run mean anything, and CPU times, not wall times, are what a core would spend).
 
-1. Full-length sample, per world (``--worlds``: presets of ``conf/world``, or ``today`` for
-   ``SimConfig()``, neatm's values before the two worlds): the evaluator's first ``--units`` units of
-   one generation (a unit is ``chunk_genomes`` genomes x ``runs`` worlds, as the evaluator cuts it) run
-   for ``--steps`` control steps (the report's 10,000), driven exactly as the evaluator drives them
-   (``rollout.drive``'s loop).
+1. Full-length samples, per world (``--worlds``: presets of ``conf/world``, or ``today`` for
+   ``SimConfig()``, neatm's values before the two worlds) and per method (neat, neatm), each the
+   evaluator's first ``--units`` units of one generation (a unit is ``chunk_genomes`` genomes x ``runs``
+   worlds, as the evaluator cuts it) run for ``--steps`` control steps (the report's 10,000), driven
+   exactly as the evaluator drives them (``rollout.drive``'s loop). Two generations per method: generation
+   0, the first genomes of the population a run of ``--seed`` draws (``make_population`` with the
+   trainer's config for ``setup=<world>``, where conf/setup has one: its protocol and start morphology,
+   e.g. NEAT from ``khepera-original`` in ``setup=original``, NEAT-M from its minimal morphology with the
+   protocol's start positions; other worlds take the default config's), and genomes of evolved size
+   (5-10 hidden nodes, 30-60 links): on the run's fixed morphology for NEAT, on random morphologies of 7-11
+   sensors for NEAT-M. Each sample is decoded as its run decodes it (its protocol's sigmoid slope).
    Beside every world run two bare shadows, pymunk only: each control step they take the real world's
    bodies as they were before the step (one bulk write: positions, angles, velocities, the kinematic
    bodies' new velocities), replay its joint events and step, with no sensing, drive law, heuristic or
@@ -27,12 +33,16 @@ side in one run mean anything, and CPU times, not wall times, are what a core wo
 
 The projection: a report-scale generation is 100 genomes x 5 runs x 10,000 steps, every episode to the
 step limit; its core-minutes are the sample's CPU per world-step (set-up per episode included) x
-5,000,000, from a first pass of each unit run alone, as the evaluator runs it. The ratios to the bare
-shadows come from the second pass, side by side with them: there each real step finds the caches filled
-by the shadows' worlds, and costs more than in a run.
+5,000,000, from a first pass of each unit run alone, as the evaluator runs it; the phases' shares
+(activation's among them) come from that pass too. It samples the first ``--units`` x ``chunk_genomes``
+genomes of a generation, not all 100, on the benchmark's layouts (``--seed``'s scenarios, not the
+protocol's fixed layout). The ratios to the bare shadows come from the second pass, side by side with
+them: there each real step finds the caches filled by the shadows' worlds, and costs more than in a run.
+The last line's ``<world>_core_minutes`` and ratios are the evolved NEAT-M sample's, as before the
+other samples were added; ``<world>_<sample>_core_minutes`` are the other three's.
 
     python benchmarks/evaluator.py [--worlds report,original] [--experiment exp2] [--units 1]
-        [--steps 10000] [--speedup-genomes 20] [--speedup-steps 300] [--workers 2] [--start MORPHOLOGY]
+        [--steps 10000] [--speedup-genomes 20] [--speedup-steps 300] [--workers 2]
 """
 
 from __future__ import annotations
@@ -49,6 +59,7 @@ import psutil
 import pymunk
 import pymunk.batch as pb
 from activation import evolved_genome  # the sibling benchmark's genomes of evolved size
+from hydra import compose, initialize_config_dir
 from naive_sensing import isolate_robots, pymunk_observe
 
 from neatm.evaluate import EvaluatorConfig, GenomeDecoder, make_evaluator, scenario_seeds
@@ -57,42 +68,105 @@ from neatm.morph import morphology_of, with_morphology
 from neatm.morph.population import make_population
 from neatm.neat import InnovationTable, NEATConfig, ReproductionContext
 from neatm.neat.activation import activate
-from neatm.sim import Morphology, Scenario, Sensor, SensorType, SimConfig, TaskConfig, WorldBatch, task_for
+from neatm.sim import (
+    Morphology,
+    Scenario,
+    Sensor,
+    SensorType,
+    SimConfig,
+    TaskConfig,
+    WorldBatch,
+    get_morphology,
+    task_for,
+)
 from neatm.sim.native import NativeWorlds
 from neatm.sim.physics import STATE_COLUMNS, World
 from neatm.sim.presets import world_config
+from neatm.train.config import TrainConfig, to_train_config
+from neatm.train.loop import EVOLUTION_STREAM
 
 REPORT_STEPS = 10_000  # table 12
 REPORT_EPISODES = 500  # 100 genomes x 5 runs (section 4.3)
 REPORT_GENERATIONS = 250  # table 12
 PREFIX_STEPS = 500  # what the benchmark used to extrapolate from
+CONF = Path(__file__).resolve().parents[1] / "conf"
+METHODS = ("neat", "neatm")
+#: world_samples' order; the last one, evolved NEAT-M, is the sample the last line's
+#: ``<world>_core_minutes`` and ratios have always come from.
+SAMPLES = tuple(f"{generation}_{method}" for method in METHODS for generation in ("gen0", "evolved"))
+MAIN_SAMPLE = SAMPLES[-1]
 
 
-def population(n: int, seed: int, start: str | None = None) -> list:
-    """Genomes of evolved size, each with a random morphology of as many sensors as it has inputs; or,
-    with ``start`` (a morphology name or file), the first ``n`` genomes of generation 0 of a method=neat
-    run from that morphology (minimal networks), which is what a run's first generation costs."""
-    if start is not None:
-        return make_population("neat", NEATConfig(), morphology=start, seed=seed).genomes[:n]
+def population(n: int, seed: int, morphology: Morphology | None = None) -> list:
+    """Genomes of evolved size, each with a random morphology of as many sensors as it has inputs (an
+    evolved NEAT-M population), or all on ``morphology`` (an evolved NEAT population)."""
     rng = np.random.default_rng(seed)
     ids = iter(range(n * 1000))
     ctx = ReproductionContext(rng, InnovationTable(1000, 1000), NEATConfig(), 0, lambda: next(ids))
     genomes = []
     for i in range(n):
-        n_inputs = int(rng.integers(8, 13))
+        n_inputs = int(rng.integers(8, 13)) if morphology is None else morphology.n_inputs
         genome = evolved_genome(ctx, n_inputs, int(rng.integers(5, 11)), int(rng.integers(30, 61)))
-        sensors = [
-            Sensor(
-                SensorType.IR if rng.random() < 0.5 else SensorType.ULTRASONIC,
-                float(rng.uniform(-math.pi, math.pi)),
-                float(rng.uniform(-math.pi / 2, math.pi / 2)),
-            )
-            for _ in range(n_inputs - 1)
-        ]
-        genome = with_morphology(genome, Morphology(tuple(sensors), name=f"random-{i}"))
+        if morphology is None:
+            sensors = [
+                Sensor(
+                    SensorType.IR if rng.random() < 0.5 else SensorType.ULTRASONIC,
+                    float(rng.uniform(-math.pi, math.pi)),
+                    float(rng.uniform(-math.pi / 2, math.pi / 2)),
+                )
+                for _ in range(n_inputs - 1)
+            ]
+            genome = with_morphology(genome, Morphology(tuple(sensors), name=f"random-{i}"))
+        else:
+            genome = with_morphology(genome, morphology)
         genome.id = i
         genomes.append(genome)
     return genomes
+
+
+def run_config(world: str, method: str, experiment: str) -> TrainConfig:
+    """The trainer's config of a ``method`` run in ``world``: ``setup=<world>`` where conf/setup has one
+    (its protocol and start morphology), else the default config's."""
+    overrides = [f"+experiment={experiment}", f"method={method}"]
+    if (CONF / "setup" / f"{world}.yaml").exists():
+        overrides.append(f"setup={world}")
+    with initialize_config_dir(version_base="1.3", config_dir=str(CONF)):
+        return to_train_config(compose("config", overrides=overrides))
+
+
+@dataclass(frozen=True)
+class Genomes:
+    """One sample's genomes, and the decoder of the run they belong to."""
+
+    name: str  # one of SAMPLES
+    what: str
+    genomes: list
+    decoder: GenomeDecoder
+
+
+def world_samples(world: str, experiment: str, n: int, seed: int) -> list[Genomes]:
+    """Per method, its first ``n`` genomes of generation 0 as a run of ``seed`` in ``world`` draws them,
+    and ``n`` of evolved size (see the module docstring)."""
+    samples = []
+    for method in METHODS:
+        config = run_config(world, method, experiment)
+        decoder = GenomeDecoder.for_run(config.neat, config.evaluator)
+        start = config.morphology.name
+        stream = np.random.SeedSequence(seed, spawn_key=(EVOLUTION_STREAM,))
+        first = make_population(method, config.neat, config.morph, start, stream).genomes[:n]
+        fixed = get_morphology(start) if method == "neat" else None
+        run = f"method={method} protocol={config.protocol}"
+        samples += [
+            Genomes(f"gen0_{method}", f"generation 0 of a {run} run from {start}", first, decoder),
+            Genomes(
+                f"evolved_{method}",
+                f"genomes of evolved size ({run}) on "
+                + (start if fixed else "random morphologies of 7-11 sensors"),
+                population(n, seed, fixed),
+                decoder,
+            ),
+        ]
+    return samples
 
 
 def preset(name: str) -> tuple[SimConfig, str]:
@@ -197,13 +271,18 @@ class Sample:
     alone_cpu: float = 0.0  # the same loop run first with nothing stepped between its steps
     setup_cpu: float = 0.0  # networks compiled and worlds built
     bare: dict[str, float] = field(default_factory=dict)  # variant -> thread CPU seconds
-    # Wall seconds, as the WorldBatch measures them.
-    phases: dict[str, float] = field(default_factory=lambda: dict.fromkeys(TIMING_KEYS[:4], 0.0))
+    # Wall seconds of the loop run alone, as the WorldBatch measures them and drive its activation.
+    phases: dict[str, float] = field(default_factory=lambda: dict.fromkeys(TIMING_KEYS, 0.0))
     buckets: dict[int, list[float]] = field(default_factory=dict)  # slice -> [cpu, world steps]
     episodes: int = 0
     # CPU seconds of each activation call (network_commands), in the loop and repeated back to back.
     activation_loop: list[float] = field(default_factory=list)
     activation_alone: list[float] = field(default_factory=list)
+
+    @property
+    def activation_share(self) -> float:
+        """Activation's share of the loop's wall time, run alone."""
+        return self.phases["activation"] / sum(self.phases.values())
 
     @property
     def per_step(self) -> float:
@@ -241,9 +320,16 @@ def run_sample(
         # First the loop alone, as the evaluator runs it: beside the shadows below, every real step
         # finds the caches filled by two other batches of worlds, and costs more than it does in a run.
         network, worlds = unit_batch(genomes, seeds, task, sim, decoder)
-        t = clock()
-        drive(worlds, network)
+        t, wall = clock(), time.perf_counter()
+        activation = drive(worlds, network)
         sample.alone_cpu += clock() - t
+        wall = time.perf_counter() - wall
+        for key in ("physics", "sensing", "control"):
+            sample.phases[key] += worlds.timings[key]
+        sample.phases["activation"] += activation
+        # The loop's own work and the calls' overhead: the world-step's wall time is all five.
+        steps = sum(worlds.timings[k] for k in ("physics", "sensing", "control"))
+        sample.phases["other"] += wall - activation - steps
         t = clock()
         network, worlds = unit_batch(genomes, seeds, task, sim, decoder)
         sample.setup_cpu += clock() - t
@@ -258,16 +344,14 @@ def run_sample(
         kinematic = np.flatnonzero(kinematic_rows(worlds.worlds[0].space))
         before = real.copy()
         outputs = np.empty((worlds.n_worlds, worlds.n_robots, network.n_outputs), dtype=np.float32)
-        activation = 0.0
         step = 0
         while not worlds.done.all():
             live = np.flatnonzero(~worlds.done)
             t = clock()
             observations = worlds.observe()
-            t_act, c_act = time.perf_counter(), clock()
+            t_act = clock()
             commands = network_commands(network, observations, outputs)
-            activation += time.perf_counter() - t_act
-            sample.activation_loop.append(clock() - c_act)
+            sample.activation_loop.append(clock() - t_act)
             worlds.act(commands)
             worlds.step()
             spent = clock() - t
@@ -293,9 +377,6 @@ def run_sample(
         sample.activation_alone += activation_alone(network, observations, outputs)
         sample.world_steps += int(worlds.steps.sum())
         sample.episodes += worlds.n_worlds
-        for key in ("physics", "sensing", "control"):
-            sample.phases[key] += worlds.timings[key]
-        sample.phases["activation"] += activation
     return sample
 
 
@@ -313,12 +394,11 @@ def activation_alone(network, observations: np.ndarray, outputs: np.ndarray, cal
     return times
 
 
-def report_sample(name: str, source: str, sim: SimConfig, sample: Sample, bucket: int) -> None:
+def report_sample(name: str, genomes: Genomes, sample: Sample, bucket: int) -> None:
     per_step = sample.per_step
     wall = sum(sample.phases.values())
     shares = ", ".join(f"{k} {100 * v / wall:.1f} %" for k, v in sample.phases.items())
-    print(f"world {name} ({source}): {sim.physics.substeps} x 1/{sim.physics.physics_hz:g} s physics steps, "
-          f"{sim.physics.solver_iterations} iterations, slop {sim.physics.collision_slop:g} m")  # fmt: skip
+    print(f"  {name} {genomes.name}: {genomes.what}")
     print(
         f"    {sample.episodes} episodes, {sample.world_steps} world-steps: {1e6 * per_step:.0f} us CPU per "
         f"world-step run alone (set-up {1e3 * sample.setup_cpu / sample.episodes:.1f} ms per episode); "
@@ -326,8 +406,7 @@ def report_sample(name: str, source: str, sim: SimConfig, sample: Sample, bucket
         f"bare {1e6 * sample.bare['bare'] / sample.world_steps:.0f} us, "
         f"floor60 {1e6 * sample.bare['floor60'] / sample.world_steps:.0f} us (the ratios: side by side)"
     )
-    control = 100 * sample.phases["control"] / wall
-    print(f"    time shares (wall, in the loop): {shares}; control phase {control:.1f} %")
+    print(f"    time shares (wall, the loop run alone): {shares}")
     # Medians: on a shared machine a moment of load on the other core's work would decide a mean of
     # the few back-to-back calls.
     in_loop, alone = np.median(sample.activation_loop), np.median(sample.activation_alone)
@@ -418,7 +497,7 @@ def timed_generation(config: EvaluatorConfig, genomes, task, sim, seed: int):
 def speedup(args, task: TaskConfig, sim: SimConfig) -> tuple[float, float]:
     """Serial against ``--workers`` processes; returns the wall-clock speedup and the batched serial CPU
     seconds per world-step."""
-    genomes = population(args.speedup_genomes, args.seed, args.start)
+    genomes = population(args.speedup_genomes, args.seed)
     base = EvaluatorConfig(runs=args.runs, progress=False)
     # Rounds alternate serial and parallel; each keeps its fastest: on a shared machine the slower rounds
     # are the ones something else ran beside.
@@ -457,7 +536,7 @@ def speedup(args, task: TaskConfig, sim: SimConfig) -> tuple[float, float]:
 
 def naive(args, task: TaskConfig, sim: SimConfig, batched_per_step: float) -> float:
     """The naive evaluator's CPU per world-step against the batched one's (same episodes' first genome)."""
-    genomes = population(1, args.seed, args.start)
+    genomes = population(1, args.seed)
     seeds = scenario_seeds(args.seed, 1, args.runs)
     steps = 0
     with single_threaded():
@@ -490,48 +569,55 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--knobs", action="store_true", help="also replay with each pymunk knob changed")
-    parser.add_argument(
-        "--start",
-        metavar="MORPHOLOGY",
-        help="generation 0 genomes from this start morphology (e.g. khepera-original), not evolved ones",
-    )
     args = parser.parse_args()
 
     chunk = EvaluatorConfig().chunk_genomes
-    decoder = GenomeDecoder.for_run(NEATConfig(), EvaluatorConfig())
-    genomes = population(args.units * chunk, args.seed, args.start)
     seeds = scenario_seeds(args.seed, 1, args.runs)
-    units = [(genomes[i : i + chunk], seeds) for i in range(0, len(genomes), chunk)]
     task = task_for(args.experiment, max_steps=args.steps)
     print(
-        f"{args.experiment}, full-length sample: {args.units} unit(s) of {chunk} genomes x {args.runs} runs "
-        f"x {task.n_robots} robots, {args.steps} steps; "
-        + (
-            f"generation 0's genomes from morphology {args.start}"
-            if args.start
-            else "genomes of evolved size with random morphologies"
-        )
+        f"{args.experiment}, full-length samples: {args.units} unit(s) of {chunk} genomes x {args.runs} runs "
+        f"x {task.n_robots} robots, {args.steps} steps, per world and method: generation 0 of a run of "
+        f"seed {args.seed}, and genomes of evolved size"
     )
-    figures: dict[str, dict[str, float]] = {}
+    figures: dict[str, dict[str, dict[str, float]]] = {}
     first_sim = None
     for name in args.worlds.split(","):
         sim, source = preset(name)
         first_sim = first_sim or sim
-        with single_threaded():
-            warm_up(units, args.experiment, sim, decoder)
-            sample = run_sample(units, task, sim, decoder, args.bucket, args.knobs)
-        report_sample(name, source, sim, sample, args.bucket)
-        core_minutes = sample.per_step * REPORT_STEPS * REPORT_EPISODES / 60
-        figures[name] = {
-            "core_minutes": core_minutes,
-            "vs_bare": sample.cpu / sample.bare["bare"],
-            "vs_floor60": sample.cpu / sample.bare["floor60"],
-        }
+        physics = sim.physics
         print(
-            f"    report-scale generation: {core_minutes:.1f} core-minutes "
-            f"({core_minutes / args.workers:.1f} min on {args.workers} idle cores; {REPORT_GENERATIONS} "
-            f"generations {REPORT_GENERATIONS * core_minutes / args.workers / 60:.1f} h); vs bare "
-            f"{figures[name]['vs_bare']:.2f}, vs floor60 {figures[name]['vs_floor60']:.2f}"
+            f"world {name} ({source}): {physics.substeps} x 1/{physics.physics_hz:g} s physics steps, "
+            f"{physics.solver_iterations} iterations, slop {physics.collision_slop:g} m"
+        )
+        figures[name] = {}
+        for genomes in world_samples(name, args.experiment, args.units * chunk, args.seed):
+            units = [(genomes.genomes[i : i + chunk], seeds) for i in range(0, len(genomes.genomes), chunk)]
+            with single_threaded():
+                warm_up(units, args.experiment, sim, genomes.decoder)
+                sample = run_sample(units, task, sim, genomes.decoder, args.bucket, args.knobs)
+            report_sample(name, genomes, sample, args.bucket)
+            core_minutes = sample.per_step * REPORT_STEPS * REPORT_EPISODES / 60
+            figures[name][genomes.name] = {
+                "us": 1e6 * sample.per_step,
+                "activation": 100 * sample.activation_share,
+                "core_minutes": core_minutes,
+                "vs_bare": sample.cpu / sample.bare["bare"],
+                "vs_floor60": sample.cpu / sample.bare["floor60"],
+            }
+            print(
+                f"    report-scale generation: {core_minutes:.1f} core-minutes "
+                f"({core_minutes / args.workers:.1f} min on {args.workers} idle cores; {REPORT_GENERATIONS} "
+                f"generations {REPORT_GENERATIONS * core_minutes / args.workers / 60:.1f} h); vs bare "
+                f"{figures[name][genomes.name]['vs_bare']:.2f}, vs floor60 "
+                f"{figures[name][genomes.name]['vs_floor60']:.2f}"
+            )
+        print(
+            f"  {name}, CPU per world-step run alone / activation's share / core-minutes per report-scale "
+            "generation: "
+            + "; ".join(
+                f"{sample} {f['us']:.0f} us / {f['activation']:.1f} % / {f['core_minutes']:.1f}"
+                for sample, f in figures[name].items()
+            )
         )
 
     short = task_for(args.experiment, max_steps=args.speedup_steps)
@@ -539,16 +625,22 @@ def main() -> None:
     ratio, batched_per_step = speedup(args, short, sim)
     vs_naive = naive(args, short, sim, batched_per_step)
 
-    def column(world: str, key: str, digits: int) -> str:
-        return f"{figures[world][key]:.{digits}f}" if world in figures else "na"
+    def column(world: str, key: str, digits: int, sample: str = MAIN_SAMPLE) -> str:
+        return f"{figures[world][sample][key]:.{digits}f}" if world in figures else "na"
+
+    def world_figures(w: str) -> str:
+        others = [
+            f"{w}_{s}_core_minutes={column(w, 'core_minutes', 1, s)}" for s in SAMPLES if s != MAIN_SAMPLE
+        ]
+        top = f"{max(f['activation'] for f in figures[w].values()):.1f}" if w in figures else "na"
+        return (
+            f"{w}_core_minutes={column(w, 'core_minutes', 1)} {w}_vs_bare={column(w, 'vs_bare', 2)} "
+            f"{w}_vs_floor60={column(w, 'vs_floor60', 2)} {' '.join(others)} {w}_activation_pct_max={top}"
+        )
 
     print(
         f"evaluator: speedup_{args.workers}_workers={ratio:.2f} vs_naive={vs_naive:.1f} "
-        + " ".join(
-            f"{w}_core_minutes={column(w, 'core_minutes', 1)} {w}_vs_bare={column(w, 'vs_bare', 2)} "
-            f"{w}_vs_floor60={column(w, 'vs_floor60', 2)}"
-            for w in ("report", "original")
-        )
+        + " ".join(world_figures(w) for w in ("report", "original"))
     )
 
 
