@@ -36,8 +36,9 @@ step limit; its core-minutes are the sample's CPU per world-step (set-up per epi
 5,000,000, from a first pass of each unit run alone, as the evaluator runs it; the phases' shares
 (activation's among them) come from that pass too. It samples the first ``--units`` x ``chunk_genomes``
 genomes of a generation, not all 100, on the benchmark's layouts (``--seed``'s scenarios, not the
-protocol's fixed layout). The ratios to the bare shadows come from the second pass, side by side with
-them: there each real step finds the caches filled by the shadows' worlds, and costs more than in a run.
+protocol's fixed layout). The ratios to the bare shadows come from a second pass of the evolved NEAT-M
+sample (of every sample with ``--all-shadows``), side by side with them: there each real step finds the
+caches filled by the shadows' worlds, and costs more than in a run.
 The last line's ``<world>_core_minutes`` and ratios are the evolved NEAT-M sample's, as before the
 other samples were added; ``<world>_<sample>_core_minutes`` are the other three's.
 
@@ -310,16 +311,19 @@ def warm_up(units, experiment: str, sim: SimConfig, decoder: GenomeDecoder) -> N
 
 
 def run_sample(
-    units, task: TaskConfig, sim: SimConfig, decoder: GenomeDecoder, bucket: int, knobs: bool
+    units, task: TaskConfig, sim: SimConfig, decoder: GenomeDecoder, bucket: int, knobs: bool, shadows: bool
 ) -> Sample:
-    """The evaluator's loop over whole units, with the bare shadows stepped beside it (timed apart)."""
-    bare_sims = variants(sim, knobs)
+    """The evaluator's loop over whole units, then, with ``shadows``, again with the bare shadows stepped
+    beside it (timed apart)."""
+    bare_sims = variants(sim, knobs) if shadows else {}
     sample = Sample(bare=dict.fromkeys(bare_sims, 0.0))
     clock = time.thread_time
     for genomes, seeds in units:
         # First the loop alone, as the evaluator runs it: beside the shadows below, every real step
         # finds the caches filled by two other batches of worlds, and costs more than it does in a run.
+        t = clock()
         network, worlds = unit_batch(genomes, seeds, task, sim, decoder)
+        sample.setup_cpu += clock() - t
         t, wall = clock(), time.perf_counter()
         activation = drive(worlds, network)
         sample.alone_cpu += clock() - t
@@ -330,9 +334,11 @@ def run_sample(
         # The loop's own work and the calls' overhead: the world-step's wall time is all five.
         steps = sum(worlds.timings[k] for k in ("physics", "sensing", "control"))
         sample.phases["other"] += wall - activation - steps
-        t = clock()
+        sample.world_steps += int(worlds.steps.sum())
+        sample.episodes += worlds.n_worlds
+        if not shadows:
+            continue
         network, worlds = unit_batch(genomes, seeds, task, sim, decoder)
-        sample.setup_cpu += clock() - t
         starts = [
             (worlds.resources[w, :, :3].copy(), worlds.robots[w, :, :3].copy())
             for w in range(worlds.n_worlds)
@@ -375,8 +381,6 @@ def run_sample(
             before = real.copy()
             step += 1
         sample.activation_alone += activation_alone(network, observations, outputs)
-        sample.world_steps += int(worlds.steps.sum())
-        sample.episodes += worlds.n_worlds
     return sample
 
 
@@ -401,12 +405,16 @@ def report_sample(name: str, genomes: Genomes, sample: Sample, bucket: int) -> N
     print(f"  {name} {genomes.name}: {genomes.what}")
     print(
         f"    {sample.episodes} episodes, {sample.world_steps} world-steps: {1e6 * per_step:.0f} us CPU per "
-        f"world-step run alone (set-up {1e3 * sample.setup_cpu / sample.episodes:.1f} ms per episode); "
-        f"beside the bare shadows {1e6 * sample.cpu / sample.world_steps:.0f} us, "
+        f"world-step run alone (set-up {1e3 * sample.setup_cpu / sample.episodes:.1f} ms per episode)"
+    )
+    print(f"    time shares (wall, the loop run alone): {shares}")
+    if not sample.bare:
+        return
+    print(
+        f"    beside the bare shadows {1e6 * sample.cpu / sample.world_steps:.0f} us, "
         f"bare {1e6 * sample.bare['bare'] / sample.world_steps:.0f} us, "
         f"floor60 {1e6 * sample.bare['floor60'] / sample.world_steps:.0f} us (the ratios: side by side)"
     )
-    print(f"    time shares (wall, the loop run alone): {shares}")
     # Medians: on a shared machine a moment of load on the other core's work would decide a mean of
     # the few back-to-back calls.
     in_loop, alone = np.median(sample.activation_loop), np.median(sample.activation_alone)
@@ -569,6 +577,11 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--knobs", action="store_true", help="also replay with each pymunk knob changed")
+    parser.add_argument(
+        "--all-shadows",
+        action="store_true",
+        help="the bare shadows beside every sample, not only the evolved NEAT-M one (about 4x the time)",
+    )
     args = parser.parse_args()
 
     chunk = EvaluatorConfig().chunk_genomes
@@ -594,22 +607,28 @@ def main() -> None:
             units = [(genomes.genomes[i : i + chunk], seeds) for i in range(0, len(genomes.genomes), chunk)]
             with single_threaded():
                 warm_up(units, args.experiment, sim, genomes.decoder)
-                sample = run_sample(units, task, sim, genomes.decoder, args.bucket, args.knobs)
+                shadows = args.all_shadows or genomes.name == MAIN_SAMPLE
+                sample = run_sample(units, task, sim, genomes.decoder, args.bucket, args.knobs, shadows)
             report_sample(name, genomes, sample, args.bucket)
             core_minutes = sample.per_step * REPORT_STEPS * REPORT_EPISODES / 60
             figures[name][genomes.name] = {
                 "us": 1e6 * sample.per_step,
                 "activation": 100 * sample.activation_share,
                 "core_minutes": core_minutes,
-                "vs_bare": sample.cpu / sample.bare["bare"],
-                "vs_floor60": sample.cpu / sample.bare["floor60"],
             }
+            ratios = ""
+            if shadows:
+                figures[name][genomes.name] |= {
+                    "vs_bare": sample.cpu / sample.bare["bare"],
+                    "vs_floor60": sample.cpu / sample.bare["floor60"],
+                }
+                ratios = "; vs bare {vs_bare:.2f}, vs floor60 {vs_floor60:.2f}".format(
+                    **figures[name][genomes.name]
+                )
             print(
                 f"    report-scale generation: {core_minutes:.1f} core-minutes "
                 f"({core_minutes / args.workers:.1f} min on {args.workers} idle cores; {REPORT_GENERATIONS} "
-                f"generations {REPORT_GENERATIONS * core_minutes / args.workers / 60:.1f} h); vs bare "
-                f"{figures[name][genomes.name]['vs_bare']:.2f}, vs floor60 "
-                f"{figures[name][genomes.name]['vs_floor60']:.2f}"
+                f"generations {REPORT_GENERATIONS * core_minutes / args.workers / 60:.1f} h){ratios}"
             )
         print(
             f"  {name}, CPU per world-step run alone / activation's share / core-minutes per report-scale "
