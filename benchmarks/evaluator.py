@@ -14,12 +14,13 @@ side in one run mean anything, and CPU times, not wall times, are what a core wo
    protocol's start positions; other worlds take the default config's), and genomes of evolved size
    (5-10 hidden nodes, 30-60 links): on the run's fixed morphology for NEAT, on random morphologies of 7-11
    sensors for NEAT-M. Each sample is decoded as its run decodes it (its protocol's sigmoid slope).
-   Beside every world run two bare shadows, pymunk only: each control step they take the real world's
+   Beside the evolved NEAT-M sample's worlds (every sample's with ``--all-shadows``), in a second pass,
+   run two bare shadows, pymunk only: each control step they take the real world's
    bodies as they were before the step (one bulk write: positions, angles, velocities, the kinematic
    bodies' new velocities), replay its joint events and step, with no sensing, drive law, heuristic or
    bookkeeping. ``bare`` steps with the world's own physics settings, ``floor60`` with today's (six
    1/60 s steps per control step, 10 solver iterations, the default spatial index, no sleeping, 5 mm
-   slop), the yardstick the issue fixes. The sample's cost per world-step is printed over the episode
+   slop), the yardstick the issue fixes. That sample's cost per world-step is printed over the episode
    (in ``--bucket``-step slices) and for its first 500 steps, which is what a short benchmark would
    have extrapolated from.
 2. ``speedup_2_workers``: ``--speedup-genomes`` genomes x runs x ``--speedup-steps`` steps on the serial
