@@ -728,6 +728,14 @@ def sense(settings, arrays):
     near = np.empty(n_objects, dtype=np.int64)
     near_bound, near_x, near_y = np.empty(n_objects), np.empty(n_objects), np.empty(n_objects)
     near_size = np.empty(n_objects)
+    # Every object's centre and size at the contact poses and the squared distance within which a field
+    # may reach it, copied once per world into contiguous arrays for the robots' neighbour scans.
+    all_x, all_y, all_size, all_reach = (
+        np.empty(n_objects),
+        np.empty(n_objects),
+        np.empty(n_objects),
+        np.empty(n_objects),
+    )
     cos_res, sin_res = np.empty(n_res), np.empty(n_res)
     cos_old, sin_old = (np.empty(n_res), np.empty(n_res)) if stale else (cos_res, sin_res)
     bounds = half_sides * math.sqrt(2.0)
@@ -754,6 +762,13 @@ def sense(settings, arrays):
         reach = 0.0
         for s in range(n_fields):
             reach = max(reach, cones[w, s, RANGE])
+        for k in range(n_objects):
+            if k < n_robots:
+                all_x[k], all_y[k], all_size[k] = old_r[k, X], old_r[k, Y], radius
+            else:
+                m = k - n_robots
+                all_x[k], all_y[k], all_size[k] = old_s[m, X], old_s[m, Y], bounds[m]
+            all_reach[k] = (reach + radius + all_size[k]) ** 2
         for r in range(n_robots):
             x, y, h = now_r[r, X], now_r[r, Y], now_r[r, ANGLE]
             ch, sh = math.cos(h), math.sin(h)
@@ -773,19 +788,15 @@ def sense(settings, arrays):
                 out[w, r, 0] = gamma_curve((gx if gx > 0.0 else gy) + c.bottom_height) if touching else 0.0
             n_near = 0
             for k in range(n_objects):
-                if k < n_robots:
-                    if k == r:
-                        continue
-                    cx, cy, size = old_r[k, X], old_r[k, Y], radius
-                else:
-                    m = k - n_robots
-                    cx, cy, size = old_s[m, X], old_s[m, Y], bounds[m]
+                cx, cy, size = all_x[k], all_y[k], all_size[k]
                 vx, vy = cx - ox, cy - oy
-                if vx * vx + vy * vy >= (reach + radius + size) ** 2:
+                if vx * vx + vy * vy >= all_reach[k] or k == r:
                     continue
                 lower = math.sqrt(vx * vx + vy * vy) - size - radius
                 i = n_near
-                while i > 0 and near_bound[i - 1] > lower:  # insertion sort: a handful of neighbours
+                # insertion sort (a handful of neighbours), for the pruning alone: without it every
+                # neighbour is read and the minimum does not depend on the order
+                while prune and i > 0 and near_bound[i - 1] > lower:
                     near[i], near_bound[i] = near[i - 1], near_bound[i - 1]
                     near_x[i], near_y[i], near_size[i] = near_x[i - 1], near_y[i - 1], near_size[i - 1]
                     i -= 1
