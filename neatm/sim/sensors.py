@@ -367,6 +367,49 @@ def wall_jbox2d(x, y, qc, qs, cos_b, sin_b, rel_c, rel_s, g, radius, k, size):
 
 
 @njit(cache=True, inline="always")
+def _corner_clear(px, py, t1x, t1y, t2x, t2y, rad):
+    """False when a circle of radius ``rad`` centred p (relative to a corner of the triangle) lies in the
+    corner's region (behind both of its sides' directions t1, t2 from it) and misses the corner."""
+    return not (px * t1x + py * t1y <= 0.0 and px * t2x + py * t2y <= 0.0 and px * px + py * py > rad * rad)
+
+
+@njit(cache=True, inline="always")
+def _circle_meets_triangle(ax, ay, dx, dy, e1x, e1y, e2x, e2y, rng, far, cx, cy, rad):
+    """Whether the circle (c, rad) meets the triangle with apex a, axis d, edge rays e1 (left) and e2 and
+    far corners a + rng e1, a + rng e2, given that its centre is within rad of each side's line: then it
+    misses only from a corner's region."""
+    vx, vy = cx - ax, cy - ay
+    if vx * dx + vy * dy - rad > far:
+        return False
+    bx, by, ccx, ccy = rng * e1x, rng * e1y, rng * e2x, rng * e2y  # the far corners, from the apex
+    return (
+        _corner_clear(vx, vy, e1x, e1y, e2x, e2y, rad)
+        and _corner_clear(vx - bx, vy - by, -e1x, -e1y, ccx - bx, ccy - by, rad)
+        and _corner_clear(vx - ccx, vy - ccy, -e2x, -e2y, bx - ccx, by - ccy, rad)
+    )
+
+
+@njit(cache=True, inline="always")
+def _square_meets_triangle(ax, ay, dx, dy, e1x, e1y, e2x, e2y, rng, far, cx, cy, c, s, half):
+    """Whether the square (centre c, angle's cosine c and sine s, half side) meets the triangle of
+    _circle_meets_triangle: no axis of the five (the triangle's sides' normals, the square's sides)
+    separates them."""
+    vx, vy = cx - ax, cy - ay
+    # the triangle's sides: the left and right edge lines through the apex (inward normals), the far edge
+    for nx, ny, offset in ((e1y, -e1x, 0.0), (-e2y, e2x, 0.0), (-dx, -dy, -far)):
+        if nx * vx + ny * vy + half * (abs(nx * c + ny * s) + abs(ny * c - nx * s)) < offset:
+            return False
+    # the square's own axes: the triangle's corners (apex, far corners) projected, relative to the centre
+    for ux, uy in ((c, s), (-s, c)):
+        p0 = -(vx * ux + vy * uy)
+        p1 = p0 + rng * (e1x * ux + e1y * uy)
+        p2 = p0 + rng * (e2x * ux + e2y * uy)
+        if min(p0, p1, p2) > half or max(p0, p1, p2) < -half:
+            return False
+    return True
+
+
+@njit(cache=True, inline="always")
 def _point_segment(px, py, ax, ay, bx, by):
     """Distance from point p to segment ab."""
     ex, ey = bx - ax, by - ay
@@ -722,6 +765,9 @@ def sense(settings, arrays):
     prune = not (ray_resources or original_robots or original_walls or stale)
     jbox2d = c.jbox2d and original_walls  # the switch is the wall rule's (and so the ultrasonic curve's)
     skin = JBOX2D_SKIN if jbox2d and triangle else 0.0
+    # Whether an object that is measured afterwards (by the original's rule, or now) enters a triangle by
+    # the intersection test alone
+    meets_only = triangle and not prune
     # This robot's neighbours at the contact poses (other robots, then resources as index n_robots + m),
     # sorted by a lower bound on their distance from any point of its rim: a field stops at the first one
     # beyond its bound. Their centres and sizes are copied next to it.
@@ -749,6 +795,9 @@ def sense(settings, arrays):
     old_f = np.empty((8, n_columns)) if stale else now_f
     normals = np.empty((4, n_columns))
     bound, nearest, limit = np.empty(n_columns), np.empty(n_columns), np.empty(n_columns)
+    # The axial distance beyond which a triangle holds nothing (its far edge, _SLACK covering rounding), and
+    # the least of it and the bound: an object whose every point is farther along the axis is not seen.
+    axial, ahead = np.full(n_columns, np.inf), np.empty(n_columns)
     hit = np.empty(n_columns, dtype=np.bool_)
     for w in range(n_worlds):
         if done[w]:
@@ -817,7 +866,10 @@ def sense(settings, arrays):
                 normals[0, s], normals[1, s] = old_f[EDGE1_Y, s], -old_f[EDGE1_X, s]
                 normals[2, s], normals[3, s] = -old_f[EDGE2_Y, s], old_f[EDGE2_X, s]
                 limit[s] = cones[w, s, RANGE] * (1.0 + 1e-12)
+                if triangle:
+                    axial[s] = cones[w, s, RANGE] * cones[w, s, COS_HALF] + _SLACK
                 bound[s], nearest[s] = limit[s], np.inf
+                ahead[s] = min(limit[s], axial[s])
             turned, qc, qs = False, np.float32(1.0), np.float32(0.0)
             for k in range(4):
                 # The apex is within the radius of the centre: a wall this far beyond a field's reach or
@@ -842,7 +894,7 @@ def sense(settings, arrays):
                     if d < nearest[s]:
                         nearest[s] = d
                         if prune:
-                            bound[s] = d
+                            bound[s], ahead[s] = d, min(d, axial[s])
             for i in range(n_near):
                 lower, cx, cy, size = near_bound[i], near_x[i], near_y[i], near_size[i]
                 found = False
@@ -850,7 +902,7 @@ def sense(settings, arrays):
                     vx, vy, b = cx - old_f[APEX_X, s], cy - old_f[APEX_Y, s], bound[s]
                     hit[s] = not (
                         (lower >= b)
-                        | (vx * old_f[AXIS_X, s] + vy * old_f[AXIS_Y, s] - size >= b)
+                        | (vx * old_f[AXIS_X, s] + vy * old_f[AXIS_Y, s] - size >= ahead[s])
                         | (vx * normals[0, s] + vy * normals[1, s] < -size)
                         | (vx * normals[2, s] + vy * normals[3, s] < -size)
                     )
@@ -863,12 +915,29 @@ def sense(settings, arrays):
                         continue
                     cos_half, rng, tan_half, far, wide = _field_shape(cones, w, s, triangle)
                     shape = (cos_half, rng, far, wide)
-                    d = _exact(
-                        _column(old_f, s), shape, k, old_r, old_s, cos_old, sin_old, half_sides, radius,
-                        bound[s],
-                    )  # fmt: skip
-                    if d >= bound[s]:
-                        continue
+                    if meets_only and (stale or (original_robots if k < n_robots else ray_resources)):
+                        # Only whether it is in the field counts (it is measured below): it is when it
+                        # meets the triangle, all of which is within the range. Exact geometry like
+                        # _exact's, by other arithmetic: the two may decide otherwise by rounding alone,
+                        # for an object within ~1e-12 m of the field's boundary (issue 21 allows 1e-6).
+                        oax, oay, odx, ody, oe1x, oe1y, oe2x, oe2y = _column(old_f, s)
+                        if k < n_robots:
+                            if not _circle_meets_triangle(
+                                oax, oay, odx, ody, oe1x, oe1y, oe2x, oe2y, rng, far, cx, cy, radius
+                            ):
+                                continue
+                        elif not _square_meets_triangle(
+                            oax, oay, odx, ody, oe1x, oe1y, oe2x, oe2y, rng, far, cx, cy,
+                            cos_old[k - n_robots], sin_old[k - n_robots], half_sides[k - n_robots],
+                        ):  # fmt: skip
+                            continue
+                    else:
+                        d = _exact(
+                            _column(old_f, s), shape, k, old_r, old_s, cos_old, sin_old, half_sides, radius,
+                            bound[s],
+                        )  # fmt: skip
+                        if d >= bound[s]:
+                            continue
                     nax, nay, ndx, ndy, ne1x, ne1y, ne2x, ne2y = _column(now_f, s)
                     if k < n_robots and original_robots:
                         d = _circle_original(nax, nay, ndx, ndy, tan_half, now_r[k, X], now_r[k, Y], radius)
@@ -887,7 +956,7 @@ def sense(settings, arrays):
                             continue  # it has left the field
                     nearest[s] = min(nearest[s], d)
                     if prune:
-                        bound[s] = d
+                        bound[s], ahead[s] = d, min(d, axial[s])
             for s in range(n_fields):
                 rng, blind, code = cones[w, s, RANGE], cones[w, s, BLIND], cones[w, s, RESPONSE]
                 if nearest[s] == np.inf:
