@@ -126,7 +126,7 @@ def allowed_readings(before, now, r, s) -> tuple[list[float], bool]:
 
 
 #: An object placed off an edge of a field of robot 0 (0 the left edge line, 1 the far edge, 2 the right
-#: edge line; where along it; how far outside, negative inside) and what it is (a robot, or a resource of
+#: edge line; where along it, see ``probe``; how far outside, negative inside) and what it is (a robot, or a resource of
 #: size 0-2 and its angle).
 PROBES = st.tuples(
     st.integers(0, len(WIDE.sensors) - 1), st.integers(0, 2), st.floats(0.02, 0.98),
@@ -142,6 +142,8 @@ def probe(pose, field, edge, along, gap, size, angle):
     (px, py), (qx, qy) = [corners(apex, axis, half, reach)[i] for i in ((2, 0), (1, 2), (0, 1))[edge]]
     length = math.hypot(qx - px, qy - py)
     nx, ny = (qy - py) / length, -(qx - px) / length  # outward
+    if edge != 1:  # on an edge line mostly near the apex (the IR curve reads nothing beyond 15 mm)
+        along = along**4 if edge == 2 else 1.0 - along**4
     fx, fy = px + along * (qx - px), py + along * (qy - py)
     if size < 0:
         extent = RIM
