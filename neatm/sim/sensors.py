@@ -15,7 +15,9 @@ With ``sim.sensors.stale_contacts`` what is in a field is decided at the poses b
 measured at the current ones, as JBox2D's sensor contacts were. ``sim.sensors.jbox2d_rotation`` reads the
 walls as the original does in float32 through JBox2D's sine table, a wall counting as in a triangle when
 within the shapes' 2 cm of skins (measured: benchmarks/original/harness/UltrasonicWalls.java). Not
-reproduced (small): the same skins and float32 sums for robots and resources.
+reproduced (small): the same skins and float32 sums for robots and resources. Under the original's rules
+what is in a triangle is decided by intersection tests (``sense``), within issue 21's 1e-6 of the reference
+(tests/sim/test_sensor_tolerance.py).
 """
 
 from __future__ import annotations
