@@ -126,8 +126,8 @@ def allowed_readings(before, now, r, s) -> tuple[list[float], bool]:
 
 
 #: An object placed off an edge of a field of robot 0 (0 the left edge line, 1 the far edge, 2 the right
-#: edge line; where along it, see ``probe``; how far outside, negative inside) and what it is (a robot, or a resource of
-#: size 0-2 and its angle).
+#: edge line; where along it, see ``probe``; how far outside, negative inside) and what it is (a robot, or
+#: a resource of size 0-2 and its angle).
 PROBES = st.tuples(
     st.integers(0, len(WIDE.sensors) - 1), st.integers(0, 2), st.floats(0.02, 0.98),
     st.sampled_from([-1e-3, -1e-5, -2e-6, 0.0, 2e-6, 1e-5, 1e-3]) | st.floats(-2e-6, 2e-6),
@@ -136,9 +136,9 @@ PROBES = st.tuples(
 
 
 def probe(pose, field, edge, along, gap, size, angle):
-    """(robot or resource pose, size) of the probe: its nearest point ``gap`` outside the edge."""
+    """The probe's pose: its nearest point ``gap`` outside the edge (``size`` -1: a robot, else a resource's
+    size)."""
     apex, axis, half, reach, _ = fields(pose)[field]
-    ax, ay = apex
     (px, py), (qx, qy) = [corners(apex, axis, half, reach)[i] for i in ((2, 0), (1, 2), (0, 1))[edge]]
     length = math.hypot(qx - px, qy - py)
     nx, ny = (qy - py) / length, -(qx - px) / length  # outward
