@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from neatm.sim.calibration import drive, push, scene
+from neatm.sim.calibration import drive, push, replay_order, scene
 from neatm.sim.presets import world_config
 
 JBOX2D = {"friction_before_solve": True, "kick_before_solve": True, "kick_keeps_positions": True,
@@ -28,18 +28,6 @@ VARIANTS = {
 }
 
 
-class Draws:
-    """An update-order stream replaying one: robot 0 before the physics or after it, step by step."""
-
-    def __init__(self, before):
-        self.draws, self.i = np.array([0.25 if b else 0.75 for b in before] + [0.75] * 1024), 0
-
-    def random(self, shape):
-        block = self.draws[self.i : self.i + shape[0]]
-        self.i += shape[0]
-        return np.repeat(block[:, None], shape[1], axis=1)
-
-
 def main() -> None:
     seeds = int(sys.argv[1]) if len(sys.argv) > 1 else 100
     rows = [line.split() for line in (Path(__file__).parent / "pushmason.txt").read_text().splitlines()]
@@ -51,7 +39,7 @@ def main() -> None:
         mine, first = [], []
         for _, _, flags, *vy in rows:
             batch = scene([[10.0, 12.0 - 0.3 - 0.152, math.pi / 2]], [[10.0, 12.0, 0.0]], sizes=(1,), sim=sim)
-            batch._order_rngs[0] = Draws([c == "1" for c in flags])
+            replay_order(batch, [c == "1" for c in flags])
             box = []
             for _ in range(30):
                 drive(batch, (1.0, 1.0), 1)

@@ -59,6 +59,24 @@ def drive(batch: WorldBatch, wheels, steps: int) -> None:
         batch.step()
 
 
+class _ReplayedOrder:
+    """An update-order stream that replays a recorded one (see replay_order)."""
+
+    def __init__(self, before):
+        self.draws, self.i = np.array([0.25 if b else 0.75 for b in before] + [0.75] * 1024), 0
+
+    def random(self, shape):
+        block = self.draws[self.i : self.i + shape[0]]
+        self.i += shape[0]
+        return np.repeat(block[:, None], shape[1], axis=1)
+
+
+def replay_order(batch: WorldBatch, before) -> None:
+    """World 0 of ``batch`` follows a recorded shuffled order (the original's, from its traces): in step k
+    every robot acts before the physics if ``before[k]``, else after it; past the record, after."""
+    batch._order_rngs[0] = _ReplayedOrder(before)
+
+
 def speed_over(batch: WorldBatch, wheels, warmup: int, steps: int, body: str = "robots") -> float:
     """Mean speed (m/s) of body 0 (a robot or a resource) over ``steps`` control steps after a warm-up."""
     drive(batch, wheels, warmup)

@@ -24,6 +24,7 @@ from neatm.sim.calibration import (
     original_figures,
     original_row,
     pickup_probe,
+    replay_order,
     wall_squaring,
 )
 from neatm.sim.pickup import BOTTOM, LEFT, TOP, PickupArrays, PickupSettings, pickups
@@ -478,25 +479,13 @@ CONTACTS = {"physics": {
 }}  # fmt: skip
 
 
-class _Draws:
-    """An update-order stream that replays the original's: robot 0 before the physics or after it."""
-
-    def __init__(self, before):
-        self.draws, self.i = np.array([0.25 if b else 0.75 for b in before] + [0.75] * 1024), 0
-
-    def random(self, shape):
-        block = self.draws[self.i : self.i + shape[0]]
-        self.i += shape[0]
-        return np.repeat(block[:, None], shape[1], axis=1)
-
-
 def _replayed_push(sim, trace):
     """One robot pushing a medium box (PushTrace's scene) with the original's update order of ``trace``;
     the velocities as PushTrace prints them (after the whole MASON step: a robot that acted after the
     physics has its damping impulse already, 80 % of its forward momentum, capped at 1 N s)."""
     side = sim.arena.resource_sides()[1]
     batch = scene([[10.0, 12.0 - side / 2 - 0.152, math.pi / 2]], [[10.0, 12.0, 0.0]], sizes=(1,), sim=sim)
-    batch._order_rngs[0] = _Draws([r["robot_before_physics"] for r in trace])
+    replay_order(batch, [r["robot_before_physics"] for r in trace])
     out = []
     for row in trace:
         drive(batch, (1.0, 1.0), 1)
@@ -611,7 +600,7 @@ def test_box2d_positions_replay_the_original_s_push_gaps():
         side = sim.arena.resource_sides()[1]
         robot = [10.0, 12.0 - side / 2 - 0.152, math.pi / 2]
         batch = scene([robot], [[10.0, 12.0, 0.0]], sizes=(1,), sim=sim)
-        batch._order_rngs[0] = _Draws([r["robot_before_physics"] for r in trace])
+        replay_order(batch, [r["robot_before_physics"] for r in trace])
         out = []
         for _ in trace:
             drive(batch, (1.0, 1.0), 1)
@@ -653,7 +642,7 @@ def test_rest_only_untouched_keeps_a_pushed_box_kinetic_as_jbox2d_s_passes_do():
     def box(physics):
         sim = world_config("original", pickup={"guidance": False}, **physics)
         batch = scene([[10.0, 12.0 - 0.3 - 0.152, math.pi / 2]], [[10.0, 12.0, 0.0]], sizes=(1,), sim=sim)
-        batch._order_rngs[0] = _Draws([c == "1" for c in order])
+        replay_order(batch, [c == "1" for c in order])
         out = []
         for _ in order:
             drive(batch, (1.0, 1.0), 1)
