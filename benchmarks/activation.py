@@ -10,9 +10,9 @@ are checked to give the same outputs before they are timed.
 Times are CPU seconds of this process (``time.process_time``) with torch on one thread: the machine is
 shared, and CPU time is what one core spends, whatever else runs beside it.
 
-Last, the evaluator's own call (one unit: 5 genomes x 100 agents, ``activate_into`` as the control loop
-calls it) alone and "as in the loop": with a sweep over 64 MB between calls, which evicts the core's
-caches as a control step's physics and sensing do (the evaluator benchmark measures the real loop).
+Last, the evaluator's own call (one unit: by default 1 genome x 100 agents, ``activate_into`` as the
+control loop calls it) alone and "as in the loop": with a sweep over 64 MB between calls, which evicts the
+core's caches as a control step's physics and sensing do (the evaluator benchmark measures the real loop).
 
     python benchmarks/activation.py [--genomes 100] [--agents 100] [--seed 0]
 """
@@ -26,6 +26,7 @@ import time
 import numpy as np
 import torch
 
+from neatm.evaluate import EvaluatorConfig
 from neatm.morph.genes import N_OUTPUTS
 from neatm.neat import (
     AddLink,
@@ -42,7 +43,7 @@ from neatm.nn import compile_genomes
 
 CYCLES = 4
 STEPS_PER_EPISODE = 10_000  # report, table 12
-UNIT_GENOMES = 5  # EvaluatorConfig.chunk_genomes
+UNIT_GENOMES = EvaluatorConfig().unit_genomes(5)  # an evaluator's unit of 5 runs a genome
 
 
 def evolved_genome(ctx: ReproductionContext, n_inputs: int, n_hidden: int, n_links: int) -> Genome:

@@ -5,9 +5,10 @@ side in one run mean anything, and CPU times, not wall times, are what a core wo
 
 1. Full-length samples, per world (``--worlds``: presets of ``conf/world``, or ``today`` for
    ``SimConfig()``, neatm's values before the two worlds) and per method (neat, neatm), each the
-   evaluator's first ``--units`` units of one generation (a unit is ``chunk_genomes`` genomes x ``runs``
-   worlds, as the evaluator cuts it) run for ``--steps`` control steps (the report's 10,000), driven
-   exactly as the evaluator drives them (``rollout.drive``'s loop). Two generations per method: generation
+   evaluator's first ``--units`` units of one generation (a unit is as many genomes as the evaluator puts
+   in one, ``EvaluatorConfig.unit_genomes``: by default one genome x ``runs`` worlds) run for ``--steps``
+   control steps (the report's 10,000), driven exactly as the evaluator drives them (``rollout.drive``'s
+   loop). Two generations per method: generation
    0, the first genomes of the population a run of ``--seed`` draws (``make_population`` with the
    trainer's config for ``setup=<world>``, where conf/setup has one: its protocol and start morphology,
    e.g. NEAT from ``khepera-original`` in ``setup=original``, NEAT-M from its minimal morphology with the
@@ -35,7 +36,7 @@ side in one run mean anything, and CPU times, not wall times, are what a core wo
 The projection: a report-scale generation is 100 genomes x 5 runs x 10,000 steps, every episode to the
 step limit; its core-minutes are the sample's CPU per world-step (set-up per episode included) x
 5,000,000, from a first pass of each unit run alone, as the evaluator runs it; the phases' shares
-(activation's among them) come from that pass too. It samples the first ``--units`` x ``chunk_genomes``
+(activation's among them) come from that pass too. It samples the first ``--units`` x the unit's
 genomes of a generation, not all 100, on the benchmark's layouts (``--seed``'s scenarios, not the
 protocol's fixed layout). The ratios to the bare shadows come from a second pass of the evolved NEAT-M
 sample (of every sample with ``--all-shadows``), side by side with them: there each real step finds the
@@ -43,7 +44,7 @@ caches filled by the shadows' worlds, and costs more than in a run.
 The last line's ``<world>_core_minutes`` and ratios are the evolved NEAT-M sample's, as before the
 other samples were added; ``<world>_<sample>_core_minutes`` are the other three's.
 
-    python benchmarks/evaluator.py [--worlds report,original] [--experiment exp2] [--units 1]
+    python benchmarks/evaluator.py [--worlds report,original] [--experiment exp2] [--units 5]
         [--steps 10000] [--speedup-genomes 20] [--speedup-steps 300] [--workers 2]
 """
 
@@ -492,7 +493,7 @@ def timed_generation(config: EvaluatorConfig, genomes, task, sim, seed: int):
     worker's CPU time and peak memory.
     """
     with make_evaluator(config, task, sim, seed, GenomeDecoder.for_run(NEATConfig(), config)) as evaluator:
-        evaluator.evaluate(genomes[: 2 * config.chunk_genomes], 0)
+        evaluator.evaluate(genomes[: 2 * config.unit_genomes(config.runs)], 0)
         workers = [psutil.Process(pid) for pid in evaluator.worker_pids()]
         before = [sum(w.cpu_times()[:2]) for w in workers]
         wall, cpu = time.perf_counter(), time.process_time()
@@ -568,7 +569,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--worlds", default="report,original", help="comma-separated world presets")
     parser.add_argument("--experiment", default="exp2")
-    parser.add_argument("--units", type=int, default=1, help="units of the full-length sample, per world")
+    parser.add_argument("--units", type=int, default=5, help="units of the full-length sample, per world")
     parser.add_argument("--steps", type=int, default=REPORT_STEPS)
     parser.add_argument("--bucket", type=int, default=500, help="steps per slice of the cost profile")
     parser.add_argument("--runs", type=int, default=5)
@@ -585,7 +586,7 @@ def main() -> None:
     )
     args = parser.parse_args()
 
-    chunk = EvaluatorConfig().chunk_genomes
+    chunk = EvaluatorConfig().unit_genomes(args.runs)
     seeds = scenario_seeds(args.seed, 1, args.runs)
     task = task_for(args.experiment, max_steps=args.steps)
     print(

@@ -22,12 +22,17 @@ class EvaluatorConfig:
     workers: int = 0
     #: Episodes per genome; fitness is their mean (report section 4.2.6, table 12: 5 runs).
     runs: int = 5
-    #: Genomes per unit of work (each with all its runs). The split depends on this alone, never on the
-    #: worker count; and since an agent's network outputs do not depend on the batch (neatm.nn.batched),
-    #: fitness is the same for any number of workers and any chunk size. Documented default: 5 genomes
-    #: (25 worlds, 500 robots) amortise the per-step calls (activation falls from ~14 % of the time with
-    #: 1 genome to ~4 %), and population 100 makes 20 units, an even share for 2, 4, 5, 10 or 20 workers.
-    chunk_genomes: int = 5
+    #: Worlds per unit of work: a unit holds as many genomes (each with all its runs) as fill this many
+    #: worlds, at least one; a genome takes a world per run that can differ (``rollout.distinct_scenarios``:
+    #: one where every run starts alike in a world that draws nothing afterwards). The split depends on the
+    #: config alone, never on the worker count; and since an agent's network outputs do not depend on the
+    #: batch (neatm.nn.batched), fitness is the same for any number of workers and any split. Documented
+    #: default: 5 worlds. Lock-step batches of 25 worlds cost 1.2-1.4x as much per world-step as batches of
+    #: 5 (the pymunk spaces no longer stay in the core's cache between their steps), and fewer than 5 pay
+    #: the per-step calls over too few worlds (``benchmarks/unit_size.py``).
+    chunk_worlds: int = 5
+    #: Genomes per unit, in place of ``chunk_worlds``' rule; None: by ``chunk_worlds``.
+    chunk_genomes: int | None = None
     #: Times a unit of work may kill its worker before the generation fails (documented default).
     max_retries: int = 2
     #: Where the runs start. ``per_generation`` (neatm, the report's reading): each generation draws
@@ -60,13 +65,21 @@ class EvaluatorConfig:
         for name, low in (
             ("workers", 0),
             ("runs", 1),
-            ("chunk_genomes", 1),
+            ("chunk_worlds", 1),
             ("max_retries", 0),
             ("heldout_layouts", 0),
             ("heldout_every", 0),
         ):
             check_number(name, getattr(self, name), low=low, integer=True)
+        if self.chunk_genomes is not None:
+            check_number("chunk_genomes", self.chunk_genomes, low=1, integer=True)
         if self.layouts not in LAYOUTS:
             raise ValueError(f"layouts must be one of {LAYOUTS}, got {self.layouts!r}")
         if self.start_method not in START_METHODS:
             raise ValueError(f"start_method must be one of {START_METHODS}, got {self.start_method!r}")
+
+    def unit_genomes(self, worlds_per_genome: int) -> int:
+        """Genomes per unit of work when each genome takes ``worlds_per_genome`` worlds."""
+        if self.chunk_genomes is not None:
+            return self.chunk_genomes
+        return max(1, self.chunk_worlds // worlds_per_genome)

@@ -3,8 +3,8 @@
 Build one with :func:`make_evaluator`. The generation's scenario seeds come from the run seed and the
 generation number (``seeding.py``), the same for every genome; with ``layouts`` = ``fixed`` every run
 starts from the run's one layout instead, and ``evaluate_heldout`` scores genomes on the run's held-out
-layouts. The genomes are cut into units of
-``chunk_genomes`` genomes (each with all its runs) in population order; the cut depends on the config
+layouts. The genomes are cut into units (each genome with all its runs) in population order, as many
+genomes a unit as fill ``chunk_worlds`` worlds (or ``chunk_genomes``); the cut depends on the config
 alone, each unit runs whole on one single-threaded worker, so fitness is bit-for-bit the same with the
 serial backend, any number of worker processes, or Ray.
 """
@@ -31,7 +31,7 @@ from .config import EvaluatorConfig
 from .decoder import GenomeDecoder
 from .dispatch import Dispatcher
 from .processes import ProcessGroup
-from .rollout import TIMING_KEYS, Unit, UnitResult, run_unit
+from .rollout import TIMING_KEYS, Unit, UnitResult, distinct_scenarios, run_unit
 from .seeding import generation_scenarios, heldout_scenarios, scenario_seeds
 
 
@@ -74,7 +74,7 @@ class BatchedEvaluator:
         return self._units(genomes, generation_scenarios(self.config, self.seed, generation))
 
     def _units(self, genomes: Sequence[Genome], scenarios: list[Scenario]) -> list[Unit]:
-        size = self.config.chunk_genomes
+        size = self.config.unit_genomes(len(distinct_scenarios(scenarios, self.sim)))
         return [
             Unit(list(genomes[i : i + size]), scenarios, self.task, self.sim, self.decoder)
             for i in range(0, len(genomes), size)
@@ -106,10 +106,11 @@ class BatchedEvaluator:
             leave=False,
             disable=not (self.config.progress and sys.stderr.isatty()),
         )
+        offsets = np.cumsum([0] + [len(unit.genomes) for unit in units])
         # closing(): if anything here fails, the dispatcher stops its workers at once.
         with bar, closing(self._run(units)) as results:
             for index, result in results:
-                offset = index * self.config.chunk_genomes
+                offset = offsets[index]
                 episodes[offset : offset + len(result.episodes)] = result.episodes
                 for key in TIMING_KEYS:
                     timings[key] += result.timings[key]

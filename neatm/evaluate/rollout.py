@@ -123,16 +123,21 @@ def drive(worlds: WorldBatch, network: BatchedNetwork, on_step: Callable[[], Non
     return activation
 
 
+def distinct_scenarios(scenarios: list[Scenario], sim: SimConfig) -> list[Scenario]:
+    """The scenarios whose episodes can differ: all, but the first alone where all start from one shared
+    layout in a world that draws nothing from its seed afterwards. Those runs are one episode, bit for
+    bit (the physics and the networks are deterministic, and an agent's outputs do not depend on its
+    place in the batch), so one world per genome scores them all."""
+    first = scenarios[0]
+    shared = first.layout is not None and all(s.layout == first.layout for s in scenarios)
+    if shared and not sim.draws_during_episode:
+        return scenarios[:1]
+    return scenarios
+
+
 def distinct_runs(unit: Unit) -> list[Scenario]:
-    """The unit's scenarios whose episodes can differ: every run's, but the first run's alone where all
-    start from one shared layout in a world that draws nothing from its seed afterwards. Those runs are
-    one episode, bit for bit (the physics and the networks are deterministic, and an agent's outputs do
-    not depend on its place in the batch), so one world per genome scores them all."""
-    first = unit.scenarios[0]
-    shared = first.layout is not None and all(s.layout == first.layout for s in unit.scenarios)
-    if shared and not unit.sim.draws_during_episode:
-        return unit.scenarios[:1]
-    return unit.scenarios
+    """The unit's scenarios whose episodes can differ (``distinct_scenarios``)."""
+    return distinct_scenarios(unit.scenarios, unit.sim)
 
 
 def unit_worlds(

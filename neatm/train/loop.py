@@ -89,6 +89,7 @@ def load_resume_checkpoint(resume: str, open_store: Callable[[], MlflowTracker] 
 PLACEMENT_FIELDS = (
     "backend",
     "workers",
+    "chunk_worlds",
     "chunk_genomes",
     "max_retries",
     "progress",

@@ -37,8 +37,8 @@ def serial(genomes):
 def test_config_is_a_structured_config_with_range_checks():
     config = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(EvaluatorConfig), {"backend": "ray"}))
     assert config.backend == "ray" and config.runs == 5  # table 12: 5 runs per genome
-    for field, value in (("backend", "gpu"), ("workers", -1), ("runs", 0), ("chunk_genomes", 0),
-                         ("start_method", "fork")):  # fmt: skip
+    for field, value in (("backend", "gpu"), ("workers", -1), ("runs", 0), ("chunk_worlds", 0),
+                         ("chunk_genomes", 0), ("chunk_genomes", 1.5), ("start_method", "fork")):  # fmt: skip
         with pytest.raises(ValueError, match=field):
             EvaluatorConfig(**{field: value})
 
@@ -85,8 +85,27 @@ def test_every_backend_gives_the_serial_fitness(request, genomes, serial, backen
 
 
 def test_work_split_is_independent_of_workers_but_results_also_of_chunk_size(genomes, serial):
-    # Units of one genome instead of two: each world and network is computed the same way.
-    assert _evaluate(genomes, chunk_genomes=1).episodes == serial.episodes
+    # Units of one genome, of uneven sizes (4 + 2), or all at once instead of the default's: each world
+    # and network is computed the same way, and each unit's episodes land on its own genomes.
+    for config in ({"chunk_genomes": 1}, {"chunk_genomes": 4}, {"chunk_worlds": 100}):
+        assert _evaluate(genomes, **config).episodes == serial.episodes, config
+
+
+def test_units_hold_as_many_genomes_as_fill_chunk_worlds(genomes):
+    def sizes(**config):
+        config = EvaluatorConfig(backend="serial", runs=RUNS, progress=False, **config)
+        with make_evaluator(config, TASK, SIM, 7, DECODER) as evaluator:
+            return [len(unit.genomes) for unit in evaluator.units(genomes, 0)]
+
+    assert len(genomes) == 6 and RUNS == 3
+    assert sizes() == [1] * 6  # 5 worlds: one genome of 3 runs (at least one, even above the budget)
+    assert sizes(chunk_worlds=2) == [1] * 6
+    assert sizes(chunk_worlds=7) == [2, 2, 2]
+    assert sizes(chunk_worlds=12) == [4, 2]
+    assert sizes(chunk_worlds=7, chunk_genomes=5) == [5, 1]  # chunk_genomes overrides
+    # every run from one layout in a world that draws nothing afterwards: one world scores a genome
+    assert not SIM.draws_during_episode
+    assert sizes(layouts="fixed") == [5, 1]
 
 
 def test_common_random_numbers_identical_networks_get_identical_fitness(genomes):
