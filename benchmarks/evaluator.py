@@ -45,7 +45,7 @@ The last line's ``<world>_core_minutes`` and ratios are the evolved NEAT-M sampl
 other samples were added; ``<world>_<sample>_core_minutes`` are the other three's.
 
     python benchmarks/evaluator.py [--worlds report,original] [--experiment exp2] [--units 5]
-        [--steps 10000] [--speedup-genomes 20] [--speedup-steps 300] [--workers 2]
+        [--chunk-worlds 5] [--steps 10000] [--speedup-genomes 20] [--speedup-steps 300] [--workers 2]
 """
 
 from __future__ import annotations
@@ -570,6 +570,12 @@ def main() -> None:
     parser.add_argument("--worlds", default="report,original", help="comma-separated world presets")
     parser.add_argument("--experiment", default="exp2")
     parser.add_argument("--units", type=int, default=5, help="units of the full-length sample, per world")
+    parser.add_argument(
+        "--chunk-worlds",
+        type=int,
+        default=EvaluatorConfig().chunk_worlds,
+        help="worlds per unit, as EvaluatorConfig.chunk_worlds (25 with --units 1: the cut before it)",
+    )
     parser.add_argument("--steps", type=int, default=REPORT_STEPS)
     parser.add_argument("--bucket", type=int, default=500, help="steps per slice of the cost profile")
     parser.add_argument("--runs", type=int, default=5)
@@ -586,7 +592,9 @@ def main() -> None:
     )
     args = parser.parse_args()
 
-    chunk = EvaluatorConfig().unit_genomes(args.runs)
+    if args.chunk_worlds < 1:
+        raise SystemExit("--chunk-worlds must be at least 1")
+    chunk = EvaluatorConfig(chunk_worlds=args.chunk_worlds).unit_genomes(args.runs)
     seeds = scenario_seeds(args.seed, 1, args.runs)
     task = task_for(args.experiment, max_steps=args.steps)
     print(
