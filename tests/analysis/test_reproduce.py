@@ -128,6 +128,7 @@ def test_the_page_recomputes_from_the_store(study, tmp_path, capsys):
         assert r.data.tags["command"] in md
 
 
+@pytest.mark.slow  # 32 held-out scores of 8 champions and two direct re-scores: 2-4 minutes on 2 cores
 def test_the_sensitivity_table_recomputes_with_the_evaluator(study, tmp_path, capsys):
     uri, client = study
     args = ["--tracking-uri", uri, "--sweep", SWEEP, "--workers", "2"]
