@@ -5,7 +5,8 @@ evaluator benchmark's ``population``) scored by the serial evaluator, cut into u
 ``--worlds-per-unit`` (worlds a unit holds: 5 genomes x 5 runs = 25 was the cut before chunk_worlds, 5
 its default), per world preset, in alternating rounds; each size keeps its fastest round's CPU time (the
 machine may be shared). Every episode must be identical whatever the cut, and is checked. The figures are
-CPU microseconds of this process per world-step, set-up included, and each size's ratio to the first.
+CPU microseconds of this process per world-step (the steps the episodes took), set-up included, and
+each size's ratio to the first.
 
 Why it matters: worlds in a unit step in lock-step, each control step visiting every world's pymunk space
 in turn; past a few worlds they no longer stay in the core's cache between their steps.
@@ -20,17 +21,13 @@ from __future__ import annotations
 
 import argparse
 
+import numpy as np
 from evaluator import population, preset, timed_generation  # the sibling benchmark's
 
 from neatm.evaluate import EvaluatorConfig
 from neatm.sim import task_for
 
 REPORT_STEPS = 10_000  # table 12
-
-
-def episodes_key(result) -> bytes:
-    """Every genome's fitness and episodes, as bytes to compare."""
-    return result.fitness.tobytes() + repr(result.episodes).encode()
 
 
 def main() -> None:
@@ -53,7 +50,9 @@ def main() -> None:
             raise SystemExit(f"--{name} must be at least 1")
     task = task_for(args.experiment, max_steps=args.steps)
     genomes = population(args.genomes, args.seed)
-    world_steps = args.genomes * args.runs * args.steps  # every episode runs to the step limit
+    configs = {
+        n: EvaluatorConfig(backend="serial", runs=args.runs, progress=False, chunk_worlds=n) for n in sizes
+    }
     print(
         f"{args.experiment}: {args.genomes} genomes of evolved size x {args.runs} runs x {args.steps} steps, "
         f"serial, units of {', '.join(map(str, sizes))} worlds, best of {args.rounds} alternating rounds"
@@ -62,20 +61,22 @@ def main() -> None:
     for world in args.worlds.split(","):
         sim, source = preset(world)
         best: dict[int, float] = {}
-        keys: dict[int, bytes] = {}
+        results = {}
         for _ in range(args.rounds):
             for n in sizes:
-                config = EvaluatorConfig(backend="serial", runs=args.runs, progress=False, chunk_worlds=n)
-                result, _, cpu, _, _ = timed_generation(config, genomes, task, sim, args.seed)
+                results[n], _, cpu, _, _ = timed_generation(configs[n], genomes, task, sim, args.seed)
                 best[n] = min(best.get(n, cpu), cpu)
-                keys[n] = episodes_key(result)
-        identical = all(key == keys[sizes[0]] for key in keys.values())
-        if not identical:
+        first = results[sizes[0]]
+        if not all(
+            np.array_equal(r.fitness, first.fitness) and r.episodes == first.episodes
+            for r in results.values()
+        ):
             raise SystemExit(f"world={world}: the episodes differ between unit sizes")
+        world_steps = sum(e.steps for runs in first.episodes for e in runs)
         base = best[sizes[0]]
         print(f"world {world} ({source}): episodes identical across unit sizes")
         for n in sizes:
-            genomes_per_unit = EvaluatorConfig(runs=args.runs, chunk_worlds=n).unit_genomes(args.runs)
+            genomes_per_unit = configs[n].unit_genomes(args.runs)
             print(
                 f"  units of {n:3d} worlds ({genomes_per_unit} genomes): {1e6 * best[n] / world_steps:6.1f} "
                 f"us CPU per world-step, {best[n] / base:.2f}x of {sizes[0]}"

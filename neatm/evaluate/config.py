@@ -27,9 +27,10 @@ class EvaluatorConfig:
     #: one where every run starts alike in a world that draws nothing afterwards). The split depends on the
     #: config alone, never on the worker count; and since an agent's network outputs do not depend on the
     #: batch (neatm.nn.batched), fitness is the same for any number of workers and any split. Documented
-    #: default: 5 worlds. Lock-step batches of 25 worlds cost 1.2-1.4x as much per world-step as batches of
-    #: 5 (the pymunk spaces no longer stay in the core's cache between their steps), and fewer than 5 pay
-    #: the per-step calls over too few worlds (``benchmarks/unit_size.py``).
+    #: default: 5 worlds. Lock-step batches of 25 worlds leave the pymunk spaces out of the core's cache
+    #: between their steps: units of 5 cost 0.57x (world=report) and 0.99x (world=original) per world-step
+    #: on a loaded machine, 0.92x and 0.93x idle (``benchmarks/unit_size.py``, docs/performance.md); below
+    #: 5 the per-step calls are paid over too few worlds (1 world: 1.7x of 5 in a profile of the step).
     chunk_worlds: int = 5
     #: Genomes per unit, in place of ``chunk_worlds``' rule; None: by ``chunk_worlds``.
     chunk_genomes: int | None = None
