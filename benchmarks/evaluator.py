@@ -29,8 +29,10 @@ side in one run mean anything, and CPU times, not wall times, are what a core wo
    each), with the check that fitness is identical, and the bound from the busiest worker's CPU time
    (what the wall clock would show on idle cores).
 3. ``vs_naive``: one world at a time (a one-world WorldBatch, so physics, heuristic and bookkeeping are
-   the same code), the reference activation robot by robot, sensing by pymunk queries with the same
-   exact cone rule as the compiled kernel (checked: the readings agree), per core against the batched
+   the same code), the reference activation robot by robot, sensing by pymunk queries under the world's
+   own sensor rules (checked over 20 steps: the readings agree with the compiled kernel's; under
+   ``stale_contacts`` the check reads what was in a field from a twin world one step behind, which the
+   timed run leaves out, so there the naive side does a little less work), per core against the batched
    serial run of the same episodes.
 
 The projection: a report-scale generation is 100 genomes x 5 runs x 10,000 steps, every episode to the
@@ -63,7 +65,7 @@ import pymunk
 import pymunk.batch as pb
 from activation import evolved_genome  # the sibling benchmark's genomes of evolved size
 from hydra import compose, initialize_config_dir
-from naive_sensing import isolate_robots, pymunk_observe
+from naive_sensing import isolate_robots, pymunk_observe, twins
 
 from neatm.evaluate import EvaluatorConfig, GenomeDecoder, make_evaluator, scenario_seeds
 from neatm.evaluate.rollout import TIMING_KEYS, Unit, drive, network_commands, single_threaded, unit_worlds
@@ -466,14 +468,26 @@ def naive_run(genome, seed: int, task: TaskConfig, sim: SimConfig) -> int:
 
 
 def naive_sensing_error(genome, seed: int, task: TaskConfig, sim: SimConfig, steps: int = 20) -> float:
-    """Largest difference between the naive readings and the compiled kernel's, over a few steps."""
+    """Largest difference between the naive readings and the compiled kernel's, over a few steps.
+
+    With ``stale_contacts`` (world=original) what is in a field is decided before the last step, so the
+    reference reads a twin world that takes the same actions one step behind.
+    """
     batch, morphology = naive_world(genome, seed, task, sim), morphology_of(genome)
+    lagging = naive_world(genome, seed, task, sim) if sim.sensors.stale_contacts else None
     rng = np.random.default_rng(seed)
-    error = 0.0
+    error, last = 0.0, None
     for _ in range(steps):
-        naive = pymunk_observe(batch.worlds[0].space, batch.robots[0], morphology, sim)
+        before = None
+        if lagging is not None and last is not None:
+            before = (lagging.worlds[0].space, lagging.robots[0], twins(lagging.worlds[0], batch.worlds[0]))
+        naive = pymunk_observe(batch.worlds[0].space, batch.robots[0], morphology, sim, before)
         error = max(error, float(np.abs(naive - batch.observe()[0]).max()))
-        batch.act(rng.uniform(-1.0, 1.0, (1, task.n_robots, 2)))
+        if lagging is not None and last is not None:
+            lagging.act(last)
+            lagging.step()
+        last = rng.uniform(-1.0, 1.0, (1, task.n_robots, 2))
+        batch.act(last)
         batch.step()
     return error
 

@@ -302,6 +302,18 @@ def ground_states(
 
 
 @njit(cache=True, inline="always")
+def _spin_torque(t, static, limits):
+    """One pass's friction torque ``t`` (what would stop the spin within the pass) as the joint applies
+    it: it stays static while within the static limit, and kinetic is clamped to the kinetic limit.
+    Returns the torque and whether the hold is still static."""
+    if static and abs(t) > limits[0, 1]:
+        static = False
+    if not static:
+        t = min(max(t, -limits[1, 1]), limits[1, 1])
+    return t, static
+
+
+@njit(cache=True, inline="always")
 def _friction_passes(vx, vy, om, mass, inertia, limits, dt, static_speed, static_spin, passes, run):
     """sim.physics.friction_per_iteration: the change JBox2D's TopDownFrictionJoint makes to a body's velocity
     in the first ``run`` of ``passes`` velocity iterations of dt / passes, contacts aside: static (stopped,
@@ -322,11 +334,7 @@ def _friction_passes(vx, vy, om, mass, inertia, limits, dt, static_speed, static
         y -= fy * h / mass
         if not static and x * x + y * y < static_speed * static_speed and abs(w) < static_spin:
             static = True
-        t = inertia * w / h
-        if static and abs(t) > limits[0, 1]:
-            static = False
-        if not static:
-            t = min(max(t, -limits[1, 1]), limits[1, 1])
+        t, static = _spin_torque(inertia * w / h, static, limits)
         w -= t * h / inertia
         if not static and x * x + y * y < static_speed * static_speed and abs(w) < static_spin:
             static = True
@@ -398,11 +406,7 @@ def _pair_spin_friction(
     x = start
     static = vx * vx + vy * vy < static_speed * static_speed and abs(x) < static_spin
     for _ in range(passes):
-        t = ir * x / h
-        if static and abs(t) > limits[0, 1]:
-            static = False
-        if not static:
-            t = min(max(t, -limits[1, 1]), limits[1, 1])
+        t, static = _spin_torque(ir * x / h, static, limits)
         x -= t * h / pair
     return (x - start) * pair / ir
 
