@@ -216,21 +216,29 @@ def curve_figure(cases: dict[Case, list[RunRecord]], path: Path) -> None:
 
 def sensitivity_section(client: MlflowClient, query: Query, runs: list[RunRecord], notes: Notes) -> str:
     ids = {r.run_id for r in runs}
+    sweeps = " ".join(f"--sweep {s}" for s in query.sweeps)
     found = sensitivity.sensitivity_runs(client, query)
     rows = sensitivity.table(found, ids)
     if not rows:
         return (
-            "Not measured yet: `python -m analysis.sensitivity "
-            + " ".join(f"--sweep {s}" for s in query.sweeps)
-            + "` scores the champions, then run this command again.\n"
+            f"Not measured yet: `python -m analysis.sensitivity {sweeps}` scores the champions, then run "
+            "this command again.\n"
         )
     checks = sensitivity.baselines(found)
+    codes = ", ".join(
+        sorted(
+            {f"`{run.data.tags.get('git_commit', 'unknown')[:8]}`" for s, run in found.items() if s in ids}
+        )
+    )
     lines = [
         "Each run's final champion scored again, evaluation only: on its training layouts, on the run's "
         f"{heldout_layouts(runs)} held-out layouts, and on those held-out layouts with one switch flipped "
         "from its set-up's value to the other set-up's. Each cell: the mean change of the held-out score "
         "over the case's champions, +- its standard deviation, [min, max] and the number of champions; "
         "negative means the champion needs its own set-up's value.",
+        "",
+        f"Measured by `python -m analysis.sensitivity {sweeps}` (code {codes}; one `kind=sensitivity` run "
+        "per champion in the same store, resumable).",
         "",
         sensitivity.markdown(rows),
         "Re-scoring check (each champion's re-scored training and held-out score against the ones its run "

@@ -142,6 +142,7 @@ def test_the_sensitivity_table_recomputes_with_the_evaluator(study, tmp_path, ca
     assert reproduce.main(["--tracking-uri", uri, "--sweep", SWEEP, "--out", str(out)]) == 0
     md = out.read_text()
     assert "differs from the logged" not in md  # the champions' re-scores equal what their runs logged
+    assert f"Measured by `python -m analysis.sensitivity --sweep {SWEEP}` (code `" in md
     table = parse_table(md, "| switch |")
     cases = table["header"][1:]
     # The shuffled order, flipped by hand with neatm's own evaluator, for both setup=original NEAT champions.
