@@ -4,7 +4,9 @@ Reads one study's training runs (default ``--sweep reproduce-exp1``, sweeps/repr
 Markdown page with, per case (set-up x method): every run (seed, generations, whether and when it
 converged, best training score, held-out score, code version, the command that ran it); the report's
 table-13 figures beside neatm's max / min / mean / sd of the training and the held-out score and the
-generations to convergence; the t-tests between the methods of each set-up on both scores; the fitness
+generations to convergence; each case's training scores against the report's ten runs (Welch's t-test
+from table 13's summary, Fisher's exact test on how many converged); the t-tests between the methods of
+each set-up on both scores; the fitness
 curves (figures 15-17: each run's ``best_new_child``, the report's curve, and its best so far); and, when
 ``python -m analysis.sensitivity`` has measured them, the champions' sensitivity to each set-up switch.
 """
@@ -38,7 +40,7 @@ from analysis.runs import (
     run_command,
     tracking_uri,
 )
-from analysis.stats import MIN_TTEST, summarise, t_tests
+from analysis.stats import MIN_TTEST, fisher_counts, summarise, t_tests, welch_against_summary
 
 DEFAULT_SWEEP = "reproduce-exp1"
 #: Table 13, experiment 1 (10 runs per method; "Normality test p-value" is Shapiro-Wilk), table 14's p,
@@ -185,6 +187,42 @@ def ttest_table(cases: dict[Case, list[RunRecord]], notes: Notes) -> str:
     return "\n".join(lines) + "\n"
 
 
+def against_report_table(cases: dict[Case, list[RunRecord]], notes: Notes) -> str:
+    """Each case's training scores against the report's ten runs of the same method (table 13's mean, sd
+    and n), and how many runs reached the stop fitness (every one of the report's: its minimum is above
+    it) with Fisher's exact test on the counts."""
+    lines = [
+        "| case | runs | mean | report's mean | difference | Welch's p | finished runs that converged | "
+        "report's | Fisher's p |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for case, runs in cases.items():
+        report = REPORT[case.method]
+        values = [r.score(TRAINING) for r in runs if not math.isnan(r.score(TRAINING))]
+        t = welch_against_summary(values, report["mean"], report["std"], report["runs"])
+        if t.caveat:
+            notes.add(f"{case.label} against the report: {t.caveat}")
+        mean = float(np.mean(values)) if values else math.nan
+        finished = [r for r in runs if r.status == FINISHED]  # a stopped run may still converge
+        done = sum(converged_after(r) is not None for r in finished)
+        going = f" (+{len(runs) - len(finished)} running)" if len(finished) < len(runs) else ""
+        fisher = fisher_counts(done, len(finished), report["runs"], report["runs"])
+        lines.append(
+            f"| {case.label} | {len(values)} | {_num(mean)} | {_num(report['mean'])} | "
+            f"{_num(mean - report['mean'])} | {_p(t.welch_p)} | {done} of {len(finished)}{going} | "
+            f"{report['runs']} of {report['runs']} | {_p(fisher)} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+AGAINST_CAVEAT = (
+    "The report's side is its table 13 (mean, sd, 10 runs per method), so the test assumes its sd is the "
+    "sample sd. Fisher's test counts only finished runs (a run stopped to be resumed may still converge), "
+    "and its neatm side is capped at 40 generations where the report gives no cap: a run that did not "
+    "converge by then might have later."
+)
+
+
 CAVEAT = (
     "With 3 runs per method a two-sided t-test has little power: only a difference of about three "
     "pooled standard deviations or more would come out significant at 0.05, so a p above 0.05 here says "
@@ -303,6 +341,9 @@ def write(client: MlflowClient, query: Query, out: Path, uri: str) -> tuple[Path
         runs_table(cases),
         "## Table 13, the report beside neatm\n",
         summary_table(cases, notes),
+        "## neatm against the report (table 13)\n",
+        against_report_table(cases, notes),
+        AGAINST_CAVEAT + "\n",
         "## Between the methods (table 14)\n",
         ttest_table(cases, notes),
         CAVEAT + "\n",

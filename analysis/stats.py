@@ -80,3 +80,25 @@ def t_tests(a, b) -> TTest:
     student = stats.ttest_ind(a, b, equal_var=True, alternative="two-sided").pvalue
     welch = stats.ttest_ind(a, b, equal_var=False, alternative="two-sided").pvalue
     return TTest(float(student), float(welch))
+
+
+def welch_against_summary(values, mean: float, std: float, n: int) -> TTest:
+    """Welch's two-sided t-test of a sample against another known only by its mean, sample sd and size
+    (a published table's); ``student_p`` is the equal-variance test on the same figures."""
+    a = _sample(values)
+    if min(a.size, n) < MIN_TTEST:
+        return TTest(math.nan, math.nan, f"t-tests need >= {MIN_TTEST} runs per sample, have {a.size}/{n}")
+    if _constant(a) and std == 0:
+        return TTest(math.nan, math.nan, "t-tests are undefined when neither sample varies")
+    ours = (float(a.mean()), float(np.std(a, ddof=1)), a.size)
+    student = stats.ttest_ind_from_stats(*ours, mean, std, n, equal_var=True).pvalue
+    welch = stats.ttest_ind_from_stats(*ours, mean, std, n, equal_var=False).pvalue
+    return TTest(float(student), float(welch))
+
+
+def fisher_counts(hits_a: int, n_a: int, hits_b: int, n_b: int) -> float:
+    """Fisher's exact two-sided p for ``hits_a`` of ``n_a`` against ``hits_b`` of ``n_b`` (nan: an empty
+    sample)."""
+    if min(n_a, n_b) < 1:
+        return math.nan
+    return float(stats.fisher_exact([[hits_a, n_a - hits_a], [hits_b, n_b - hits_b]]).pvalue)

@@ -124,6 +124,25 @@ def test_the_page_recomputes_from_the_store(study, tmp_path, capsys):
     else:
         assert student == "n/a"
     assert tests["report (table 14)"][5] == "0.17"
+
+    # neatm against the report's ten runs: Welch's test from table 13's summary, Fisher's on convergence
+    against = parse_table(md, "| case | runs | mean | report's mean")
+    for setup in ("original", "report"):
+        for method, name, mean, sd in (("neat", "NEAT", 111.57, 1.03), ("neatm", "NEAT-M", 110.93, 0.94)):
+            row = against[f"{name}, setup={setup}"]
+            values = sample(client, setup, method, "final_best_fitness")
+            welch = stats.ttest_ind_from_stats(
+                statistics.mean(values), statistics.stdev(values), len(values), mean, sd, 10, equal_var=False
+            ).pvalue
+            assert float(row[4]) == pytest.approx(welch, rel=5e-3)
+            converged = sum(
+                r.data.metrics["converged"] > 0.5
+                for r in finished_runs(client)
+                if (r.data.tags["setup"], r.data.tags["method"]) == (setup, method)
+            )
+            assert row[5] == f"{converged} of {len(values)}"
+            fisher = stats.fisher_exact([[converged, len(values) - converged], [10, 0]]).pvalue
+            assert float(row[7]) == pytest.approx(fisher, rel=5e-3)
     for r in runs:
         assert r.data.tags["command"] in md
 

@@ -6,7 +6,7 @@ import pytest
 from scipy import stats
 
 from analysis.runs import Notes
-from analysis.stats import summarise, t_tests
+from analysis.stats import fisher_counts, summarise, t_tests, welch_against_summary
 
 
 def sample_with(mean: float, std: float, n: int = 10, seed: int = 0) -> np.ndarray:
@@ -55,6 +55,25 @@ REPORT = [
 def test_reproduces_the_reports_p_values(a, b, p):
     t = t_tests(sample_with(*a, seed=3), sample_with(*b, seed=4))
     assert t.student_p == pytest.approx(p, abs=0.007)
+
+
+def test_a_sample_against_a_published_summary_is_the_test_on_the_full_sample():
+    # A sample with table 13's NEAT summary stands in for the report's ten runs: testing against its
+    # summary must give what testing against the sample itself gives.
+    ours, theirs = [107.20, 110.83, 110.98], sample_with(111.57, 1.03, seed=5)
+    t = welch_against_summary(ours, 111.57, 1.03, 10)
+    assert t.welch_p == pytest.approx(stats.ttest_ind(ours, theirs, equal_var=False).pvalue)
+    assert t.student_p == pytest.approx(stats.ttest_ind(ours, theirs).pvalue)
+    assert t.welch_p != pytest.approx(t.student_p)  # unequal sizes and spreads: the two differ
+    alone = welch_against_summary([110.3], 111.57, 1.03, 10)
+    assert math.isnan(alone.welch_p) and "1/10" in alone.caveat
+
+
+def test_counts_of_converged_runs_use_fishers_exact_test():
+    assert fisher_counts(2, 3, 10, 10) == pytest.approx(stats.fisher_exact([[2, 1], [10, 0]]).pvalue)
+    assert fisher_counts(2, 3, 10, 10) == pytest.approx(3 / 13)  # the one table at least as extreme
+    assert fisher_counts(3, 3, 10, 10) == 1.0
+    assert math.isnan(fisher_counts(0, 0, 10, 10))
 
 
 def test_shapiro_needs_three_runs():
