@@ -6,9 +6,9 @@ converged, best training score, held-out score, code version, the command that r
 table-13 figures beside neatm's max / min / mean / sd of the training and the held-out score and the
 generations to convergence; each case's training scores against the report's ten runs (Welch's t-test
 from table 13's summary, Fisher's exact test on how many converged); the t-tests between the methods of
-each set-up on both scores; the fitness
-curves (figures 15-17: each run's ``best_new_child``, the report's curve, and its best so far); and, when
-``python -m analysis.sensitivity`` has measured them, the champions' sensitivity to each set-up switch.
+each set-up on both scores; the fitness curves (figures 15-17: each run's ``best_new_child``, the
+report's curve, and its best so far); and, when ``python -m analysis.sensitivity`` has measured them,
+the champions' sensitivity to each set-up switch.
 """
 
 from __future__ import annotations
