@@ -69,6 +69,18 @@ def summarise(values) -> Summary:
     return Summary(a.size, float(a.max()), float(a.min()), float(a.mean()), std, p, why)
 
 
+def _moments(a: np.ndarray) -> tuple[float, float, int]:
+    """Mean, sample sd and size; a sample equal up to float rounding (the same scores summed in another
+    order) has sd 0, where scipy's moments would lose precision over its last bits and warn."""
+    return float(a.mean()), 0.0 if _constant(a) else float(np.std(a, ddof=1)), a.size
+
+
+def _two_sided(a: tuple[float, float, int], b: tuple[float, float, int]) -> TTest:
+    student = stats.ttest_ind_from_stats(*a, *b, equal_var=True, alternative="two-sided").pvalue
+    welch = stats.ttest_ind_from_stats(*a, *b, equal_var=False, alternative="two-sided").pvalue
+    return TTest(float(student), float(welch))
+
+
 def t_tests(a, b) -> TTest:
     a, b = _sample(a), _sample(b)
     if min(a.size, b.size) < MIN_TTEST:
@@ -77,23 +89,18 @@ def t_tests(a, b) -> TTest:
         )
     if _constant(a) and _constant(b):
         return TTest(math.nan, math.nan, "t-tests are undefined when neither sample varies")
-    student = stats.ttest_ind(a, b, equal_var=True, alternative="two-sided").pvalue
-    welch = stats.ttest_ind(a, b, equal_var=False, alternative="two-sided").pvalue
-    return TTest(float(student), float(welch))
+    return _two_sided(_moments(a), _moments(b))
 
 
 def welch_against_summary(values, mean: float, std: float, n: int) -> TTest:
-    """Welch's two-sided t-test of a sample against another known only by its mean, sample sd and size
-    (a published table's); ``student_p`` is the equal-variance test on the same figures."""
+    """The t-tests of a sample against another known only by its mean, sample sd and size (a published
+    table's)."""
     a = _sample(values)
     if min(a.size, n) < MIN_TTEST:
         return TTest(math.nan, math.nan, f"t-tests need >= {MIN_TTEST} runs per sample, have {a.size}/{n}")
     if _constant(a) and std == 0:
         return TTest(math.nan, math.nan, "t-tests are undefined when neither sample varies")
-    ours = (float(a.mean()), float(np.std(a, ddof=1)), a.size)
-    student = stats.ttest_ind_from_stats(*ours, mean, std, n, equal_var=True).pvalue
-    welch = stats.ttest_ind_from_stats(*ours, mean, std, n, equal_var=False).pvalue
-    return TTest(float(student), float(welch))
+    return _two_sided(_moments(a), (mean, std, n))
 
 
 def fisher_counts(hits_a: int, n_a: int, hits_b: int, n_b: int) -> float:

@@ -94,6 +94,10 @@ def test_undefined_cases_are_nan_with_a_reason_not_warnings():
         assert math.isnan(both_flat.student_p) and both_flat.caveat
         one_run = t_tests([1.0], [2.0, 3.0])
         assert math.isnan(one_run.welch_p) and "1/2" in one_run.caveat
+        # one sample's scores equal up to float rounding (the same sum in another order): a test, as if equal
+        rounded = t_tests([0.1 * 3, 0.3, 0.3], [1.0, 2.0, 1.5])
+        assert rounded == t_tests([0.3, 0.3, 0.3], [1.0, 2.0, 1.5])
+        assert 0 < rounded.welch_p < 1
 
 
 def test_bad_samples_are_refused():
