@@ -40,7 +40,7 @@ from analysis.runs import (
     run_command,
     tracking_uri,
 )
-from analysis.stats import MIN_TTEST, fisher_counts, summarise, t_tests, welch_against_summary
+from analysis.stats import MIN_TTEST, fisher_counts, summarise, t_tests, t_tests_against_summary
 
 DEFAULT_SWEEP = "reproduce-exp1"
 #: Table 13, experiment 1 (10 runs per method; "Normality test p-value" is Shapiro-Wilk), table 14's p,
@@ -199,7 +199,7 @@ def against_report_table(cases: dict[Case, list[RunRecord]], notes: Notes) -> st
     for case, runs in cases.items():
         report = REPORT[case.method]
         values = [r.score(TRAINING) for r in runs if not math.isnan(r.score(TRAINING))]
-        t = welch_against_summary(values, report["mean"], report["std"], report["runs"])
+        t = t_tests_against_summary(values, report["mean"], report["std"], report["runs"])
         if t.caveat:
             notes.add(f"{case.label} against the report: {t.caveat}")
         mean = float(np.mean(values)) if values else math.nan

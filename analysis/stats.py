@@ -92,7 +92,7 @@ def t_tests(a, b) -> TTest:
     return _two_sided(_moments(a), _moments(b))
 
 
-def welch_against_summary(values, mean: float, std: float, n: int) -> TTest:
+def t_tests_against_summary(values, mean: float, std: float, n: int) -> TTest:
     """The t-tests of a sample against another known only by its mean, sample sd and size (a published
     table's)."""
     a = _sample(values)

@@ -6,7 +6,7 @@ import pytest
 from scipy import stats
 
 from analysis.runs import Notes
-from analysis.stats import fisher_counts, summarise, t_tests, welch_against_summary
+from analysis.stats import fisher_counts, summarise, t_tests, t_tests_against_summary
 
 
 def sample_with(mean: float, std: float, n: int = 10, seed: int = 0) -> np.ndarray:
@@ -61,11 +61,11 @@ def test_a_sample_against_a_published_summary_is_the_test_on_the_full_sample():
     # A sample with table 13's NEAT summary stands in for the report's ten runs: testing against its
     # summary must give what testing against the sample itself gives.
     ours, theirs = [107.20, 110.83, 110.98], sample_with(111.57, 1.03, seed=5)
-    t = welch_against_summary(ours, 111.57, 1.03, 10)
+    t = t_tests_against_summary(ours, 111.57, 1.03, 10)
     assert t.welch_p == pytest.approx(stats.ttest_ind(ours, theirs, equal_var=False).pvalue)
     assert t.student_p == pytest.approx(stats.ttest_ind(ours, theirs).pvalue)
     assert t.welch_p != pytest.approx(t.student_p)  # unequal sizes and spreads: the two differ
-    alone = welch_against_summary([110.3], 111.57, 1.03, 10)
+    alone = t_tests_against_summary([110.3], 111.57, 1.03, 10)
     assert math.isnan(alone.welch_p) and "1/10" in alone.caveat
 
 
